@@ -1,0 +1,17 @@
+# Unit tests mirror the source tree; every suite runs through ctest.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# springtune_add_test(NAME SOURCES... LIBS ...)
+function(springtune_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    SPRINGTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SPRINGTUNE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(proto)
