@@ -1,0 +1,69 @@
+// The task document (contract.md "Task document", proto/README.md for every field) turned into
+// core types. Parsing validates completely: a Task that comes out of ParseTask is one the core
+// accepts, and anything else yields an Error naming the field by its JSON pointer. Unknown
+// fields are errors (a typo must not silently fall back to a default). The parser never throws
+// and never crashes, whatever the input: it is what stands between the network and the solver.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "springtune/core/model.hpp"
+#include "springtune/core/stiffness_solver.hpp"
+#include "springtune/core/trajectory.hpp"
+#include "springtune/proto/error.hpp"
+
+namespace springtune::proto {
+
+// Limits of the task document (proto/README.md); exceeding a size limit is "too_large".
+inline constexpr int kMaxLinks = 32;
+inline constexpr int kMaxHarmonics = 200;
+inline constexpr int kMaxCatalogue = 100;
+inline constexpr int kMinSamples = 3;
+inline constexpr int kMaxSamples = 1 << 20;
+inline constexpr int kMaxNameLength = 200;  // Unicode code points
+inline constexpr int kMinOutputSamples = 2;
+inline constexpr int kMaxOutputSamples = 100000;
+inline constexpr int kMaxSweepPoints = 10000;
+inline constexpr int kMinIntegrationSamples = 16;
+inline constexpr int kMaxIntegrationSamples = 1 << 20;
+inline constexpr double kMinTolerance = 1e-14;
+inline constexpr double kMaxTolerance = 1e-3;
+inline constexpr int kMaxNestingDepth = 64;  // of the JSON text, to keep every walk shallow
+
+struct Task {
+  enum class Kind { kFourier, kSamples, kOptimize };
+
+  std::string name;
+  springtune::ArmModel arm;
+  springtune::Actuation actuation;
+  springtune::CostIndex index = springtune::CostIndex::kJ2;
+  Kind kind = Kind::kFourier;
+  // The trajectory for kFourier and kSamples (samples are converted with FourierFromSamples);
+  // empty for kOptimize.
+  springtune::FourierTrajectory trajectory;
+  int output_samples = 256;
+  springtune::StiffnessOptions stiffness_options;
+  // kOptimize only: the raw "optimize" object, validated by the co-optimisation's parser.
+  nlohmann::json optimize;
+};
+
+// Exactly one of the two is set.
+struct ParsedTask {
+  std::optional<Task> task;
+  std::optional<Error> error;
+
+  bool ok() const { return task.has_value(); }
+};
+
+// Parses JSON text; malformed text is "parse_error" with the byte offset in the message.
+ParsedTask ParseTask(std::string_view text);
+
+// Validates an already parsed document.
+ParsedTask ParseTaskJson(const nlohmann::json& document);
+
+const char* ToString(Task::Kind kind);
+
+}  // namespace springtune::proto

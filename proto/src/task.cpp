@@ -1,0 +1,515 @@
+// Task document -> Task (task.hpp). One function per object of the schema, each reading its
+// members in a fixed order and failing at the first problem with the member's JSON pointer;
+// proto/README.md is the prose form of exactly these checks. The core's Validate() functions
+// run last, as a second line behind these checks, so that a Task that parses is one the core
+// accepts.
+#include "springtune/proto/task.hpp"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <exception>
+#include <new>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "json_reader.hpp"
+#include "json_text.hpp"
+
+namespace springtune::proto {
+namespace {
+
+using detail::Child;
+using detail::Describe;
+using detail::Expect;
+using detail::Fail;
+using detail::FormatNumber;
+using detail::ObjectReader;
+using detail::ReadArray;
+using detail::ReadChoice;
+using detail::ReadNumber;
+using nlohmann::json;
+
+std::string Plural(std::size_t n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+// ---- robot ---------------------------------------------------------------------------------
+
+ArmModel ParseRobot(const json& value) {
+  const ObjectReader robot(value, "/robot", {"plane", "links"});
+  ArmModel arm;
+  arm.plane =
+      ReadChoice(robot.Require("plane"), robot.PathOf("plane"), {"horizontal", "vertical"}) == 0
+          ? Plane::kHorizontal
+          : Plane::kVertical;
+  const std::string links_path = robot.PathOf("links");
+  const json& links = ReadArray(robot.Require("links"), links_path);
+  Expect(!links.empty(), links_path, "at least 1 link", "an empty array");
+  if (links.size() > static_cast<std::size_t>(kMaxLinks)) {
+    Fail("too_large", links_path,
+         links_path + ": expected at most " + std::to_string(kMaxLinks) + " links, got " +
+             std::to_string(links.size()));
+  }
+  for (std::size_t j = 0; j < links.size(); ++j) {
+    const ObjectReader r(links[j], Child(links_path, j),
+                         {"length", "mass", "com", "inertia", "damping"});
+    Link link;
+    link.length = r.RequireNumber("length", "m");
+    Expect(link.length > 0.0, r.PathOf("length"), "a length > 0 m", FormatNumber(link.length));
+    link.mass = r.RequireNumber("mass", "kg");
+    Expect(link.mass >= 0.0, r.PathOf("mass"), "a mass >= 0 kg", FormatNumber(link.mass));
+    link.com = r.RequireNumber("com", "m");
+    link.inertia = r.RequireNumber("inertia", "kg·m²");
+    Expect(link.inertia >= 0.0, r.PathOf("inertia"), "an inertia >= 0 kg·m²",
+           FormatNumber(link.inertia));
+    link.damping = r.RequireNumber("damping", "N·m·s/rad");
+    Expect(link.damping >= 0.0, r.PathOf("damping"), "a damping >= 0 N·m·s/rad",
+           FormatNumber(link.damping));
+    arm.links.push_back(link);
+  }
+  return arm;
+}
+
+// ---- actuator ------------------------------------------------------------------------------
+
+MotorModel ParseMotor(const json& value, const std::string& path) {
+  const ObjectReader r(value, path, {"resistance", "torque_constant", "gear_ratio", "recovery"});
+  MotorModel m;
+  m.resistance = r.RequireNumber("resistance", "Ω");
+  Expect(m.resistance >= 0.0, r.PathOf("resistance"), "a resistance >= 0 Ω",
+         FormatNumber(m.resistance));
+  m.torque_constant = r.RequireNumber("torque_constant", "N·m/A");
+  Expect(m.torque_constant > 0.0, r.PathOf("torque_constant"), "a torque constant > 0 N·m/A",
+         FormatNumber(m.torque_constant));
+  m.gear_ratio = r.RequireNumber("gear_ratio", "");
+  Expect(m.gear_ratio > 0.0, r.PathOf("gear_ratio"), "a gear ratio > 0",
+         FormatNumber(m.gear_ratio));
+  m.recovery = r.RequireNumber("recovery", "");
+  Expect(m.recovery >= 0.0 && m.recovery <= 1.0, r.PathOf("recovery"),
+         "a recovered share of braking power in [0, 1]", FormatNumber(m.recovery));
+  return m;
+}
+
+void ParseStiffness(const json& value, const std::string& path, bool sea, JointActuator* a) {
+  const ObjectReader r(value, path, {"min", "max", "catalogue"});
+  a->k_min = r.RequireNumber("min", "N·m/rad");
+  if (sea) {
+    Expect(a->k_min > 0.0, r.PathOf("min"),
+           "a stiffness min > 0 N·m/rad for a SEA (K = 0 disconnects the motor from the link)",
+           FormatNumber(a->k_min));
+  } else {
+    Expect(a->k_min >= 0.0, r.PathOf("min"), "a stiffness min >= 0 N·m/rad",
+           FormatNumber(a->k_min));
+  }
+  if (const auto max = r.OptionalNumber("max", "N·m/rad")) {
+    Expect(*max >= a->k_min, r.PathOf("max"),
+           "a stiffness max >= min (" + FormatNumber(a->k_min) + " N·m/rad)", FormatNumber(*max));
+    a->k_max = *max;
+  }
+  if (const json* catalogue = r.Find("catalogue")) {
+    const std::string cpath = r.PathOf("catalogue");
+    ReadArray(*catalogue, cpath);
+    Expect(!catalogue->empty(), cpath, "at least 1 stiffness value", "an empty array");
+    if (catalogue->size() > static_cast<std::size_t>(kMaxCatalogue)) {
+      Fail("too_large", cpath,
+           cpath + ": expected at most " + std::to_string(kMaxCatalogue) + " values, got " +
+               std::to_string(catalogue->size()));
+    }
+    for (std::size_t i = 0; i < catalogue->size(); ++i) {
+      const std::string p = Child(cpath, i);
+      const double k = ReadNumber((*catalogue)[i], p, "N·m/rad");
+      Expect(sea ? k > 0.0 : k >= 0.0, p,
+             sea ? "a stiffness > 0 N·m/rad" : "a stiffness >= 0 N·m/rad", FormatNumber(k));
+      a->catalogue.push_back(k);
+    }
+  }
+}
+
+void ParsePreload(const json& value, const std::string& path, JointActuator* a) {
+  const ObjectReader r(value, path, {"min", "max"});
+  if (const auto min = r.OptionalNumber("min", "rad")) a->preload_min = *min;
+  if (const auto max = r.OptionalNumber("max", "rad")) {
+    Expect(*max >= a->preload_min, r.PathOf("max"),
+           "a preload max >= min (" + FormatNumber(a->preload_min) + " rad)", FormatNumber(*max));
+    a->preload_max = *max;
+  }
+}
+
+Actuation ParseActuator(const json& value, int dof) {
+  const ObjectReader actuator(value, "/actuator", {"type", "joints"});
+  Actuation actuation;
+  const bool sea =
+      ReadChoice(actuator.Require("type"), actuator.PathOf("type"), {"sea", "pea"}) == 0;
+  actuation.type = sea ? ActuatorType::kSea : ActuatorType::kPea;
+  const std::string joints_path = actuator.PathOf("joints");
+  const json& joints = ReadArray(actuator.Require("joints"), joints_path);
+  if (joints.size() != static_cast<std::size_t>(dof)) {
+    Fail("mismatch", joints_path,
+         joints_path + ": expected " + Plural(dof, "joint", "joints") +
+             " (one per link of /robot/links), got " + std::to_string(joints.size()));
+  }
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    const ObjectReader r(joints[j], Child(joints_path, j),
+                         {"motor_inertia", "stiffness", "preload", "motor"});
+    JointActuator a;
+    a.motor_inertia = r.RequireNumber("motor_inertia", "kg·m²");
+    Expect(a.motor_inertia >= 0.0, r.PathOf("motor_inertia"), "a motor inertia >= 0 kg·m²",
+           FormatNumber(a.motor_inertia));
+    ParseStiffness(r.Require("stiffness"), r.PathOf("stiffness"), sea, &a);
+    if (const json* preload = r.Find("preload")) {
+      if (sea) {
+        Fail("invalid_value", r.PathOf("preload"),
+             r.PathOf("preload") +
+                 ": preload applies to \"pea\" actuators only (the spring of a SEA sits between "
+                 "motor and link and has no preload); /actuator/type is \"sea\"");
+      }
+      ParsePreload(*preload, r.PathOf("preload"), &a);
+    }
+    if (const json* motor = r.Find("motor")) a.motor = ParseMotor(*motor, r.PathOf("motor"));
+    actuation.joints.push_back(std::move(a));
+  }
+  return actuation;
+}
+
+// ---- trajectory ----------------------------------------------------------------------------
+
+double ParsePeriod(const ObjectReader& r) {
+  const double period = r.RequireNumber("period", "s");
+  Expect(period > 0.0, r.PathOf("period"), "a period > 0 s", FormatNumber(period));
+  return period;
+}
+
+// A harmonic coefficient list ("cos" or "sin"), nullopt when absent.
+std::optional<std::vector<double>> ParseCoefficients(const ObjectReader& r, const char* key) {
+  const json* v = r.Find(key);
+  if (v == nullptr) return std::nullopt;
+  const std::string path = r.PathOf(key);
+  ReadArray(*v, path);
+  if (v->size() > static_cast<std::size_t>(kMaxHarmonics)) {
+    Fail("too_large", path,
+         path + ": expected at most " + std::to_string(kMaxHarmonics) + " harmonics, got " +
+             std::to_string(v->size()));
+  }
+  std::vector<double> out;
+  out.reserve(v->size());
+  for (std::size_t k = 0; k < v->size(); ++k) {
+    out.push_back(ReadNumber((*v)[k], Child(path, k), "rad"));
+  }
+  return out;
+}
+
+FourierTrajectory ParseFourier(const json& value, const std::string& path, int dof) {
+  const ObjectReader r(value, path, {"period", "joints"});
+  FourierTrajectory traj;
+  traj.period = ParsePeriod(r);
+  const std::string joints_path = r.PathOf("joints");
+  const json& joints = ReadArray(r.Require("joints"), joints_path);
+  if (joints.size() != static_cast<std::size_t>(dof)) {
+    Fail("mismatch", joints_path,
+         joints_path + ": expected " + Plural(dof, "joint", "joints") +
+             " (one per link of /robot/links), got " + std::to_string(joints.size()));
+  }
+  std::vector<double> offsets;
+  std::vector<std::vector<double>> cosines, sines;
+  std::size_t harmonics = 0;
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    const ObjectReader jr(joints[j], Child(joints_path, j), {"offset", "cos", "sin"});
+    offsets.push_back(jr.RequireNumber("offset", "rad"));
+    auto c = ParseCoefficients(jr, "cos");
+    auto s = ParseCoefficients(jr, "sin");
+    // Either list may be left out (a pure cosine or sine series); given both, they must pair up.
+    if (c && s && c->size() != s->size()) {
+      Fail("mismatch", jr.PathOf("sin"),
+           jr.PathOf("sin") + ": expected as many sin as cos coefficients (" +
+               std::to_string(c->size()) + "), got " + std::to_string(s->size()));
+    }
+    if (!c) c.emplace(s ? s->size() : 0, 0.0);
+    if (!s) s.emplace(c->size(), 0.0);
+    harmonics = std::max(harmonics, c->size());
+    cosines.push_back(std::move(*c));
+    sines.push_back(std::move(*s));
+  }
+  traj.offset = Eigen::Map<const Eigen::VectorXd>(offsets.data(), dof);
+  traj.cos_coeff = Eigen::MatrixXd::Zero(dof, static_cast<Eigen::Index>(harmonics));
+  traj.sin_coeff = Eigen::MatrixXd::Zero(dof, static_cast<Eigen::Index>(harmonics));
+  for (int j = 0; j < dof; ++j) {
+    for (std::size_t k = 0; k < cosines[j].size(); ++k) {
+      traj.cos_coeff(j, static_cast<Eigen::Index>(k)) = cosines[j][k];
+      traj.sin_coeff(j, static_cast<Eigen::Index>(k)) = sines[j][k];
+    }
+  }
+  return traj;
+}
+
+FourierTrajectory ParseSamples(const json& value, const std::string& path, int dof) {
+  const ObjectReader r(value, path, {"period", "q", "max_harmonic"});
+  const double period = ParsePeriod(r);
+  const std::string q_path = r.PathOf("q");
+  const json& q = ReadArray(r.Require("q"), q_path);
+  if (q.size() != static_cast<std::size_t>(dof)) {
+    Fail("mismatch", q_path,
+         q_path + ": expected " + Plural(dof, "sample array", "sample arrays") +
+             " (one per link of /robot/links), got " + std::to_string(q.size()));
+  }
+  // Sizes first: a wrong count is reported before a million numbers are read.
+  std::size_t n = 0;
+  for (std::size_t j = 0; j < q.size(); ++j) {
+    const std::string p = Child(q_path, j);
+    const json& row = ReadArray(q[j], p);
+    if (j == 0) {
+      Expect(row.size() >= static_cast<std::size_t>(kMinSamples), p,
+             "at least " + std::to_string(kMinSamples) + " samples of one period",
+             row.empty() ? "an empty array" : Plural(row.size(), "sample", "samples"));
+      if (row.size() > static_cast<std::size_t>(kMaxSamples)) {
+        Fail("too_large", p,
+             p + ": expected at most " + std::to_string(kMaxSamples) + " samples, got " +
+                 std::to_string(row.size()));
+      }
+      n = row.size();
+    } else if (row.size() != n) {
+      Fail("mismatch", p,
+           p + ": expected " + std::to_string(n) + " samples (as many as " + Child(q_path, 0) +
+               "), got " + std::to_string(row.size()));
+    }
+  }
+  const int samples = static_cast<int>(n);
+  const int resolved = MaxResolvedHarmonic(samples);
+  // By default every harmonic the samples resolve, but no more than a Fourier trajectory may
+  // have: the solver's cost grows with harmonics times grid points, and a million samples of a
+  // physical motion carry nothing but noise above harmonic 200.
+  int max_harmonic = std::min(resolved, kMaxHarmonics);
+  if (const auto h = r.OptionalInteger("max_harmonic")) {
+    const std::string hp = r.PathOf("max_harmonic");
+    if (*h < 1) {
+      Fail("out_of_range", hp,
+           hp + ": expected a harmonic >= 1 (leave max_harmonic out to keep every harmonic), got " +
+               std::to_string(*h));
+    }
+    if (*h > resolved) {
+      Fail("out_of_range", hp,
+           hp + ": too few samples for the harmonics: " + std::to_string(samples) +
+               " samples per period resolve harmonics up to (N - 1) / 2 = " +
+               std::to_string(resolved) + ", got max_harmonic " + std::to_string(*h) +
+               " (give at least " + std::to_string(2 * *h + 1) +
+               " samples or a lower max_harmonic)");
+    }
+    if (*h > kMaxHarmonics) {
+      Fail("too_large", hp,
+           hp + ": expected at most " + std::to_string(kMaxHarmonics) + " harmonics, got " +
+               std::to_string(*h));
+    }
+    max_harmonic = static_cast<int>(*h);
+  }
+  Eigen::MatrixXd matrix(dof, samples);
+  for (int j = 0; j < dof; ++j) {
+    const json& row = q[j];
+    const std::string p = Child(q_path, j);
+    for (int k = 0; k < samples; ++k) {
+      const json& v = row[k];
+      // Inline fast path: this loop may read millions of values.
+      if (v.is_number_float() || v.is_number_integer()) {
+        const double x = v.get<double>();
+        if (std::isfinite(x)) {
+          matrix(j, k) = x;
+          continue;
+        }
+      }
+      matrix(j, k) = ReadNumber(v, Child(p, k), "rad");
+    }
+  }
+  try {
+    return FourierFromSamples(period, matrix, max_harmonic);
+  } catch (const std::invalid_argument& e) {
+    Fail("invalid_value", path, path + ": " + e.what());
+  }
+}
+
+void ParseTrajectory(const json& value, int dof, Task* task) {
+  const ObjectReader r(value, "/trajectory", {"fourier", "samples", "optimize"});
+  std::vector<std::string> given;
+  for (const char* kind : {"fourier", "samples", "optimize"}) {
+    if (r.Find(kind) != nullptr) given.emplace_back(kind);
+  }
+  if (given.empty()) {
+    Fail("missing_field", r.path(),
+         r.path() + ": expected exactly one of \"fourier\", \"samples\", \"optimize\", got none");
+  }
+  if (given.size() > 1) {
+    Fail("invalid_value", r.path(),
+         r.path() + ": expected exactly one of \"fourier\", \"samples\", \"optimize\", got \"" +
+             given[0] + "\" and \"" + given[1] + "\"");
+  }
+  const std::string path = r.PathOf(given[0]);
+  if (given[0] == "fourier") {
+    task->kind = Task::Kind::kFourier;
+    task->trajectory = ParseFourier(*r.Find("fourier"), path, dof);
+  } else if (given[0] == "samples") {
+    task->kind = Task::Kind::kSamples;
+    task->trajectory = ParseSamples(*r.Find("samples"), path, dof);
+  } else {
+    const json& optimize = *r.Find("optimize");
+    if (!optimize.is_object()) {
+      Fail("type_error", path, path + ": expected an object, got " + Describe(optimize));
+    }
+    // Copying a json recurses; documents from text are already depth-limited, this guards
+    // documents built in memory.
+    if (detail::DeeperThan(optimize, kMaxNestingDepth)) {
+      Fail("too_large", path,
+           path + ": nests deeper than " + std::to_string(kMaxNestingDepth) + " levels");
+    }
+    task->kind = Task::Kind::kOptimize;
+    task->optimize = optimize;
+  }
+}
+
+// ---- output, integration, name -------------------------------------------------------------
+
+int IntegerIn(const ObjectReader& r, const char* key, std::int64_t lo, std::int64_t hi,
+              int fallback, const std::string& expected) {
+  const auto v = r.OptionalInteger(key);
+  if (!v) return fallback;
+  Expect(*v >= lo && *v <= hi, r.PathOf(key), expected, std::to_string(*v));
+  return static_cast<int>(*v);
+}
+
+void ParseOutput(const json& value, Task* task) {
+  const ObjectReader r(value, "/output", {"samples", "sweep_points"});
+  task->output_samples =
+      IntegerIn(r, "samples", kMinOutputSamples, kMaxOutputSamples, task->output_samples,
+                "an integer in [" + std::to_string(kMinOutputSamples) + ", " +
+                    std::to_string(kMaxOutputSamples) + "]");
+  task->stiffness_options.sweep_points =
+      IntegerIn(r, "sweep_points", 0, kMaxSweepPoints, task->stiffness_options.sweep_points,
+                "an integer in [0, " + std::to_string(kMaxSweepPoints) + "]");
+}
+
+void ParseIntegration(const json& value, Task* task) {
+  const ObjectReader r(value, "/integration", {"samples", "tolerance"});
+  StiffnessOptions& o = task->stiffness_options;
+  if (const auto samples = r.OptionalInteger("samples")) {
+    Expect(
+        *samples == 0 || (*samples >= kMinIntegrationSamples && *samples <= kMaxIntegrationSamples),
+        r.PathOf("samples"),
+        "0 (automatic) or an integer in [" + std::to_string(kMinIntegrationSamples) + ", " +
+            std::to_string(kMaxIntegrationSamples) + "]",
+        std::to_string(*samples));
+    o.integration_samples = static_cast<int>(*samples);  // a fixed grid: no doubling
+  }
+  if (const auto tolerance = r.OptionalNumber("tolerance", "")) {
+    Expect(*tolerance >= kMinTolerance && *tolerance <= kMaxTolerance, r.PathOf("tolerance"),
+           "a relative tolerance in [" + FormatNumber(kMinTolerance) + ", " +
+               FormatNumber(kMaxTolerance) + "]",
+           FormatNumber(*tolerance));
+    o.convergence_tolerance = *tolerance;
+  }
+}
+
+// ---- the document --------------------------------------------------------------------------
+
+// The core's own checks, the last line: what they refuse, the checks above missed.
+template <typename F>
+void CoreCheck(const std::string& path, F&& check) {
+  try {
+    check();
+  } catch (const std::invalid_argument& e) {
+    Fail("invalid_value", path, (path.empty() ? std::string("task") : path) + ": " + e.what());
+  }
+}
+
+Task ParseDocument(const json& document) {
+  const ObjectReader top(
+      document, "", {"name", "robot", "actuator", "index", "trajectory", "output", "integration"});
+  Task task;
+  task.arm = ParseRobot(top.Require("robot"));
+  const int dof = task.arm.dof();
+  task.actuation = ParseActuator(top.Require("actuator"), dof);
+  const int index = ReadChoice(top.Require("index"), "/index", {"J1", "J2", "JT"});
+  task.index = index == 0 ? CostIndex::kJ1 : index == 1 ? CostIndex::kJ2 : CostIndex::kJT;
+  if (task.index == CostIndex::kJT) {
+    for (int j = 0; j < dof; ++j) {
+      if (!task.actuation.joints[j].motor) {
+        const std::string p = "/actuator/joints/" + std::to_string(j) + "/motor";
+        Fail("missing_field", p,
+             p +
+                 ": index \"JT\" (energy drawn from the supply) needs motor data on every joint "
+                 "(resistance, torque_constant, gear_ratio, recovery); joint " +
+                 std::to_string(j) + " has none");
+      }
+    }
+  }
+  ParseTrajectory(top.Require("trajectory"), dof, &task);
+  if (const json* output = top.Find("output")) ParseOutput(*output, &task);
+  if (const json* integration = top.Find("integration")) ParseIntegration(*integration, &task);
+  if (const json* name = top.Find("name")) {
+    task.name = detail::ReadString(*name, "/name");
+    const std::size_t length = detail::CodePoints(task.name);
+    if (length > static_cast<std::size_t>(kMaxNameLength)) {
+      Fail("too_large", "/name",
+           "/name: expected at most " + std::to_string(kMaxNameLength) + " characters, got " +
+               std::to_string(length));
+    }
+  }
+
+  CoreCheck("/robot", [&] { task.arm.Validate(); });
+  CoreCheck("/actuator", [&] { task.actuation.Validate(dof); });
+  if (task.kind != Task::Kind::kOptimize) {
+    CoreCheck("/trajectory", [&] {
+      task.trajectory.Validate();
+      if (task.trajectory.dof() != dof) {
+        throw std::invalid_argument("expected a trajectory of " + std::to_string(dof) +
+                                    " joints, got " + std::to_string(task.trajectory.dof()));
+      }
+    });
+  }
+  const std::string options = task.stiffness_options.Validate();
+  if (!options.empty()) Fail("invalid_value", "/integration", "/integration: " + options);
+  return task;
+}
+
+}  // namespace
+
+ParsedTask ParseTaskJson(const json& document) {
+  ParsedTask parsed;
+  try {
+    parsed.task = ParseDocument(document);
+  } catch (const detail::Failure& failure) {
+    parsed.error = failure.error;
+  } catch (const std::bad_alloc&) {
+    parsed.error = Error{"too_large", "the task does not fit in memory", ""};
+  } catch (const std::exception& e) {
+    parsed.error =
+        Error{"invalid_value", std::string("the task could not be read: ") + e.what(), ""};
+  } catch (...) {
+    parsed.error = Error{"invalid_value", "the task could not be read", ""};
+  }
+  return parsed;
+}
+
+ParsedTask ParseTask(std::string_view text) {
+  json document;
+  if (auto error = detail::ParseJsonText(text, &document)) {
+    ParsedTask parsed;
+    parsed.error = std::move(error);
+    return parsed;
+  }
+  return ParseTaskJson(document);
+}
+
+const char* ToString(Task::Kind kind) {
+  switch (kind) {
+    case Task::Kind::kFourier:
+      return "fourier";
+    case Task::Kind::kSamples:
+      return "samples";
+    case Task::Kind::kOptimize:
+      return "optimize";
+  }
+  return "?";
+}
+
+}  // namespace springtune::proto

@@ -1,0 +1,15 @@
+# proto: the task parser (valid and invalid documents), the result document, and the real
+# springtune binary run on the examples.
+springtune_add_test(proto_task_test
+  SOURCES task_valid_test.cpp task_invalid_test.cpp task_robustness_test.cpp
+  LIBS springtune::proto)
+
+springtune_add_test(proto_result_test
+  SOURCES result_document_test.cpp
+  LIBS springtune::proto)
+
+springtune_add_test(cli_solve_test
+  SOURCES cli_solve_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(cli_solve_test PRIVATE SPRINGTUNE_CLI="$<TARGET_FILE:springtune>")
+add_dependencies(cli_solve_test springtune)

@@ -1,0 +1,67 @@
+// Task documents shared by the proto tests: the contract's example verbatim, and variants of it
+// with a samples trajectory and with a PEA.
+#pragma once
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace springtune::proto::testing {
+
+// contract.md "Task document", character for character.
+inline const char* const kContractExample = R"json({
+  "robot": {
+    "plane": "horizontal",
+    "links": [
+      {"length": 0.10, "mass": 0.2, "com": 0.05, "inertia": 1.7e-4, "damping": 0.01},
+      {"length": 0.10, "mass": 0.2, "com": 0.05, "inertia": 1.7e-4, "damping": 0.01}
+    ]
+  },
+  "actuator": {
+    "type": "sea",
+    "joints": [
+      {"motor_inertia": 0.01, "stiffness": {"min": 0.05, "max": 0.82},
+       "motor": {"resistance": 3.69, "torque_constant": 0.0184, "gear_ratio": 186, "recovery": 0.0}},
+      {"motor_inertia": 0.01, "stiffness": {"min": 0.05, "max": 0.82},
+       "motor": {"resistance": 3.69, "torque_constant": 0.0184, "gear_ratio": 186, "recovery": 0.0}}
+    ]
+  },
+  "index": "J2",
+  "trajectory": {"fourier": {"period": 1.3963, "joints": [
+      {"offset": 1.5, "cos": [0.45], "sin": [0.0]},
+      {"offset": 0.1, "cos": [1.5],  "sin": [0.0]}]}},
+  "output": {"samples": 256}
+})json";
+
+inline nlohmann::json ContractTask() { return nlohmann::json::parse(kContractExample); }
+
+inline constexpr double kPi = 3.14159265358979323846;
+
+// q_j(t_k) = B_j + A_j cos(2π k / N) on N uniform samples.
+inline nlohmann::json SampledRow(double offset, double amplitude, int n) {
+  nlohmann::json row = nlohmann::json::array();
+  for (int k = 0; k < n; ++k) {
+    row.push_back(offset + amplitude * std::cos(2.0 * kPi * k / n));
+  }
+  return row;
+}
+
+inline nlohmann::json SamplesTask(int n = 8) {
+  nlohmann::json task = ContractTask();
+  task["trajectory"] = {
+      {"samples",
+       {{"period", 1.3963}, {"q", {SampledRow(1.5, 0.45, n), SampledRow(0.1, 1.5, n)}}}}};
+  return task;
+}
+
+inline nlohmann::json PeaTask() {
+  nlohmann::json task = ContractTask();
+  task["actuator"]["type"] = "pea";
+  for (auto& joint : task["actuator"]["joints"]) {
+    joint["stiffness"] = {{"min", 0.0}, {"max", 2.0}};
+    joint["preload"] = {{"min", -3.2}, {"max", 3.2}};
+  }
+  return task;
+}
+
+}  // namespace springtune::proto::testing
