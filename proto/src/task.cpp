@@ -130,14 +130,15 @@ void ParseStiffness(const json& value, const std::string& path, bool sea, JointA
   }
 }
 
+// Both bounds are required: with an unbounded preload the best PEA can be a vanishing spring
+// with an infinite rest angle (K -> 0, K q_e finite), which no lab can build.
 void ParsePreload(const json& value, const std::string& path, JointActuator* a) {
   const ObjectReader r(value, path, {"min", "max"});
-  if (const auto min = r.OptionalNumber("min", "rad")) a->preload_min = *min;
-  if (const auto max = r.OptionalNumber("max", "rad")) {
-    Expect(*max >= a->preload_min, r.PathOf("max"),
-           "a preload max >= min (" + FormatNumber(a->preload_min) + " rad)", FormatNumber(*max));
-    a->preload_max = *max;
-  }
+  a->preload_min = r.RequireNumber("min", "rad");
+  a->preload_max = r.RequireNumber("max", "rad");
+  Expect(a->preload_max >= a->preload_min, r.PathOf("max"),
+         "a preload max >= min (" + FormatNumber(a->preload_min) + " rad)",
+         FormatNumber(a->preload_max));
 }
 
 Actuation ParseActuator(const json& value, int dof) {
@@ -169,6 +170,10 @@ Actuation ParseActuator(const json& value, int dof) {
                  "motor and link and has no preload); /actuator/type is \"sea\"");
       }
       ParsePreload(*preload, r.PathOf("preload"), &a);
+    } else if (!sea) {
+      Fail("missing_field", r.PathOf("preload"),
+           r.PathOf("preload") + ": a \"pea\" joint needs its preload range {\"min\", \"max\"} "
+                                 "in rad (the spring's rest angle q_e)");
     }
     if (const json* motor = r.Find("motor")) a.motor = ParseMotor(*motor, r.PathOf("motor"));
     actuation.joints.push_back(std::move(a));

@@ -118,7 +118,7 @@ TEST(ValidTaskTest, LargeFixedIntegrationGridIsAccepted) {
 TEST(ValidTaskTest, PeaWithPreloadBounds) {
   json doc = PeaTask();
   doc["robot"]["plane"] = "vertical";
-  doc["actuator"]["joints"][1]["preload"] = {{"max", 0.5}};  // min unbounded
+  doc["actuator"]["joints"][1]["preload"] = {{"min", -0.25}, {"max", 0.5}};
   const Task task = ParseOk(doc.dump());
   EXPECT_EQ(task.arm.plane, Plane::kVertical);
   EXPECT_EQ(task.actuation.type, ActuatorType::kPea);
@@ -126,7 +126,7 @@ TEST(ValidTaskTest, PeaWithPreloadBounds) {
   EXPECT_DOUBLE_EQ(task.actuation.joints[0].k_max, 2.0);
   EXPECT_DOUBLE_EQ(task.actuation.joints[0].preload_min, -3.2);
   EXPECT_DOUBLE_EQ(task.actuation.joints[0].preload_max, 3.2);
-  EXPECT_EQ(task.actuation.joints[1].preload_min, -kInfinity);
+  EXPECT_DOUBLE_EQ(task.actuation.joints[1].preload_min, -0.25);
   EXPECT_DOUBLE_EQ(task.actuation.joints[1].preload_max, 0.5);
 }
 
