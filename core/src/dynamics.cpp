@@ -11,7 +11,7 @@ std::vector<double> MassMatrix(const ArmModel& model, const std::vector<double>&
   for (Link& l : inertial.links) l.damping = 0.0;
   const int n = model.dof();
   DynamicsData<double> data(inertial);
-  std::vector<double> zero(n, 0.0), e(n, 0.0), column(n), m(n * n);
+  std::vector<double> zero(n, 0.0), e(n, 0.0), column(n), m(static_cast<std::size_t>(n) * n);
   for (int i = 0; i < n; ++i) {
     e.assign(n, 0.0);
     e[i] = 1.0;

@@ -253,10 +253,10 @@ ObjectReader::ObjectReader(const json& value, std::string path,
       }
     }
     const std::string where = PathOf(key);
-    Fail("unknown_field", where,
-         where + ": unknown field " + Quote(key) +
-             (closest.empty() ? "" : " (did you mean \"" + closest + "\"?)") +
-             "; the fields here are: " + listed);
+    std::string message = where + ": unknown field " + Quote(key);
+    if (!closest.empty()) message += " (did you mean \"" + closest + "\"?)";
+    message += "; the fields here are: " + listed;
+    Fail("unknown_field", where, message);
   }
 }
 

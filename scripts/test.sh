@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Set up, build warning-free, run every test through ctest, then clang-tidy over the sources.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+(cd build && ctest --output-on-failure -j "$(nproc)")
+echo "clang-tidy: core, proto, client"
+run-clang-tidy -p build -quiet -j "$(nproc)" 'core/src/.*\.cpp$' 'proto/src/.*\.cpp$' \
+  'client/src/.*\.cpp$' > build/clang-tidy.log 2>&1 || {
+  grep -E "error:|warning:" build/clang-tidy.log | sort -u | head -50
+  echo "clang-tidy found problems (build/clang-tidy.log)"
+  exit 1
+}
+echo "clang-tidy: clean"
