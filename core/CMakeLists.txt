@@ -8,13 +8,17 @@ add_library(springtune_core
   src/indices.cpp
   src/optimal_spring.cpp
   src/stiffness_solver.cpp
+  src/cooptimization_objective.cpp
+  src/ipopt_adapter.cpp
+  src/trajectory_optimizer.cpp
 )
 add_library(springtune::core ALIAS springtune_core)
 set_target_properties(springtune_core PROPERTIES OUTPUT_NAME springtune_core EXPORT_NAME core)
 target_include_directories(springtune_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(springtune_core PUBLIC Eigen3::Eigen)
+# Ipopt stays private: the public headers never name it.
+target_link_libraries(springtune_core PUBLIC Eigen3::Eigen PRIVATE PkgConfig::IPOPT)
 
 install(TARGETS springtune_core EXPORT springtuneTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -1,4 +1,4 @@
 springtune_add_test(core_test
   SOURCES dynamics_test.cpp trajectory_test.cpp indices_test.cpp optimal_spring_test.cpp
-          stiffness_solver_test.cpp
+          stiffness_solver_test.cpp trajectory_optimizer_test.cpp
   LIBS springtune::core)

@@ -1,0 +1,265 @@
+// The co-optimisation objective and its exact gradient (cooptimization_objective.hpp).
+#include "cooptimization_objective.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "scalar_minimize.hpp"
+#include "springtune/core/dual.hpp"
+#include "springtune/core/dynamics.hpp"
+#include "springtune/core/optimal_spring.hpp"
+#include "springtune/core/taylor.hpp"
+
+namespace springtune::internal {
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586476925286766559;
+
+// ℓ_ε and its derivative.
+double SmoothLoss(double x, double eta, double eps) {
+  return eta * x + (1.0 - eta) * 0.5 * (x + std::sqrt(x * x + eps * eps));
+}
+double SmoothLossSlope(double x, double eta, double eps) {
+  return eta + (1.0 - eta) * 0.5 * (1.0 + x / std::sqrt(x * x + eps * eps));
+}
+
+}  // namespace
+
+CoOptimizationObjective::CoOptimizationObjective(const ArmModel& arm, const Actuation& actuation,
+                                                 CostIndex index, double period, int harmonics,
+                                                 int samples)
+    : arm_(arm), actuation_(actuation), index_(index), period_(period), harmonics_(harmonics),
+      samples_(samples) {
+  if (index == CostIndex::kJT && actuation.type == ActuatorType::kPea) {
+    throw std::invalid_argument(
+        "the trajectory optimiser supports JT for SEA actuators only (PEA: use J1 or J2)");
+  }
+  for (int r = 0; r < 5; ++r) {
+    basis_[r].resize(samples, coefficients_per_joint());
+    for (int m = 0; m < samples; ++m) basis_[r].row(m) = Basis(period * m / samples, r);
+  }
+}
+
+Eigen::RowVectorXd CoOptimizationObjective::Basis(double t, int order) const {
+  const int H = harmonics_;
+  Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(2 * H + 1);
+  row(0) = order == 0 ? 1.0 : 0.0;
+  const double w = kTwoPi / period_;
+  for (int k = 1; k <= H; ++k) {
+    const double kw = k * w;
+    const double c = std::cos(kw * t);
+    const double s = std::sin(kw * t);
+    // d^r/dt^r of cos and sin cycle through (c, −s, −c, s) and (s, c, −s, −c), times (kΩ)^r.
+    const double scale = std::pow(kw, order);
+    switch (order % 4) {
+      case 0: row(k) = c; row(H + k) = s; break;
+      case 1: row(k) = -s; row(H + k) = c; break;
+      case 2: row(k) = -c; row(H + k) = -s; break;
+      default: row(k) = s; row(H + k) = -c; break;
+    }
+    row(k) *= scale;
+    row(H + k) *= scale;
+  }
+  return row;
+}
+
+FourierTrajectory CoOptimizationObjective::ToTrajectory(const Eigen::VectorXd& x) const {
+  const int n = dof();
+  const int H = harmonics_;
+  const int P = coefficients_per_joint();
+  FourierTrajectory t;
+  t.period = period_;
+  t.offset.resize(n);
+  t.cos_coeff.resize(n, H);
+  t.sin_coeff.resize(n, H);
+  for (int j = 0; j < n; ++j) {
+    t.offset(j) = x(j * P);
+    for (int k = 0; k < H; ++k) {
+      t.cos_coeff(j, k) = x(j * P + 1 + k);
+      t.sin_coeff(j, k) = x(j * P + 1 + H + k);
+    }
+  }
+  return t;
+}
+
+Eigen::VectorXd CoOptimizationObjective::FromTrajectory(const FourierTrajectory& t) const {
+  const int H = harmonics_;
+  const int P = coefficients_per_joint();
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(num_coefficients());
+  for (int j = 0; j < dof(); ++j) {
+    x(j * P) = t.offset(j);
+    for (int k = 0; k < std::min(H, t.harmonics()); ++k) {
+      x(j * P + 1 + k) = t.cos_coeff(j, k);
+      x(j * P + 1 + H + k) = t.sin_coeff(j, k);
+    }
+  }
+  return x;
+}
+
+Kinematics CoOptimizationObjective::KinematicsOf(const Eigen::VectorXd& x) const {
+  const int n = dof();
+  const int P = coefficients_per_joint();
+  const Eigen::Map<const Eigen::MatrixXd> X(x.data(), P, n);  // column j: joint j's coefficients
+  Kinematics kin;
+  kin.period = period_;
+  for (int r = 0; r < 5; ++r) kin.d[r] = (basis_[r] * X).transpose();
+  return kin;
+}
+
+double CoOptimizationObjective::PowerScale(const Eigen::VectorXd& x) const {
+  const Kinematics kin = KinematicsOf(x);
+  const LoadProfile load = ComputeLoad(arm_, kin);
+  double scale = 0.0;
+  for (int j = 0; j < dof(); ++j) {
+    const JointSignals s = ExtractJoint(kin, load, j, actuation_.joints[j].motor_inertia);
+    scale = std::max(scale, s.a.cwiseProduct(s.dq).cwiseAbs().maxCoeff());
+  }
+  return scale;
+}
+
+double CoOptimizationObjective::JointValue(const JointSignals& s, int joint, SpringSetting* spring,
+                                           Partials* partials) const {
+  const JointActuator& a = actuation_.joints[joint];
+  const ActuatorType type = actuation_.type;
+  SpringOptimum opt;
+  double eta = 0.0, gamma = 0.0;
+  if (index_ == CostIndex::kJT) {
+    // Global minimum of the exact trapezoidal JT, then the nearby minimum of the smoothed one.
+    opt = OptimalSpring(s, type, a, CostIndex::kJT, false);
+    eta = a.motor->recovery;
+    gamma = a.motor->copper_weight();
+    const double lo = std::isfinite(a.k_max) ? 1.0 / a.k_max : 0.0;
+    const double hi = 1.0 / a.k_min;
+    const double eps = epsilon_;
+    auto slope = [&](double u) {
+      double d = 0.0;
+      for (int m = 0; m < s.samples(); ++m) {
+        const double tau = s.a(m) + u * s.b(m);
+        const double om = s.dq(m) + u * s.df(m);
+        d += 2.0 * gamma * tau * s.b(m) +
+             SmoothLossSlope(tau * om, eta, eps) * (s.b(m) * om + tau * s.df(m));
+      }
+      return d;
+    };
+    const double u0 = std::isfinite(opt.spring.stiffness) ? 1.0 / opt.spring.stiffness : 0.0;
+    const double u = MinimizeNear(slope, std::clamp(u0, lo, hi), lo, hi);
+    opt.spring.stiffness = u > 0.0 ? 1.0 / u : kInfinity;
+    if (u >= hi) opt.spring.stiffness = a.k_min;
+    if (u <= lo) opt.spring.stiffness = a.k_max;
+  } else {
+    opt = OptimalSpring(s, type, a, index_);
+  }
+  *spring = opt.spring;
+  Eigen::VectorXd tau, omega;
+  MotorMotion(s, type, opt.spring, &tau, &omega);
+  const double w = s.weight;
+  const int M = s.samples();
+  Eigen::VectorXd g_tau(M), g_omega(M);
+  double value = 0.0;
+  for (int m = 0; m < M; ++m) {
+    const double P = tau(m) * omega(m);
+    switch (index_) {
+      case CostIndex::kJ2:
+        value += tau(m) * tau(m);
+        g_tau(m) = 2.0 * tau(m);
+        g_omega(m) = 0.0;
+        break;
+      case CostIndex::kJ1:
+        value += P * P;
+        g_tau(m) = 2.0 * P * omega(m);
+        g_omega(m) = 2.0 * P * tau(m);
+        break;
+      case CostIndex::kJT: {
+        const double l1 = SmoothLossSlope(P, eta, epsilon_);
+        value += gamma * tau(m) * tau(m) + SmoothLoss(P, eta, epsilon_);
+        g_tau(m) = 2.0 * gamma * tau(m) + l1 * omega(m);
+        g_omega(m) = l1 * tau(m);
+        break;
+      }
+    }
+  }
+  if (partials) {
+    // τ and ω in terms of the joint's signals (actuation.hpp), times the quadrature weight.
+    const double Jm = s.motor_inertia;
+    const bool sea = type == ActuatorType::kSea && std::isfinite(opt.spring.stiffness);
+    const bool pea = type == ActuatorType::kPea;
+    const double u = sea ? 1.0 / opt.spring.stiffness : 0.0;
+    const double K = pea ? opt.spring.stiffness : 0.0;
+    partials->f = w * g_tau;
+    partials->ddq = w * Jm * g_tau;
+    partials->ddf = w * u * Jm * g_tau;
+    partials->q = w * K * g_tau;
+    partials->dq = w * g_omega;
+    partials->df = w * u * g_omega;
+  }
+  return w * value;
+}
+
+double CoOptimizationObjective::Evaluate(const Eigen::VectorXd& x, Eigen::VectorXd* grad,
+                                         std::vector<SpringSetting>* springs) const {
+  const int n = dof();
+  const int M = samples_;
+  const Kinematics kin = KinematicsOf(x);
+  const LoadProfile load = ComputeLoad(arm_, kin);
+  std::vector<Partials> partials(n);
+  std::vector<SpringSetting> optimum(n);
+  double total = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const JointSignals s = ExtractJoint(kin, load, j, actuation_.joints[j].motor_inertia);
+    total += JointValue(s, j, &optimum[j], grad ? &partials[j] : nullptr);
+  }
+  if (springs) *springs = optimum;
+  if (!grad) return total;
+
+  // S[r](k, m): ∂J/∂(d^r q_k / dt^r) at sample m.
+  Eigen::MatrixXd S[5];
+  for (auto& Sr : S) Sr = Eigen::MatrixXd::Zero(n, M);
+  for (int j = 0; j < n; ++j) {
+    S[0].row(j) += partials[j].q.transpose();
+    S[1].row(j) += partials[j].dq.transpose();
+    S[2].row(j) += partials[j].ddq.transpose();
+  }
+  // Dynamics Jacobian by forward mode, five directions (q_k^(0..4)) per pass over joint k.
+  using D5 = Dual<5>;
+  using T = Taylor<2, D5>;
+  DynamicsData<T> data(arm_);
+  std::vector<T> q(n), dq(n), ddq(n), f(n);
+  for (int m = 0; m < M; ++m) {
+    for (int k = 0; k < n; ++k) {
+      for (int j = 0; j < n; ++j) {
+        q[j].c = {D5(kin.d[0](j, m)), D5(kin.d[1](j, m)), D5(0.5 * kin.d[2](j, m))};
+        dq[j].c = {D5(kin.d[1](j, m)), D5(kin.d[2](j, m)), D5(0.5 * kin.d[3](j, m))};
+        ddq[j].c = {D5(kin.d[2](j, m)), D5(kin.d[3](j, m)), D5(0.5 * kin.d[4](j, m))};
+      }
+      // Seeds: q_k^(r) enters q.c[r], dq.c[r−1], ddq.c[r−2] with the Taylor factor 1/2 on c[2].
+      q[k].c[0].d[0] = 1.0;
+      q[k].c[1].d[1] = 1.0;
+      dq[k].c[0].d[1] = 1.0;
+      q[k].c[2].d[2] = 0.5;
+      dq[k].c[1].d[2] = 1.0;
+      ddq[k].c[0].d[2] = 1.0;
+      dq[k].c[2].d[3] = 0.5;
+      ddq[k].c[1].d[3] = 1.0;
+      ddq[k].c[2].d[4] = 0.5;
+      InverseDynamics(arm_, data, q.data(), dq.data(), ddq.data(), f.data());
+      for (int r = 0; r < 5; ++r) {
+        double acc = 0.0;
+        for (int j = 0; j < n; ++j) {
+          acc += partials[j].f(m) * f[j].c[0].d[r] + partials[j].df(m) * f[j].c[1].d[r] +
+                 partials[j].ddf(m) * 2.0 * f[j].c[2].d[r];
+        }
+        S[r](k, m) += acc;
+      }
+    }
+  }
+  const int P = coefficients_per_joint();
+  grad->resize(num_coefficients());
+  for (int k = 0; k < n; ++k) {
+    Eigen::RowVectorXd g = Eigen::RowVectorXd::Zero(P);
+    for (int r = 0; r < 5; ++r) g += S[r].row(k) * basis_[r];
+    grad->segment(k * P, P) = g.transpose();
+  }
+  return total;
+}
+
+}  // namespace springtune::internal

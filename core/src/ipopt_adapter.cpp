@@ -1,0 +1,230 @@
+// The Ipopt bridge (ipopt_adapter.hpp).
+#include "ipopt_adapter.hpp"
+
+#include <IpIpoptApplication.hpp>
+#include <IpIpoptCalculatedQuantities.hpp>
+#include <IpIpoptData.hpp>
+#include <IpTNLP.hpp>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <string>
+#include <unistd.h>
+
+namespace springtune::internal {
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+class Tnlp : public Ipopt::TNLP {
+ public:
+  Tnlp(NlpProblem& problem, const Eigen::VectorXd& start, const NlpSettings& settings)
+      : problem_(problem), start_(start), settings_(settings) {}
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = problem_.num_variables();
+    m = problem_.num_constraints();
+    nnz_jac_g = n * m;
+    nnz_h_lag = 0;
+    index_style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
+                       Number* g_u) override {
+    for (Index i = 0; i < n; ++i) {
+      x_l[i] = -2e19;
+      x_u[i] = 2e19;
+    }
+    Eigen::VectorXd lo, hi;
+    problem_.ConstraintBounds(&lo, &hi);
+    for (Index i = 0; i < m; ++i) {
+      g_l[i] = std::isfinite(lo(i)) ? lo(i) : -2e19;
+      g_u[i] = std::isfinite(hi(i)) ? hi(i) : 2e19;
+    }
+    return true;
+  }
+
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*,
+                          Index, bool init_lambda, Number*) override {
+    if (!init_x || init_z || init_lambda) return false;
+    Eigen::Map<Eigen::VectorXd>(x, n) = start_;
+    return true;
+  }
+
+  bool eval_f(Index n, const Number* x, bool, Number& obj_value) override {
+    return Guard([&] { obj_value = problem_.Objective(Eigen::Map<const Eigen::VectorXd>(x, n),
+                                                      nullptr); });
+  }
+
+  bool eval_grad_f(Index n, const Number* x, bool, Number* grad_f) override {
+    return Guard([&] {
+      Eigen::VectorXd g;
+      problem_.Objective(Eigen::Map<const Eigen::VectorXd>(x, n), &g);
+      Eigen::Map<Eigen::VectorXd>(grad_f, n) = g;
+    });
+  }
+
+  bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
+    return Guard([&] {
+      Eigen::VectorXd v;
+      problem_.Constraints(Eigen::Map<const Eigen::VectorXd>(x, n), &v, nullptr);
+      Eigen::Map<Eigen::VectorXd>(g, m) = v;
+    });
+  }
+
+  bool eval_jac_g(Index n, const Number* x, bool, Index m, Index, Index* iRow, Index* jCol,
+                  Number* values) override {
+    if (values == nullptr) {
+      Index k = 0;
+      for (Index r = 0; r < m; ++r) {
+        for (Index c = 0; c < n; ++c, ++k) {
+          iRow[k] = r;
+          jCol[k] = c;
+        }
+      }
+      return true;
+    }
+    return Guard([&] {
+      Eigen::VectorXd v;
+      Eigen::MatrixXd J;
+      problem_.Constraints(Eigen::Map<const Eigen::VectorXd>(x, n), &v, &J);
+      Index k = 0;
+      for (Index r = 0; r < m; ++r) {
+        for (Index c = 0; c < n; ++c) values[k++] = J(r, c);
+      }
+    });
+  }
+
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj_value, Number inf_pr,
+                             Number, Number, Number, Number, Number, Number, Index,
+                             const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    iterations_ = iter;
+    if (!settings_.on_iteration) return true;
+    try {
+      return settings_.on_iteration(iter, obj_value, inf_pr);
+    } catch (...) {
+      return false;
+    }
+  }
+
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*,
+                         const Number*, Index, const Number*, const Number*, Number obj_value,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities* cq) override {
+    x_ = Eigen::Map<const Eigen::VectorXd>(x, n);
+    objective_ = obj_value;
+    if (cq != nullptr) infeasibility_ = cq->curr_constraint_violation();
+  }
+
+  Eigen::VectorXd x_;
+  double objective_ = 0.0;
+  double infeasibility_ = 0.0;
+  int iterations_ = 0;
+
+ private:
+  template <typename F>
+  bool Guard(F f) {
+    try {
+      f();
+      return true;
+    } catch (...) {
+      return false;
+    }
+  }
+
+  NlpProblem& problem_;
+  Eigen::VectorXd start_;
+  const NlpSettings& settings_;
+};
+
+// Ipopt's derivative checker prints to stdout only: its closing line "Derivative checker
+// detected N error(s)." is read back from the captured stream (tests only). -1: no such line.
+int CountDerivativeErrors(const std::string& output) {
+  if (output.find("No errors detected by derivative checker") != std::string::npos) return 0;
+  const std::string key = "Derivative checker detected ";
+  const std::size_t pos = output.find(key);
+  if (pos == std::string::npos) return -1;
+  return std::atoi(output.c_str() + pos + key.size());
+}
+
+}  // namespace
+
+NlpOutcome SolveWithIpopt(NlpProblem& problem, const Eigen::VectorXd& start,
+                          const NlpSettings& settings) {
+  NlpOutcome out;
+  Ipopt::SmartPtr<Tnlp> nlp = new Tnlp(problem, start, settings);
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetIntegerValue("print_level", 0);
+  app->Options()->SetStringValue("sb", "yes");
+  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+  app->Options()->SetIntegerValue("max_iter", settings.max_iterations);
+  app->Options()->SetNumericValue("tol", settings.tolerance);
+  app->Options()->SetNumericValue("max_cpu_time", settings.time_limit_s);
+  app->Options()->SetStringValue("mu_strategy", "adaptive");
+  app->Options()->SetNumericValue("obj_scaling_factor", settings.objective_scale);
+  std::string checker_output;
+  std::FILE* capture = nullptr;
+  int saved_stdout = -1;
+  if (settings.derivative_test) {
+    app->Options()->SetStringValue("derivative_test", "first-order");
+    app->Options()->SetIntegerValue("print_level", 5);
+    app->Options()->SetNumericValue("derivative_test_tol", 1e-4);
+    std::fflush(stdout);
+    capture = std::tmpfile();
+    saved_stdout = dup(fileno(stdout));
+    dup2(fileno(capture), fileno(stdout));
+  }
+  Ipopt::ApplicationReturnStatus status = app->Initialize();
+  if (status == Ipopt::Solve_Succeeded) status = app->OptimizeTNLP(nlp);
+  if (capture != nullptr) {
+    std::fflush(stdout);
+    dup2(saved_stdout, fileno(stdout));
+    close(saved_stdout);
+    std::rewind(capture);
+    char buffer[4096];
+    std::size_t got;
+    while ((got = std::fread(buffer, 1, sizeof buffer, capture)) > 0) checker_output.append(buffer, got);
+    std::fclose(capture);
+    out.derivative_errors = CountDerivativeErrors(checker_output);
+  }
+  out.iterations = nlp->iterations_;
+  out.x = nlp->x_.size() == start.size() ? nlp->x_ : start;
+  out.objective = nlp->objective_;
+  out.infeasibility = nlp->infeasibility_;
+  switch (status) {
+    case Ipopt::Solve_Succeeded:
+      out.status = NlpStatus::kSolved;
+      out.message = "optimal to the tolerance";
+      break;
+    case Ipopt::Solved_To_Acceptable_Level:
+      out.status = NlpStatus::kAcceptable;
+      out.message = "solved to Ipopt's acceptable level";
+      break;
+    case Ipopt::Maximum_Iterations_Exceeded:
+      out.status = NlpStatus::kIterationLimit;
+      out.message = "iteration limit reached";
+      break;
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      out.status = NlpStatus::kTimeLimit;
+      out.message = "time limit reached";
+      break;
+    case Ipopt::User_Requested_Stop:
+      out.status = NlpStatus::kStopped;
+      out.message = "stopped on request";
+      break;
+    case Ipopt::Infeasible_Problem_Detected:
+      out.status = NlpStatus::kInfeasible;
+      out.message = "Ipopt found the constraints locally infeasible";
+      break;
+    default:
+      out.status = NlpStatus::kFailed;
+      out.message = "Ipopt failed (status " + std::to_string(static_cast<int>(status)) + ")";
+      break;
+  }
+  return out;
+}
+
+}  // namespace springtune::internal

@@ -1,0 +1,52 @@
+// A thin, private bridge to Ipopt (its examples/hs071_cpp pattern): a problem object that
+// knows nothing of Ipopt, a TNLP that only maps raw arrays onto it, and one call that solves.
+// Callbacks never let an exception escape (they return false, which Ipopt treats as an
+// evaluation error). Not thread-safe: see trajectory_optimizer.hpp.
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+
+namespace springtune::internal {
+
+// min f(x) s.t. g_l <= g(x) <= g_u, with a dense constraint Jacobian (the problems are small).
+class NlpProblem {
+ public:
+  virtual ~NlpProblem() = default;
+  virtual int num_variables() const = 0;
+  virtual int num_constraints() const = 0;
+  virtual void ConstraintBounds(Eigen::VectorXd* lower, Eigen::VectorXd* upper) const = 0;
+  // The objective; the gradient too when grad is not null.
+  virtual double Objective(const Eigen::VectorXd& x, Eigen::VectorXd* grad) = 0;
+  // g(x), and its Jacobian (num_constraints × num_variables) when jac is not null.
+  virtual void Constraints(const Eigen::VectorXd& x, Eigen::VectorXd* g, Eigen::MatrixXd* jac) = 0;
+};
+
+struct NlpSettings {
+  int max_iterations = 500;
+  double tolerance = 1e-8;
+  double time_limit_s = 60.0;
+  double objective_scale = 1.0;  // Ipopt's obj_scaling_factor: brings the objective near 1
+  bool derivative_test = false;  // Ipopt's first-order derivative checker (tests only)
+  // Per iteration: (iteration, objective, primal infeasibility); false stops the solve.
+  std::function<bool(int, double, double)> on_iteration;
+};
+
+enum class NlpStatus { kSolved, kAcceptable, kIterationLimit, kTimeLimit, kStopped, kInfeasible,
+                       kFailed };
+
+struct NlpOutcome {
+  NlpStatus status = NlpStatus::kFailed;
+  std::string message;
+  int iterations = 0;
+  Eigen::VectorXd x;
+  double objective = 0.0;
+  double infeasibility = 0.0;
+  int derivative_errors = -1;  // with derivative_test: how many entries Ipopt flagged
+};
+
+NlpOutcome SolveWithIpopt(NlpProblem& problem, const Eigen::VectorXd& start,
+                          const NlpSettings& settings);
+
+}  // namespace springtune::internal

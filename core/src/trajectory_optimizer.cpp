@@ -1,0 +1,583 @@
+// The trajectory and spring co-optimisation (trajectory_optimizer.hpp).
+#include "springtune/core/trajectory_optimizer.hpp"
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "cooptimization_objective.hpp"
+#include "ipopt_adapter.hpp"
+
+namespace springtune {
+namespace {
+
+using internal::CoOptimizationObjective;
+using internal::NlpOutcome;
+using internal::NlpProblem;
+using internal::NlpSettings;
+using internal::NlpStatus;
+using Clock = std::chrono::steady_clock;
+
+constexpr double kTwoPi = 6.283185307179586476925286766559;
+
+std::string Num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+int GridSamples(const OptimizeOptions& options, int harmonics) {
+  if (options.samples > 0) return options.samples;
+  int M = 64;
+  while (M < 16 * (harmonics + 1)) M *= 2;
+  return M;
+}
+
+// The waypoint equalities that are linear in the coefficients: q_j(t_i) = value and, at rest,
+// q̇_j(t_i) = 0. Rows × n(2H + 1).
+void LinearEqualities(const CoOptimizationObjective& obj, const std::vector<Waypoint>& wps,
+                      Eigen::MatrixXd* A, Eigen::VectorXd* b) {
+  const int n = obj.dof();
+  const int P = obj.coefficients_per_joint();
+  std::vector<Eigen::RowVectorXd> rows;
+  std::vector<double> rhs;
+  auto add = [&](int joint, const Eigen::RowVectorXd& basis, double value) {
+    Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(obj.num_coefficients());
+    row.segment(joint * P, P) = basis;
+    rows.push_back(row);
+    rhs.push_back(value);
+  };
+  for (const Waypoint& w : wps) {
+    const Eigen::RowVectorXd b0 = obj.Basis(w.time, 0);
+    const Eigen::RowVectorXd b1 = obj.Basis(w.time, 1);
+    for (int j = 0; j < n; ++j) {
+      if (w.q) add(j, b0, (*w.q)(j));
+      if (w.rest) add(j, b1, 0.0);
+    }
+  }
+  A->resize(static_cast<Eigen::Index>(rows.size()), obj.num_coefficients());
+  b->resize(static_cast<Eigen::Index>(rows.size()));
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    A->row(static_cast<Eigen::Index>(r)) = rows[r];
+    (*b)(static_cast<Eigen::Index>(r)) = rhs[r];
+  }
+}
+
+// The problem Ipopt sees: y ↦ x = x0 + Z y (the waypoint equalities hold for every y), with
+// the joint limits on the grid and, for arms with n > 2, the Cartesian waypoints.
+class CoOptimizationNlp : public NlpProblem {
+ public:
+  CoOptimizationNlp(const CoOptimizationObjective& obj, const ArmModel& arm,
+                    const TrajectoryTask& task, const std::vector<Waypoint>& wps,
+                    Eigen::VectorXd x0, Eigen::MatrixXd Z)
+      : obj_(obj), arm_(arm), wps_(wps), x0_(std::move(x0)), Z_(std::move(Z)) {
+    const int n = obj.dof();
+    const int P = obj.coefficients_per_joint();
+    const int M = obj.samples();
+    // Joint limits: rows Φ0(t_m) on joint j's block, as a linear map of x, then of y.
+    std::vector<int> joints;
+    for (int j = 0; j < static_cast<int>(task.joint_limits.size()); ++j) {
+      const JointLimit& l = task.joint_limits[j];
+      if (std::isfinite(l.min) || std::isfinite(l.max)) joints.push_back(j);
+    }
+    L_ = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(joints.size()) * M,
+                               obj.num_coefficients());
+    lower_.resize(L_.rows());
+    upper_.resize(L_.rows());
+    for (std::size_t i = 0; i < joints.size(); ++i) {
+      const int j = joints[i];
+      for (int m = 0; m < M; ++m) {
+        const Eigen::Index r = static_cast<Eigen::Index>(i) * M + m;
+        L_.block(r, j * P, 1, P) = obj.GridBasis(0).row(m);
+        lower_(r) = task.joint_limits[j].min;
+        upper_(r) = task.joint_limits[j].max;
+      }
+    }
+    LZ_ = L_ * Z_;
+    Lx0_ = L_ * x0_;
+    for (std::size_t i = 0; i < wps.size(); ++i) {
+      if (wps[i].point && !wps[i].q) cartesian_.push_back(static_cast<int>(i));
+    }
+    (void)n;
+  }
+
+  int num_variables() const override { return static_cast<int>(Z_.cols()); }
+  int num_constraints() const override {
+    return static_cast<int>(L_.rows()) + 2 * static_cast<int>(cartesian_.size());
+  }
+
+  void ConstraintBounds(Eigen::VectorXd* lo, Eigen::VectorXd* hi) const override {
+    *lo = Eigen::VectorXd::Zero(num_constraints());
+    *hi = Eigen::VectorXd::Zero(num_constraints());
+    lo->head(L_.rows()) = lower_;
+    hi->head(L_.rows()) = upper_;
+  }
+
+  double Objective(const Eigen::VectorXd& y, Eigen::VectorXd* grad) override {
+    if (!(cached_ && y == y_cache_)) {
+      const Eigen::VectorXd x = x0_ + Z_ * y;
+      Eigen::VectorXd gx;
+      value_cache_ = obj_.Evaluate(x, &gx);
+      grad_cache_ = Z_.transpose() * gx;
+      y_cache_ = y;
+      cached_ = true;
+    }
+    if (grad) *grad = grad_cache_;
+    return value_cache_;
+  }
+
+  void Constraints(const Eigen::VectorXd& y, Eigen::VectorXd* g, Eigen::MatrixXd* jac) override {
+    const int rows = num_constraints();
+    g->resize(rows);
+    g->head(L_.rows()) = Lx0_ + LZ_ * y;
+    if (jac) {
+      jac->resize(rows, Z_.cols());
+      jac->topRows(L_.rows()) = LZ_;
+    }
+    if (cartesian_.empty()) return;
+    const Eigen::VectorXd x = x0_ + Z_ * y;
+    const int n = obj_.dof();
+    const int P = obj_.coefficients_per_joint();
+    Eigen::Index r = L_.rows();
+    for (int i : cartesian_) {
+      const Waypoint& w = wps_[i];
+      const Eigen::RowVectorXd b0 = obj_.Basis(w.time, 0);
+      Eigen::VectorXd q(n);
+      for (int j = 0; j < n; ++j) q(j) = b0.dot(x.segment(j * P, P));
+      const std::array<double, 2> p = ForwardKinematics(arm_, q.data());
+      (*g)(r) = p[0] - (*w.point)[0];
+      (*g)(r + 1) = p[1] - (*w.point)[1];
+      if (jac) {
+        // ∂p/∂q_j = Σ_{i>=j} l_i (−sin φ_i, cos φ_i).
+        Eigen::MatrixXd dpdx = Eigen::MatrixXd::Zero(2, obj_.num_coefficients());
+        std::vector<double> phi(n);
+        double acc = 0.0;
+        for (int j = 0; j < n; ++j) phi[j] = (acc += q(j));
+        for (int j = 0; j < n; ++j) {
+          double dx = 0.0, dy = 0.0;
+          for (int k = j; k < n; ++k) {
+            dx -= arm_.links[k].length * std::sin(phi[k]);
+            dy += arm_.links[k].length * std::cos(phi[k]);
+          }
+          dpdx.block(0, j * P, 1, P) = dx * b0;
+          dpdx.block(1, j * P, 1, P) = dy * b0;
+        }
+        jac->middleRows(r, 2) = dpdx * Z_;
+      }
+      r += 2;
+    }
+  }
+
+  double MaxViolation(const Eigen::VectorXd& y) {
+    Eigen::VectorXd g;
+    Constraints(y, &g, nullptr);
+    Eigen::VectorXd lo, hi;
+    ConstraintBounds(&lo, &hi);
+    double worst = 0.0;
+    for (Eigen::Index i = 0; i < g.size(); ++i) {
+      worst = std::max({worst, lo(i) - g(i), g(i) - hi(i)});
+    }
+    return worst;
+  }
+
+ private:
+  const CoOptimizationObjective& obj_;
+  const ArmModel& arm_;
+  const std::vector<Waypoint>& wps_;
+  Eigen::VectorXd x0_;
+  Eigen::MatrixXd Z_;
+  Eigen::MatrixXd L_, LZ_;
+  Eigen::VectorXd Lx0_, lower_, upper_;
+  std::vector<int> cartesian_;
+  bool cached_ = false;
+  Eigen::VectorXd y_cache_, grad_cache_;
+  double value_cache_ = 0.0;
+};
+
+struct Stage {
+  OptimizeStatus status = OptimizeStatus::kFailed;
+  std::string message;
+  FourierTrajectory trajectory;
+  double objective = kInfinity;
+  double violation = kInfinity;
+  int iterations = 0;
+  bool usable = false;
+};
+
+OptimizeStatus FromNlp(NlpStatus s) {
+  switch (s) {
+    case NlpStatus::kSolved: return OptimizeStatus::kSolved;
+    case NlpStatus::kAcceptable: return OptimizeStatus::kAcceptable;
+    case NlpStatus::kIterationLimit: return OptimizeStatus::kIterationLimit;
+    case NlpStatus::kTimeLimit: return OptimizeStatus::kTimeLimit;
+    case NlpStatus::kStopped: return OptimizeStatus::kStopped;
+    case NlpStatus::kInfeasible: return OptimizeStatus::kInfeasible;
+    case NlpStatus::kFailed: return OptimizeStatus::kFailed;
+  }
+  return OptimizeStatus::kFailed;
+}
+
+constexpr double kFeasibilityTolerance = 1e-6;
+
+class Optimizer {
+ public:
+  Optimizer(const ArmModel& arm, const Actuation& act, CostIndex index, const TrajectoryTask& task,
+            std::vector<Waypoint> wps, const OptimizeOptions& options, Clock::time_point deadline)
+      : arm_(arm), act_(act), index_(index), task_(task), wps_(std::move(wps)), options_(options),
+        deadline_(deadline) {}
+
+  // Optimise with H harmonics, from `start` (or the least-squares point of the waypoints).
+  Stage Run(int H, const FourierTrajectory* start) {
+    Stage st;
+    CoOptimizationObjective obj(arm_, act_, index_, task_.period, H, GridSamples(options_, H));
+    Eigen::MatrixXd A;
+    Eigen::VectorXd b;
+    LinearEqualities(obj, wps_, &A, &b);
+    // Harmonic k moves q̈ by k² and f̈ by k⁴ times as much as harmonic 1: the free variables are
+    // the coefficients scaled by k^p, which conditions the problem for the quasi-Newton method
+    // (measured: bench/optimize_bench).
+    const int P = obj.coefficients_per_joint();
+    Eigen::VectorXd D = Eigen::VectorXd::Ones(obj.num_coefficients());
+    for (int j = 0; j < obj.dof(); ++j) {
+      for (int k = 1; k <= H; ++k) {
+        D(j * P + k) = D(j * P + H + k) = std::pow(static_cast<double>(k), -scaling_power_);
+      }
+    }
+    Eigen::VectorXd x0 = Eigen::VectorXd::Zero(obj.num_coefficients());
+    Eigen::MatrixXd Z = D.asDiagonal();
+    if (A.rows() > 0) {
+      const Eigen::MatrixXd AD = A * D.asDiagonal();
+      Eigen::JacobiSVD<Eigen::MatrixXd> svd(AD, Eigen::ComputeFullU | Eigen::ComputeFullV);
+      const Eigen::VectorXd& sv = svd.singularValues();
+      int rank = 0;
+      while (rank < sv.size() && sv(rank) > 1e-10 * sv(0)) ++rank;
+      x0 = D.asDiagonal() * (svd.matrixV().leftCols(rank) *
+                             (sv.head(rank).cwiseInverse().asDiagonal() *
+                              (svd.matrixU().leftCols(rank).transpose() * b)));
+      const double residual = (A * x0 - b).cwiseAbs().maxCoeff();
+      if (residual > 1e-9 * (1.0 + b.cwiseAbs().maxCoeff())) {
+        st.status = OptimizeStatus::kInfeasible;
+        st.message = "no trajectory with " + std::to_string(H) +
+                     " harmonic(s) passes through the waypoints (residual " + Num(residual) + ")";
+        return st;
+      }
+      Z = D.asDiagonal() * svd.matrixV().rightCols(obj.num_coefficients() - rank);
+    }
+    Eigen::VectorXd y0 = Eigen::VectorXd::Zero(Z.cols());
+    if (start && Z.cols() > 0) {
+      y0 = Z.colPivHouseholderQr().solve(obj.FromTrajectory(*start) - x0);
+    }
+    if (epsilon_ == 0.0 && index_ == CostIndex::kJT) {
+      // 1 % of the peak mechanical power at the start: the smoothing's bias is a fraction of
+      // that (the reported JT is exact anyway), and its curvature stays moderate.
+      // A start at rest (Cartesian waypoints of a long arm start from q = 0) has no power at
+      // all: the scale is then that of a half-radian swing of every joint.
+      Eigen::VectorXd swing = Eigen::VectorXd::Zero(obj.num_coefficients());
+      for (int j = 0; j < obj.dof(); ++j) swing(j * P + 1) = 0.5;
+      epsilon_ = 1e-2 * std::max(obj.PowerScale(x0 + Z * y0), obj.PowerScale(swing));
+    }
+    obj.SetSmoothing(epsilon_);
+    CoOptimizationNlp nlp(obj, arm_, task_, wps_, x0, Z);
+    Eigen::VectorXd y = y0;
+    if (Z.cols() > 0 && nlp.num_constraints() + Z.cols() > 0) {
+      const double remaining =
+          std::chrono::duration<double>(deadline_ - Clock::now()).count();
+      if (remaining <= 0.0) {
+        st.status = OptimizeStatus::kTimeLimit;
+        st.message = "time limit reached";
+        return st;
+      }
+      NlpSettings settings;
+      settings.max_iterations = options_.max_iterations;
+      settings.tolerance = options_.tolerance;
+      settings.time_limit_s = remaining;
+      settings.derivative_test = derivative_test_;
+      // Indices span many decades (J2 of a small arm is ~1e-3): scale by the start's value so
+      // that Ipopt's tolerances mean the same for every task.
+      const double start_value = std::fabs(obj.Evaluate(x0 + Z * y0, nullptr));
+      settings.objective_scale = start_value > 0.0 ? 1.0 / start_value : 1.0;
+      settings.on_iteration = [&](int iter, double f, double inf) {
+        if (!options_.on_iteration) return true;
+        IterationInfo info{H, total_iterations_ + iter, f, inf};
+        return options_.on_iteration(info);
+      };
+      const NlpOutcome out = internal::SolveWithIpopt(nlp, y0, settings);
+      if (out.derivative_errors >= 0) {
+        derivative_errors_ = std::max(derivative_errors_, 0) + out.derivative_errors;
+      }
+      st.iterations = out.iterations;
+      st.status = FromNlp(out.status);
+      st.message = out.message;
+      y = out.x;
+    } else {
+      st.status = OptimizeStatus::kSolved;
+      st.message = "the waypoints determine the trajectory";
+    }
+    const Eigen::VectorXd x = x0 + Z * y;
+    st.trajectory = obj.ToTrajectory(x);
+    st.violation = std::max(nlp.MaxViolation(y), A.rows() > 0 ? (A * x - b).cwiseAbs().maxCoeff()
+                                                             : 0.0);
+    st.objective = obj.Evaluate(x, nullptr);
+    st.usable = st.violation <= kFeasibilityTolerance && std::isfinite(st.objective) &&
+                st.status != OptimizeStatus::kFailed;
+    if (st.status == OptimizeStatus::kInfeasible && st.usable) st.status = OptimizeStatus::kSolved;
+    return st;
+  }
+
+  int total_iterations_ = 0;
+  double scaling_power_ = 2.0;
+  bool derivative_test_ = false;
+  int derivative_errors_ = -1;
+
+ private:
+  const ArmModel& arm_;
+  const Actuation& act_;
+  CostIndex index_;
+  const TrajectoryTask& task_;
+  std::vector<Waypoint> wps_;
+  const OptimizeOptions& options_;
+  Clock::time_point deadline_;
+  double epsilon_ = 0.0;
+};
+
+}  // namespace
+
+std::string OptimizeOptions::Validate() const {
+  if (harmonics < 0 || harmonics > 50) return "harmonics must be 0 (automatic) or in [1, 50]";
+  if (max_harmonics < 1 || max_harmonics > 50) return "max_harmonics must be in [1, 50]";
+  if (!(min_improvement > 0.0 && min_improvement < 1.0)) return "min_improvement must be in (0, 1)";
+  if (max_iterations < 1 || max_iterations > 100000) return "max_iterations must be in [1, 100000]";
+  if (!(tolerance >= 1e-12 && tolerance <= 1e-2)) return "tolerance must be in [1e-12, 1e-2]";
+  if (!(time_limit_s > 0.0 && time_limit_s <= 86400.0)) return "time_limit must be in (0, 86400] s";
+  if (samples != 0 && (samples < 16 || samples > 65536)) return "samples must be 0 or in [16, 65536]";
+  return "";
+}
+
+const char* ToString(OptimizeStatus status) {
+  switch (status) {
+    case OptimizeStatus::kSolved: return "solved";
+    case OptimizeStatus::kAcceptable: return "acceptable";
+    case OptimizeStatus::kIterationLimit: return "iteration_limit";
+    case OptimizeStatus::kTimeLimit: return "time_limit";
+    case OptimizeStatus::kStopped: return "stopped";
+    case OptimizeStatus::kInfeasible: return "infeasible";
+    case OptimizeStatus::kFailed: return "failed";
+  }
+  return "?";
+}
+
+bool OptimizeSummary::usable() const {
+  return status != OptimizeStatus::kInfeasible && status != OptimizeStatus::kFailed &&
+         constraint_violation <= kFeasibilityTolerance;
+}
+
+std::string OptimizeSummary::BriefReport() const {
+  std::ostringstream s;
+  s << "springtune optimize: " << ToString(status) << ", " << harmonics << " harmonics, "
+    << iterations << " iterations, " << time_ms << " ms, objective " << objective
+    << " (sinusoid " << sinusoid_objective << "), violation " << constraint_violation;
+  if (!message.empty()) s << ": " << message;
+  return s.str();
+}
+
+std::string ResolveWaypoints(const ArmModel& arm, const TrajectoryTask& task,
+                             std::vector<Waypoint>* out) {
+  const int n = arm.dof();
+  out->clear();
+  const double reach = [&] {
+    double r = 0.0;
+    for (const Link& l : arm.links) r += l.length;
+    return r;
+  }();
+  for (std::size_t i = 0; i < task.waypoints.size(); ++i) {
+    const std::string at = "waypoint " + std::to_string(i) + ": ";
+    Waypoint w = task.waypoints[i];
+    if (!(w.time >= 0.0 && w.time < task.period)) {
+      return at + "time " + Num(w.time) + " s is outside one period [0, " + Num(task.period) + ")";
+    }
+    if (w.q.has_value() == w.point.has_value()) return at + "give exactly one of q and point";
+    if (w.q && w.q->size() != n) {
+      return at + "q has " + std::to_string(w.q->size()) + " values, the arm " + std::to_string(n) +
+             " joints";
+    }
+    if (w.point) {
+      const double x = (*w.point)[0], y = (*w.point)[1];
+      const double r = std::hypot(x, y);
+      if (n == 1) return at + "a single joint has no inverse kinematics; give q";
+      if (n == 2) {
+        std::array<double, 2> q;
+        if (!InverseKinematics2(arm, *w.point, w.elbow, &q)) {
+          const double lo = std::fabs(arm.links[0].length - arm.links[1].length);
+          return at + "the point (" + Num(x) + ", " + Num(y) + ") m is out of reach: its distance " +
+                 Num(r) + " m is outside the arm's annulus [" + Num(lo) + ", " + Num(reach) + "] m";
+        }
+        // The angle representative: the principal value that inverse kinematics gives (the
+        // elbow then moves through the stretched arm, not through the folded one), shifted by
+        // 2π only where the joint limits exclude it.
+        for (int j = 0; j < 2; ++j) {
+          if (j >= static_cast<int>(task.joint_limits.size())) continue;
+          const JointLimit& l = task.joint_limits[j];
+          for (int k : {0, 1, -1, 2, -2}) {
+            const double v = q[j] + k * kTwoPi;
+            if (v >= l.min && v <= l.max) {
+              q[j] = v;
+              break;
+            }
+          }
+        }
+        w.q = Eigen::Vector2d(q[0], q[1]);
+        w.point.reset();
+      } else if (r > reach) {
+        return at + "the point (" + Num(x) + ", " + Num(y) + ") m is out of reach: its distance " +
+               Num(r) + " m exceeds the arm's length " + Num(reach) + " m";
+      }
+    }
+    if (w.q && !task.joint_limits.empty()) {
+      for (int j = 0; j < n; ++j) {
+        const JointLimit& l = task.joint_limits[j];
+        if ((*w.q)(j) < l.min || (*w.q)(j) > l.max) {
+          return at + "joint " + std::to_string(j) + " at " + Num((*w.q)(j)) +
+                 " rad is outside its limits [" + Num(l.min) + ", " + Num(l.max) +
+                 "]: every trajectory through it violates them";
+        }
+      }
+    }
+    for (std::size_t k = 0; k < out->size(); ++k) {
+      const Waypoint& o = (*out)[k];
+      if (std::fabs(o.time - w.time) > 1e-12 * task.period) continue;
+      const bool same = (o.q && w.q && (*o.q - *w.q).cwiseAbs().maxCoeff() <= 1e-12) ||
+                        (o.point && w.point && *o.point == *w.point);
+      if (!same) {
+        return at + "contradicts waypoint " + std::to_string(k) + ": the same time " + Num(w.time) +
+               " s with a different position";
+      }
+    }
+    out->push_back(w);
+  }
+  return "";
+}
+
+OptimizeResult OptimizeTrajectory(const ArmModel& arm, const Actuation& act, CostIndex index,
+                                  const TrajectoryTask& task, const OptimizeOptions& options) {
+  const auto t0 = Clock::now();
+  arm.Validate();
+  act.Validate(arm.dof());
+  const std::string bad = options.Validate();
+  if (!bad.empty()) throw std::invalid_argument("optimize options: " + bad);
+  if (!(std::isfinite(task.period) && task.period > 0.0)) {
+    throw std::invalid_argument("optimize: period must be positive and finite");
+  }
+  if (!task.joint_limits.empty() && static_cast<int>(task.joint_limits.size()) != arm.dof()) {
+    throw std::invalid_argument("optimize: joint_limits must have one entry per joint");
+  }
+  if (index == CostIndex::kJT && !act.has_motors()) {
+    throw std::invalid_argument("optimize: index JT needs motor data on every joint");
+  }
+  OptimizeResult result;
+  OptimizeSummary& sum = result.summary;
+  int* derivative_errors = nullptr;
+  auto finish = [&]() -> OptimizeResult {
+    if (derivative_errors) sum.derivative_errors = *derivative_errors;
+    sum.time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    return result;
+  };
+  for (double l : task.torque_limit) {
+    if (std::isfinite(l)) {
+      sum.status = OptimizeStatus::kFailed;
+      sum.message = "motor torque limits are not supported by the optimiser yet";
+      sum.constraint_violation = kInfinity;
+      return finish();
+    }
+  }
+  for (double l : task.speed_limit) {
+    if (std::isfinite(l)) {
+      sum.status = OptimizeStatus::kFailed;
+      sum.message = "motor speed limits are not supported by the optimiser yet";
+      sum.constraint_violation = kInfinity;
+      return finish();
+    }
+  }
+  std::vector<Waypoint> wps;
+  const std::string problem = ResolveWaypoints(arm, task, &wps);
+  if (!problem.empty()) {
+    sum.status = OptimizeStatus::kInfeasible;
+    sum.message = problem;
+    sum.constraint_violation = kInfinity;
+    return finish();
+  }
+  const auto deadline =
+      t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.time_limit_s));
+  Optimizer opt(arm, act, index, task, wps, options, deadline);
+  opt.derivative_test_ = options.check_derivatives;
+  derivative_errors = &opt.derivative_errors_;
+
+  // The best sinusoid through the waypoints: the start, and the comparison the paper makes.
+  Stage best = opt.Run(1, nullptr);
+  opt.total_iterations_ += best.iterations;
+  sum.iterations = best.iterations;
+  if (best.usable) {
+    result.sinusoid = best.trajectory;
+    result.has_sinusoid = true;
+    sum.sinusoid_objective = best.objective;
+    sum.objective_by_harmonics.push_back(best.objective);
+  } else {
+    sum.sinusoid_objective = std::numeric_limits<double>::quiet_NaN();
+    sum.objective_by_harmonics.push_back(std::numeric_limits<double>::quiet_NaN());
+  }
+  Stage last = best;
+  int best_h = 1;
+  int small_in_a_row = 0;
+  const bool automatic = options.harmonics == 0;
+  const int h_max = automatic ? options.max_harmonics : options.harmonics;
+  for (int H = 2; H <= h_max; ++H) {
+    if (!automatic && H < options.harmonics) continue;
+    if (last.status == OptimizeStatus::kStopped || last.status == OptimizeStatus::kTimeLimit) break;
+    const Stage st = opt.Run(H, best.usable ? &best.trajectory : nullptr);
+    opt.total_iterations_ += st.iterations;
+    sum.iterations += st.iterations;
+    sum.objective_by_harmonics.push_back(st.usable ? st.objective
+                                                   : std::numeric_limits<double>::quiet_NaN());
+    last = st;
+    if (!st.usable) {
+      if (st.status == OptimizeStatus::kInfeasible && !best.usable) continue;  // more freedom
+      continue;
+    }
+    const double improvement =
+        best.usable ? (best.objective - st.objective) / std::max(std::fabs(best.objective), 1e-300)
+                    : 1.0;
+    if (!best.usable || st.objective < best.objective) {
+      best = st;
+      best_h = H;
+    }
+    // A harmonic count can sit at a stationary point of its predecessor (symmetric waypoints
+    // make the sinusoid stationary for two harmonics): stop after two small improvements in a
+    // row, not one.
+    small_in_a_row = improvement < options.min_improvement ? small_in_a_row + 1 : 0;
+    if (automatic && small_in_a_row >= 2) break;
+  }
+  if (!best.usable) {
+    sum.status = last.status == OptimizeStatus::kStopped || last.status == OptimizeStatus::kTimeLimit
+                     ? last.status
+                     : OptimizeStatus::kInfeasible;
+    sum.message = last.message.empty() ? "no trajectory meets the waypoints and the joint limits"
+                                       : "no trajectory meets the waypoints and the joint limits (" +
+                                             last.message + ")";
+    sum.constraint_violation = kInfinity;
+    return finish();
+  }
+  result.trajectory = best.trajectory;
+  sum.harmonics = best_h;
+  sum.objective = best.objective;
+  sum.constraint_violation = best.violation;
+  // The status says how the search ended; the trajectory is the best feasible one seen.
+  sum.status = (last.status == OptimizeStatus::kInfeasible || last.status == OptimizeStatus::kFailed)
+                   ? best.status
+                   : last.status;
+  sum.message = last.message;
+  return finish();
+}
+
+}  // namespace springtune

@@ -1,0 +1,243 @@
+// The co-optimisation: the paper's Table III task, a Cartesian pick-and-place, a three-link
+// arm, a vertical PEA, JT with a high gear ratio; the infeasible cases with their messages;
+// progress and cancellation; Ipopt's derivative checker on the exact gradients.
+#include "springtune/core/trajectory_optimizer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "springtune/core/stiffness_solver.hpp"
+#include "test_arms.hpp"
+
+namespace springtune {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Waypoint JointWaypoint(double t, Eigen::VectorXd q, bool rest = true) {
+  Waypoint w;
+  w.time = t;
+  w.q = std::move(q);
+  w.rest = rest;
+  return w;
+}
+
+Waypoint PointWaypoint(double t, double x, double y, Elbow elbow = Elbow::kUp) {
+  Waypoint w;
+  w.time = t;
+  w.point = std::array<double, 2>{x, y};
+  w.elbow = elbow;
+  w.rest = true;
+  return w;
+}
+
+// Table III: T = 2π, q(0) = (1.4, −1.7), q(T/2) = (1.6, 1.7), at rest at both.
+TrajectoryTask TableIII() {
+  TrajectoryTask task;
+  task.period = 2 * kPi;
+  task.waypoints = {JointWaypoint(0.0, Eigen::Vector2d(1.4, -1.7)),
+                    JointWaypoint(kPi, Eigen::Vector2d(1.6, 1.7))};
+  return task;
+}
+
+void ExpectWaypointsMet(const ArmModel& arm, const FourierTrajectory& traj,
+                        const TrajectoryTask& task) {
+  for (const Waypoint& w : task.waypoints) {
+    const Eigen::MatrixXd at = EvaluateAt(traj, w.time);
+    if (w.q) {
+      for (int j = 0; j < arm.dof(); ++j) EXPECT_NEAR(at(j, 0), (*w.q)(j), 1e-6);
+    } else {
+      const Eigen::VectorXd q = at.col(0);
+      const auto p = ForwardKinematics(arm, q.data());
+      EXPECT_NEAR(p[0], (*w.point)[0], 1e-6);
+      EXPECT_NEAR(p[1], (*w.point)[1], 1e-6);
+    }
+    if (w.rest) {
+      for (int j = 0; j < arm.dof(); ++j) EXPECT_NEAR(at(j, 1), 0.0, 1e-6);
+    }
+  }
+}
+
+TEST(OptimizeTrajectory, TableIIIBeatsTheSinusoidAndItsSpringsAreTheClosedForm) {
+  const ArmModel arm = testing::PaperArm();
+  const Actuation act = testing::SeaActuation(2, 0.05, 0.82);
+  const TrajectoryTask task = TableIII();
+  const OptimizeResult r = OptimizeTrajectory(arm, act, CostIndex::kJ2, task);
+  ASSERT_TRUE(r.summary.usable()) << r.summary.BriefReport();
+  EXPECT_TRUE(r.summary.status == OptimizeStatus::kSolved ||
+              r.summary.status == OptimizeStatus::kAcceptable) << r.summary.BriefReport();
+  ASSERT_TRUE(r.has_sinusoid);
+  EXPECT_LE(r.summary.constraint_violation, 1e-6);
+  ExpectWaypointsMet(arm, r.trajectory, task);
+  ExpectWaypointsMet(arm, r.sinusoid, task);
+  EXPECT_EQ(r.sinusoid.harmonics(), 1);
+  EXPECT_GT(r.summary.harmonics, 1);
+  // The optimised trajectory, with its own springs, costs less than the best sinusoid.
+  const StiffnessSolution opt = SolveStiffness(arm, act, CostIndex::kJ2, r.trajectory);
+  const StiffnessSolution sin = SolveStiffness(arm, act, CostIndex::kJ2, r.sinusoid);
+  EXPECT_LT(opt.indices.J2, sin.indices.J2 * (1 - 1e-3));
+  // The K reported equals the closed form recomputed from the trajectory's samples.
+  const TrajectorySamples samples = SampleSolution(arm, act, r.trajectory, opt.springs, 256);
+  const FourierTrajectory back = FourierFromSamples(r.trajectory.period, samples.q, -1);
+  const StiffnessSolution again = SolveStiffness(arm, act, CostIndex::kJ2, back);
+  for (int j = 0; j < 2; ++j) {
+    EXPECT_NEAR(again.springs[j].stiffness, opt.springs[j].stiffness,
+                1e-9 * opt.springs[j].stiffness);
+  }
+  // The summary's objective is the optimiser's own evaluation of the same thing.
+  EXPECT_NEAR(r.summary.objective, opt.indices.J2, 1e-6 * opt.indices.J2);
+}
+
+TEST(OptimizeTrajectory, CartesianPickAndPlace) {
+  const ArmModel arm = testing::PaperArm();
+  const Actuation act = testing::SeaActuation(2, 0.05, 0.82);
+  TrajectoryTask task;
+  task.period = 2 * kPi;
+  task.waypoints = {PointWaypoint(0.0, 0.1125, 0.069), PointWaypoint(kPi, -0.1017, 0.0842)};
+  const OptimizeResult r = OptimizeTrajectory(arm, act, CostIndex::kJ2, task);
+  ASSERT_TRUE(r.summary.usable()) << r.summary.BriefReport();
+  ExpectWaypointsMet(arm, r.trajectory, task);
+  EXPECT_LE(r.summary.objective, r.summary.sinusoid_objective);
+}
+
+TEST(OptimizeTrajectory, ThreeLinkArmWithCartesianWaypointsAndLimits) {
+  const ArmModel arm = testing::ThreeLinkArm(Plane::kVertical);
+  const Actuation act = testing::SeaActuation(3, 1.0, 200.0, 0.05);
+  TrajectoryTask task;
+  task.period = 2.0;
+  task.waypoints = {PointWaypoint(0.0, 0.45, 0.2), PointWaypoint(1.0, 0.1, 0.5)};
+  task.joint_limits.assign(3, JointLimit{-3.0, 3.0});
+  OptimizeOptions options;
+  options.max_harmonics = 4;
+  const OptimizeResult r = OptimizeTrajectory(arm, act, CostIndex::kJ2, task, options);
+  ASSERT_TRUE(r.summary.usable()) << r.summary.BriefReport();
+  ExpectWaypointsMet(arm, r.trajectory, task);
+  const Kinematics kin = SampleKinematics(r.trajectory, 512);
+  EXPECT_LE(kin.d[0].cwiseAbs().maxCoeff(), 3.0 + 1e-3);  // limits hold on a finer grid too
+  if (r.has_sinusoid) {
+    EXPECT_LE(r.summary.objective, r.summary.sinusoid_objective);
+  }
+}
+
+TEST(OptimizeTrajectory, VerticalPeaPreloadCarriesGravity) {
+  const ArmModel arm = testing::PaperArm(Plane::kVertical);
+  const Actuation act = testing::PeaActuation(2, 0.0, 2.0, -3.2, 3.2);
+  TrajectoryTask task;
+  task.period = 2 * kPi;
+  task.waypoints = {JointWaypoint(0.0, Eigen::Vector2d(1.0, 0.2)),
+                    JointWaypoint(kPi, Eigen::Vector2d(1.5, -0.3))};
+  const OptimizeResult r = OptimizeTrajectory(arm, act, CostIndex::kJ2, task);
+  ASSERT_TRUE(r.summary.usable()) << r.summary.BriefReport();
+  ExpectWaypointsMet(arm, r.trajectory, task);
+  EXPECT_LE(r.summary.objective, r.summary.sinusoid_objective * (1 + 1e-12));
+  const StiffnessSolution s = SolveStiffness(arm, act, CostIndex::kJ2, r.trajectory);
+  EXPECT_GT(s.savings_vs_rigid, 0.5);  // the springs hold the weight that rigid motors carry
+}
+
+TEST(OptimizeTrajectory, EnergyWithoutRecoveryAndAHighGearRatio) {
+  const ArmModel arm = testing::PaperArm();
+  Actuation act = testing::SeaActuation(2, 0.05, 0.82);
+  for (JointActuator& a : act.joints) a.motor = MotorModel{3.69, 0.0184, 500.0, 0.0};
+  const TrajectoryTask task = TableIII();
+  OptimizeOptions options;
+  options.max_harmonics = 5;
+  const OptimizeResult r = OptimizeTrajectory(arm, act, CostIndex::kJT, task, options);
+  ASSERT_TRUE(r.summary.usable()) << r.summary.BriefReport();
+  ExpectWaypointsMet(arm, r.trajectory, task);
+  const double jt = SolveStiffness(arm, act, CostIndex::kJT, r.trajectory).indices.JT;
+  const double jt_sin = SolveStiffness(arm, act, CostIndex::kJT, r.sinusoid).indices.JT;
+  EXPECT_LE(jt, jt_sin * (1 + 1e-3));  // the exact JT, not only the smoothed one
+}
+
+TEST(OptimizeTrajectory, InfeasibleTasksSaySo) {
+  const ArmModel arm = testing::PaperArm();
+  const Actuation act = testing::SeaActuation(2, 0.05, 0.82);
+  struct Case {
+    TrajectoryTask task;
+    std::string expect;
+  };
+  std::vector<Case> cases;
+  {
+    TrajectoryTask t = TableIII();
+    t.waypoints[1] = PointWaypoint(kPi, 0.25, 0.0);  // beyond l1 + l2 = 0.2 m
+    cases.push_back({t, "out of reach"});
+  }
+  {
+    TrajectoryTask t = TableIII();
+    t.waypoints.push_back(JointWaypoint(0.0, Eigen::Vector2d(0.0, 0.0)));
+    cases.push_back({t, "contradicts waypoint 0"});
+  }
+  {
+    TrajectoryTask t = TableIII();
+    t.joint_limits = {JointLimit{-3, 3}, JointLimit{-1.5, 1.5}};  // q2 = ±1.7 at the waypoints
+    cases.push_back({t, "outside its limits"});
+  }
+  {
+    TrajectoryTask t = TableIII();
+    t.waypoints[1].time = 7.0;  // after the period
+    cases.push_back({t, "outside one period"});
+  }
+  for (const Case& c : cases) {
+    const OptimizeResult r = OptimizeTrajectory(arm, act, CostIndex::kJ2, c.task);
+    EXPECT_EQ(r.summary.status, OptimizeStatus::kInfeasible) << c.expect;
+    EXPECT_FALSE(r.summary.usable());
+    EXPECT_NE(r.summary.message.find(c.expect), std::string::npos) << r.summary.message;
+  }
+  // Three rest waypoints cannot be met by one harmonic.
+  TrajectoryTask t = TableIII();
+  t.waypoints.push_back(JointWaypoint(kPi / 2, Eigen::Vector2d(1.5, 0.0)));
+  OptimizeOptions one;
+  one.harmonics = 1;
+  const OptimizeResult r = OptimizeTrajectory(arm, act, CostIndex::kJ2, t, one);
+  EXPECT_EQ(r.summary.status, OptimizeStatus::kInfeasible);
+  EXPECT_NE(r.summary.message.find("passes through the waypoints"), std::string::npos)
+      << r.summary.message;
+}
+
+TEST(OptimizeTrajectory, ProgressIsReportedAndAStopReturnsPromptly) {
+  const ArmModel arm = testing::PaperArm();
+  const Actuation act = testing::SeaActuation(2, 0.05, 0.82);
+  std::vector<IterationInfo> seen;
+  OptimizeOptions options;
+  options.harmonics = 7;
+  options.on_iteration = [&](const IterationInfo& info) {
+    seen.push_back(info);
+    return seen.size() < 4;
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  const OptimizeResult r = OptimizeTrajectory(arm, act, CostIndex::kJ2, TableIII(), options);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r.summary.status, OptimizeStatus::kStopped) << r.summary.BriefReport();
+  EXPECT_EQ(seen.size(), 4u);
+  EXPECT_LT(seconds, 1.0);
+  for (const IterationInfo& i : seen) {
+    EXPECT_EQ(i.harmonics, 7);
+    EXPECT_TRUE(std::isfinite(i.objective));
+  }
+  // What was found before the stop still meets the waypoints.
+  ASSERT_TRUE(r.summary.usable());
+  ExpectWaypointsMet(arm, r.trajectory, TableIII());
+}
+
+TEST(OptimizeTrajectory, IpoptDerivativeCheckerFindsNoError) {
+  for (CostIndex index : {CostIndex::kJ2, CostIndex::kJ1, CostIndex::kJT}) {
+    const ArmModel arm = testing::ThreeLinkArm(Plane::kVertical);
+    const Actuation act = testing::SeaActuation(3, 1.0, 200.0, 0.05);
+    TrajectoryTask task;
+    task.period = 2.0;
+    task.waypoints = {PointWaypoint(0.0, 0.45, 0.2), PointWaypoint(1.0, 0.1, 0.5)};
+    task.joint_limits.assign(3, JointLimit{-3.0, 3.0});
+    OptimizeOptions options;
+    options.harmonics = 3;
+    options.max_iterations = 3;
+    options.check_derivatives = true;
+    const OptimizeResult r = OptimizeTrajectory(arm, act, index, task, options);
+    EXPECT_EQ(r.summary.derivative_errors, 0) << ToString(index) << " " << r.summary.BriefReport();
+  }
+}
+
+}  // namespace
+}  // namespace springtune
