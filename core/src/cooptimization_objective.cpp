@@ -191,12 +191,17 @@ double CoOptimizationObjective::JointValue(const JointSignals& s, int joint, Spr
     partials->q = w * K * g_tau;
     partials->dq = w * g_omega;
     partials->df = w * u * g_omega;
+    partials->tau = tau;
+    partials->omega = omega;
+    partials->u = u;
+    partials->K = K;
   }
   return w * value;
 }
 
 double CoOptimizationObjective::Evaluate(const Eigen::VectorXd& x, Eigen::VectorXd* grad,
-                                         std::vector<SpringSetting>* springs) const {
+                                         std::vector<SpringSetting>* springs,
+                                         Eigen::MatrixXd* hessian) const {
   const int n = dof();
   const int M = samples_;
   const Kinematics kin = KinematicsOf(x);
@@ -206,10 +211,15 @@ double CoOptimizationObjective::Evaluate(const Eigen::VectorXd& x, Eigen::Vector
   double total = 0.0;
   for (int j = 0; j < n; ++j) {
     const JointSignals s = ExtractJoint(kin, load, j, actuation_.joints[j].motor_inertia);
-    total += JointValue(s, j, &optimum[j], grad ? &partials[j] : nullptr);
+    total += JointValue(s, j, &optimum[j], (grad || hessian) ? &partials[j] : nullptr);
   }
   if (springs) *springs = optimum;
-  if (!grad) return total;
+  if (!grad && !hessian) return total;
+  const bool gauss_newton = hessian != nullptr && has_gauss_newton();
+  // With the Hessian: ∂τ_j/∂q_k^(r) and ∂ω_j/∂q_k^(r) at every sample (columns k·5 + r).
+  std::vector<Eigen::MatrixXd> dtau(gauss_newton ? n : 0), domega(gauss_newton ? n : 0);
+  for (auto& m : dtau) m = Eigen::MatrixXd::Zero(M, 5 * n);
+  for (auto& m : domega) m = Eigen::MatrixXd::Zero(M, 5 * n);
 
   // S[r](k, m): ∂J/∂(d^r q_k / dt^r) at sample m.
   Eigen::MatrixXd S[5];
@@ -247,17 +257,52 @@ double CoOptimizationObjective::Evaluate(const Eigen::VectorXd& x, Eigen::Vector
         for (int j = 0; j < n; ++j) {
           acc += partials[j].f(m) * f[j].c[0].d[r] + partials[j].df(m) * f[j].c[1].d[r] +
                  partials[j].ddf(m) * 2.0 * f[j].c[2].d[r];
+          if (gauss_newton) {
+            const double Jm = actuation_.joints[j].motor_inertia;
+            dtau[j](m, 5 * k + r) =
+                f[j].c[0].d[r] + partials[j].u * Jm * 2.0 * f[j].c[2].d[r];
+            domega[j](m, 5 * k + r) = partials[j].u * f[j].c[1].d[r];
+          }
         }
         S[r](k, m) += acc;
       }
     }
   }
   const int P = coefficients_per_joint();
-  grad->resize(num_coefficients());
-  for (int k = 0; k < n; ++k) {
-    Eigen::RowVectorXd g = Eigen::RowVectorXd::Zero(P);
-    for (int r = 0; r < 5; ++r) g += S[r].row(k) * basis_[r];
-    grad->segment(k * P, P) = g.transpose();
+  if (grad) {
+    grad->resize(num_coefficients());
+    for (int k = 0; k < n; ++k) {
+      Eigen::RowVectorXd g = Eigen::RowVectorXd::Zero(P);
+      for (int r = 0; r < 5; ++r) g += S[r].row(k) * basis_[r];
+      grad->segment(k * P, P) = g.transpose();
+    }
+  }
+  if (hessian) {
+    hessian->setZero(num_coefficients(), num_coefficients());
+    if (!gauss_newton) return total;
+    const double sw = std::sqrt(period_ / M);
+    for (int j = 0; j < n; ++j) {
+      const Partials& pj = partials[j];
+      const double Jm = actuation_.joints[j].motor_inertia;
+      for (int m = 0; m < M; ++m) {  // the joint's own q, q̇, q̈ enter τ and ω directly
+        dtau[j](m, 5 * j + 2) += Jm;
+        dtau[j](m, 5 * j + 0) += pj.K;
+        domega[j](m, 5 * j + 1) += 1.0;
+      }
+      // Residual Jacobian over the coefficients: M × n(2H + 1).
+      Eigen::MatrixXd Jr = Eigen::MatrixXd::Zero(M, num_coefficients());
+      for (int k = 0; k < n; ++k) {
+        for (int r = 0; r < 5; ++r) {
+          Eigen::VectorXd col = index_ == CostIndex::kJ2
+                                    ? Eigen::VectorXd(dtau[j].col(5 * k + r))
+                                    : Eigen::VectorXd(pj.omega.cwiseProduct(dtau[j].col(5 * k + r)) +
+                                                      pj.tau.cwiseProduct(domega[j].col(5 * k + r)));
+          Jr.middleCols(k * P, P) += col.asDiagonal() * basis_[r];
+        }
+      }
+      Jr *= sw;
+      hessian->noalias() += 2.0 * Jr.transpose() * Jr;
+    }
   }
   return total;
 }

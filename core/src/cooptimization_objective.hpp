@@ -52,13 +52,23 @@ class CoOptimizationObjective {
   // The objective; with gradient when grad is not null. springs (optional) receives the
   // inner optimum per joint.
   double Evaluate(const Eigen::VectorXd& x, Eigen::VectorXd* grad,
-                  std::vector<SpringSetting>* springs = nullptr) const;
+                  std::vector<SpringSetting>* springs = nullptr,
+                  Eigen::MatrixXd* hessian = nullptr) const;
+
+  // J1 and J2 are sums of squares of residuals r = √w τ (or √w τω): their Gauss–Newton
+  // Hessian 2 Jrᵀ Jr at K̂ is a positive semi-definite model of the reduced objective's
+  // curvature. (Projecting the spring's direction out, as variable projection would, measured
+  // worse.) JT has no such form: L-BFGS there.
+  bool has_gauss_newton() const { return index_ != CostIndex::kJT; }
 
  private:
   // Per joint and sample, the partials of the weighted integrand with respect to the
   // joint's signals.
   struct Partials {
     Eigen::VectorXd q, dq, ddq, f, df, ddf;
+    Eigen::VectorXd tau, omega;  // at the optimum
+    double u = 0.0;              // SEA 1/K̂ (0: rigid)
+    double K = 0.0;              // PEA K̂
   };
   double JointValue(const JointSignals& s, int joint, SpringSetting* spring,
                     Partials* partials) const;

@@ -27,7 +27,7 @@ class Tnlp : public Ipopt::TNLP {
     n = problem_.num_variables();
     m = problem_.num_constraints();
     nnz_jac_g = n * m;
-    nnz_h_lag = 0;
+    nnz_h_lag = problem_.has_hessian() ? n * (n + 1) / 2 : 0;
     index_style = C_STYLE;
     return true;
   }
@@ -98,6 +98,30 @@ class Tnlp : public Ipopt::TNLP {
     });
   }
 
+  bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index m, const Number* lambda,
+              bool, Index, Index* iRow, Index* jCol, Number* values) override {
+    if (values == nullptr) {  // the lower triangle, row by row
+      Index k = 0;
+      for (Index r = 0; r < n; ++r) {
+        for (Index c = 0; c <= r; ++c, ++k) {
+          iRow[k] = r;
+          jCol[k] = c;
+        }
+      }
+      return true;
+    }
+    return Guard([&] {
+      Eigen::MatrixXd H;
+      const Eigen::VectorXd l =
+          m > 0 ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(lambda, m)) : Eigen::VectorXd();
+      problem_.LagrangianHessian(Eigen::Map<const Eigen::VectorXd>(x, n), obj_factor, l, &H);
+      Index k = 0;
+      for (Index r = 0; r < n; ++r) {
+        for (Index c = 0; c <= r; ++c) values[k++] = H(r, c);
+      }
+    });
+  }
+
   bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj_value, Number inf_pr,
                              Number, Number, Number, Number, Number, Number, Index,
                              const Ipopt::IpoptData*,
@@ -159,7 +183,8 @@ NlpOutcome SolveWithIpopt(NlpProblem& problem, const Eigen::VectorXd& start,
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("sb", "yes");
-  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+  app->Options()->SetStringValue("hessian_approximation",
+                                 problem.has_hessian() ? "exact" : "limited-memory");
   app->Options()->SetIntegerValue("max_iter", settings.max_iterations);
   app->Options()->SetNumericValue("tol", settings.tolerance);
   app->Options()->SetNumericValue("max_cpu_time", settings.time_limit_s);

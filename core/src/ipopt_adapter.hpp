@@ -21,6 +21,11 @@ class NlpProblem {
   virtual double Objective(const Eigen::VectorXd& x, Eigen::VectorXd* grad) = 0;
   // g(x), and its Jacobian (num_constraints × num_variables) when jac is not null.
   virtual void Constraints(const Eigen::VectorXd& x, Eigen::VectorXd* g, Eigen::MatrixXd* jac) = 0;
+  // The Hessian of the Lagrangian σ f + Σ λ_i g_i (a model of it is fine); problems without
+  // one return false from has_hessian and are solved with L-BFGS.
+  virtual bool has_hessian() const { return false; }
+  virtual void LagrangianHessian(const Eigen::VectorXd& /*x*/, double /*sigma*/,
+                                 const Eigen::VectorXd& /*lambda*/, Eigen::MatrixXd* /*h*/) {}
 };
 
 struct NlpSettings {

@@ -116,16 +116,19 @@ class CoOptimizationNlp : public NlpProblem {
     hi->head(L_.rows()) = upper_;
   }
 
+  // Ipopt asks for f at trial points and for ∇f and the Hessian at accepted ones: the value
+  // alone is cheap; gradient and Hessian come from one pass and are cached together.
   double Objective(const Eigen::VectorXd& y, Eigen::VectorXd* grad) override {
-    if (!(cached_ && y == y_cache_)) {
-      const Eigen::VectorXd x = x0_ + Z_ * y;
-      Eigen::VectorXd gx;
-      value_cache_ = obj_.Evaluate(x, &gx);
-      grad_cache_ = Z_.transpose() * gx;
-      y_cache_ = y;
-      cached_ = true;
+    if (!grad) {
+      if (!(value_valid_ && y == y_value_)) {
+        value_ = obj_.Evaluate(x0_ + Z_ * y, nullptr);
+        y_value_ = y;
+        value_valid_ = true;
+      }
+      return value_;
     }
-    if (grad) *grad = grad_cache_;
+    Derivatives(y);
+    *grad = grad_cache_;
     return value_cache_;
   }
 
@@ -171,6 +174,42 @@ class CoOptimizationNlp : public NlpProblem {
     }
   }
 
+  // Chosen by measurement (bench/optimize_bench, 6 harmonics, median of 10): Table III 18.1 ms
+  // (15 iterations) with L-BFGS, 48.7 ms (27) with a variable-projection Gauss–Newton model,
+  // 12.5 ms (10) with plain Gauss–Newton; the three-link task 2503 ms (500, iteration limit),
+  // 133 ms (45) and 55 ms (32). So: Gauss–Newton for J1 and J2, L-BFGS for JT.
+  bool has_hessian() const override { return obj_.has_gauss_newton(); }
+
+  void LagrangianHessian(const Eigen::VectorXd& y, double sigma, const Eigen::VectorXd& lambda,
+                         Eigen::MatrixXd* h) override {
+    const Eigen::VectorXd x = x0_ + Z_ * y;
+    Derivatives(y);
+    Eigen::MatrixXd Hx = sigma * hess_cache_;
+    // The Cartesian equalities: ∂²p/∂q_a∂q_b = −Σ_{i >= max(a, b)} l_i (cos φ_i, sin φ_i).
+    const int n = obj_.dof();
+    const int P = obj_.coefficients_per_joint();
+    Eigen::Index r = L_.rows();
+    for (int i : cartesian_) {
+      const double lx = lambda(r), ly = lambda(r + 1);
+      r += 2;
+      const Eigen::RowVectorXd b0 = obj_.Basis(wps_[i].time, 0);
+      const Eigen::MatrixXd outer = b0.transpose() * b0;
+      std::vector<double> phi(n);
+      double acc = 0.0;
+      for (int j = 0; j < n; ++j) phi[j] = (acc += b0.dot(x.segment(j * P, P)));
+      for (int a = 0; a < n; ++a) {
+        for (int b = 0; b < n; ++b) {
+          double hab = 0.0;
+          for (int k = std::max(a, b); k < n; ++k) {
+            hab -= arm_.links[k].length * (lx * std::cos(phi[k]) + ly * std::sin(phi[k]));
+          }
+          Hx.block(a * P, b * P, P, P) += hab * outer;
+        }
+      }
+    }
+    *h = Z_.transpose() * Hx * Z_;
+  }
+
   double MaxViolation(const Eigen::VectorXd& y) {
     Eigen::VectorXd g;
     Constraints(y, &g, nullptr);
@@ -192,9 +231,23 @@ class CoOptimizationNlp : public NlpProblem {
   Eigen::MatrixXd L_, LZ_;
   Eigen::VectorXd Lx0_, lower_, upper_;
   std::vector<int> cartesian_;
+  void Derivatives(const Eigen::VectorXd& y) {
+    if (cached_ && y == y_cache_) return;
+    const Eigen::VectorXd x = x0_ + Z_ * y;
+    Eigen::VectorXd gx;
+    value_cache_ = obj_.Evaluate(x, &gx, nullptr, has_hessian() ? &hess_cache_ : nullptr);
+    grad_cache_ = Z_.transpose() * gx;
+    y_cache_ = y;
+    cached_ = true;
+  }
+
   bool cached_ = false;
   Eigen::VectorXd y_cache_, grad_cache_;
+  Eigen::MatrixXd hess_cache_;  // in x
   double value_cache_ = 0.0;
+  bool value_valid_ = false;
+  Eigen::VectorXd y_value_;
+  double value_ = 0.0;
 };
 
 struct Stage {
