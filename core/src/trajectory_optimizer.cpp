@@ -369,11 +369,27 @@ class Optimizer {
       st.status = OptimizeStatus::kSolved;
       st.message = "the waypoints determine the trajectory";
     }
-    const Eigen::VectorXd x = x0 + Z * y;
-    st.trajectory = obj.ToTrajectory(x);
-    st.violation = std::max(nlp.MaxViolation(y), A.rows() > 0 ? (A * x - b).cwiseAbs().maxCoeff()
-                                                             : 0.0);
+    Eigen::VectorXd x = x0 + Z * y;
+    auto violation = [&](const Eigen::VectorXd& yy, const Eigen::VectorXd& xx) {
+      return std::max(nlp.MaxViolation(yy),
+                      A.rows() > 0 ? (A * xx - b).cwiseAbs().maxCoeff() : 0.0);
+    };
+    st.violation = violation(y, x);
     st.objective = obj.Evaluate(x, nullptr);
+    if (start) {
+      // Never end worse than the warm start (an iteration or time limit can stop Ipopt on a
+      // worse or infeasible point): keep the start where it is feasible and better.
+      const Eigen::VectorXd xs = x0 + Z * y0;
+      const double vs = violation(y0, xs);
+      const double fs = obj.Evaluate(xs, nullptr);
+      if (vs <= kFeasibilityTolerance &&
+          (st.violation > kFeasibilityTolerance || !(st.objective <= fs))) {
+        x = xs;
+        st.violation = vs;
+        st.objective = fs;
+      }
+    }
+    st.trajectory = obj.ToTrajectory(x);
     st.usable = st.violation <= kFeasibilityTolerance && std::isfinite(st.objective) &&
                 st.status != OptimizeStatus::kFailed;
     if (st.status == OptimizeStatus::kInfeasible && st.usable) st.status = OptimizeStatus::kSolved;
@@ -501,8 +517,13 @@ std::string ResolveWaypoints(const ArmModel& arm, const TrajectoryTask& task,
     for (std::size_t k = 0; k < out->size(); ++k) {
       const Waypoint& o = (*out)[k];
       if (std::fabs(o.time - w.time) > 1e-12 * task.period) continue;
-      const bool same = (o.q && w.q && (*o.q - *w.q).cwiseAbs().maxCoeff() <= 1e-12) ||
-                        (o.point && w.point && *o.point == *w.point);
+      auto position = [&](const Waypoint& p) -> std::array<double, 2> {
+        if (p.point) return *p.point;
+        return ForwardKinematics(arm, p.q->data());
+      };
+      const bool same = (o.q && w.q) ? (*o.q - *w.q).cwiseAbs().maxCoeff() <= 1e-12
+                                     : std::hypot(position(o)[0] - position(w)[0],
+                                                  position(o)[1] - position(w)[1]) <= 1e-9;
       if (!same) {
         return at + "contradicts waypoint " + std::to_string(k) + ": the same time " + Num(w.time) +
                " s with a different position";
