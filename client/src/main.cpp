@@ -1,5 +1,5 @@
-// The springtune command line. For now one command: `springtune solve TASK.json | -` solves a
-// stiffness task in this process (contract.md "Programs"); the daemon commands (submit, status,
+// The springtune command line. For now one command: `springtune solve [--progress] TASK.json | -`
+// solves a task in this process (contract.md "Programs"); the daemon commands (submit, status,
 // result, cancel) come with the server.
 #include <cstdio>
 #include <iostream>
@@ -18,15 +18,18 @@ constexpr const char* kUsage =
     "usage: springtune <command> [arguments]\n"
     "\n"
     "commands:\n"
-    "  solve TASK.json   solve the stiffness task in TASK.json (- reads standard input) and\n"
-    "                    print the result document on standard output\n"
+    "  solve [--progress] TASK.json\n"
+    "                    solve the task in TASK.json (- reads standard input) and print the\n"
+    "                    result document on standard output; for an optimize task,\n"
+    "                    --progress prints one line per optimiser iteration on standard error\n"
     "  help              print this text\n"
     "\n"
     "options:\n"
     "  -h, --help        print this text\n"
     "  --version         print the version\n"
     "\n"
-    "exit status: 0 solved; 2 invalid task, unreadable file or bad usage; 1 the solver failed.\n"
+    "exit status: 0 solved; 2 invalid or infeasible task, unreadable file or bad usage; 1 the\n"
+    "solver failed.\n"
     "Errors are printed on standard error as {\"error\": {\"code\", \"message\", \"path\"}}.\n"
     "The task and result documents are described in proto/README.md.\n";
 
@@ -54,10 +57,21 @@ int main(int argc, char** argv) {
       std::cout << kUsage;
       return springtune::client::kExitOk;
     }
-    if (args.size() != 2) {
-      return UsageError("solve takes exactly one argument, the task file (or - for stdin)");
+    springtune::client::SolveFlags flags;
+    std::vector<std::string> files;
+    for (std::size_t i = 1; i < args.size(); ++i) {
+      if (args[i] == "--progress") {
+        flags.progress = true;
+      } else if (args[i].size() > 1 && args[i][0] == '-') {
+        return UsageError("unknown option \"" + args[i] + "\" of solve");
+      } else {
+        files.push_back(args[i]);
+      }
     }
-    return springtune::client::RunSolve(args[1], stdin, std::cout, std::cerr);
+    if (files.size() != 1) {
+      return UsageError("solve takes exactly one task file (or - for stdin)");
+    }
+    return springtune::client::RunSolve(files[0], stdin, std::cout, std::cerr, flags);
   }
   return UsageError("unknown command \"" + command + "\"");
 }

@@ -1,6 +1,8 @@
-// `springtune solve TASK.json | -`: read a task document, solve the stiffness problem in this
-// process and print the result document (contract.md "Programs"). Errors are error documents on
-// stderr; the exit code says whose fault it was: 2 the task (or the file), 1 the solver.
+// `springtune solve [--progress] TASK.json | -`: read a task document, solve it in this process
+// (the stiffness problem, and for an `optimize` task first the trajectory) and print the result
+// document (contract.md "Programs"). Errors are error documents on stderr; the exit code says
+// whose fault it was: 2 the task (or the file; also a task that cannot be met, "infeasible"),
+// 1 the solver.
 #pragma once
 
 #include <cstdio>
@@ -13,7 +15,13 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitSolverFailed = 1;
 inline constexpr int kExitInvalid = 2;
 
+struct SolveFlags {
+  // One line per optimiser iteration on `err`: "harmonics H iter I objective X infeasibility Y".
+  bool progress = false;
+};
+
 // `source` is a file name, or "-" for `input` (stdin in the CLI).
-int RunSolve(const std::string& source, std::FILE* input, std::ostream& out, std::ostream& err);
+int RunSolve(const std::string& source, std::FILE* input, std::ostream& out, std::ostream& err,
+             const SolveFlags& flags = {});
 
 }  // namespace springtune::client

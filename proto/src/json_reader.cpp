@@ -205,6 +205,13 @@ std::string ReadString(const json& value, const std::string& path) {
   return value.get<std::string>();
 }
 
+bool ReadBoolean(const json& value, const std::string& path) {
+  if (!value.is_boolean()) {
+    Fail("type_error", path, path + ": expected true or false, got " + Describe(value));
+  }
+  return value.get<bool>();
+}
+
 const json& ReadArray(const json& value, const std::string& path) {
   if (!value.is_array()) {
     Fail("type_error", path, path + ": expected an array, got " + Describe(value));

@@ -46,6 +46,7 @@ bool DeeperThan(const nlohmann::json& value, int max_depth);
 double ReadNumber(const nlohmann::json& value, const std::string& path, std::string_view unit);
 std::int64_t ReadInteger(const nlohmann::json& value, const std::string& path);
 std::string ReadString(const nlohmann::json& value, const std::string& path);
+bool ReadBoolean(const nlohmann::json& value, const std::string& path);
 const nlohmann::json& ReadArray(const nlohmann::json& value, const std::string& path);
 // The string must be one of `choices` ("invalid_value" otherwise); returns its position.
 int ReadChoice(const nlohmann::json& value, const std::string& path,

@@ -1,8 +1,11 @@
-// Stiffness solution -> result document (result.hpp). Joint-major arrays throughout: "q" is
+// Stiffness solution (and, for optimize tasks, the optimiser's outcome) -> result document
+// (result.hpp). Joint-major arrays throughout: "q" is
 // [[q_1(t_0), q_1(t_1), ...], [q_2(t_0), ...]], so a script indexes result.q[joint][sample].
 #include "springtune/proto/result.hpp"
 
+#include <cctype>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -69,6 +72,107 @@ json Sweep(const StiffnessSweep& sweep, bool pea) {
   return out;
 }
 
+json Entry(const ComparisonEntry& entry, const std::string& label, bool pea) {
+  json e;
+  e["label"] = label;
+  e["stiffness"] = Stiffnesses(entry.springs);
+  if (pea) e["preload"] = Preloads(entry.springs);
+  e["indices"] = IndicesDocument(entry.total);
+  e["per_joint"] = PerJoint(entry.per_joint);
+  return e;
+}
+
+// The sinusoid's own optimum as a comparison entry: its "optimal" entry, relabelled.
+ComparisonEntry OptimalEntry(const StiffnessSolution& solution) {
+  for (const ComparisonEntry& entry : solution.comparison) {
+    if (entry.label == "optimal") return entry;
+  }
+  return ComparisonEntry{"optimal", solution.springs, solution.per_joint, solution.indices};
+}
+
+// Why a usable result may still not be the optimum, for solver.notes.
+const char* StatusNote(OptimizeStatus status) {
+  switch (status) {
+    case OptimizeStatus::kAcceptable:
+      return "the optimiser met its acceptable tolerance, not the full tolerance";
+    case OptimizeStatus::kIterationLimit:
+      return "the optimiser stopped at its iteration limit (solver.max_iterations): the "
+             "trajectory meets the task but may not be the optimum";
+    case OptimizeStatus::kTimeLimit:
+      return "the optimiser stopped at its time limit (solver.time_limit): the trajectory meets "
+             "the task but may not be the optimum";
+    case OptimizeStatus::kStopped:
+      return "the optimisation was stopped before it converged: the trajectory meets the task "
+             "but may not be the optimum";
+    default:
+      return nullptr;
+  }
+}
+
+void AddOptimizeOutcome(const Task& task, const StiffnessSolution& solution,
+                        const OptimizeOutcome& optimize, double solve_time_ms, json* doc) {
+  const bool pea = task.actuation.type == ActuatorType::kPea;
+  const OptimizeResult& result = *optimize.result;
+  const OptimizeSummary& summary = result.summary;
+  json notes = json::array();
+  if (const char* note = StatusNote(summary.status)) notes.push_back(note);
+
+  const bool sinusoid = result.has_sinusoid && optimize.sinusoid != nullptr;
+  if (sinusoid) {
+    const ComparisonEntry entry = OptimalEntry(*optimize.sinusoid);
+    (*doc)["comparison"].push_back(Entry(entry, "sinusoid", pea));
+    const double j_optimal = solution.indices.Get(task.index);
+    const double j_sinusoid = entry.total.Get(task.index);
+    (*doc)["savings_vs_sinusoid"] =
+        j_sinusoid > 0.0 ? NumberOrNull(1.0 - j_optimal / j_sinusoid) : json(nullptr);
+    (*doc)["sinusoid"] = {{"fourier", FourierDocument(result.sinusoid)}};
+  } else {
+    (*doc)["savings_vs_sinusoid"] = nullptr;
+    (*doc)["sinusoid"] = nullptr;
+    notes.push_back(result.has_sinusoid
+                        ? "the best sinusoid was not evaluated, so the comparison has no "
+                          "\"sinusoid\" entry"
+                        : "no single-harmonic trajectory meets the waypoints and limits, so the "
+                          "comparison has no \"sinusoid\" entry");
+  }
+
+  json by_harmonics = json::array();
+  for (double j : summary.objective_by_harmonics) by_harmonics.push_back(NumberOrNull(j));
+  (*doc)["solver"] = {
+      {"status", ToString(summary.status)},
+      {"iterations", summary.iterations},
+      {"time_ms", NumberOrNull(solve_time_ms)},
+      {"optimizer_time_ms", NumberOrNull(summary.time_ms)},
+      {"constraint_violation", NumberOrNull(summary.constraint_violation)},
+      {"harmonics", summary.harmonics},
+      {"objective", NumberOrNull(summary.objective)},
+      {"sinusoid_objective",
+       result.has_sinusoid ? NumberOrNull(summary.sinusoid_objective) : json(nullptr)},
+      {"objective_by_harmonics", std::move(by_harmonics)},
+      {"message", detail::SanitizeUtf8(summary.message)},
+      {"notes", std::move(notes)}};
+  (*doc)["fourier"] = FourierDocument(result.trajectory);
+}
+
+// The waypoint a core message is about: the number after the first "waypoint " in it.
+std::optional<std::size_t> NamedWaypoint(const std::string& message) {
+  const std::string word = "waypoint ";
+  for (std::size_t at = message.find(word); at != std::string::npos;
+       at = message.find(word, at + 1)) {
+    std::size_t end = at + word.size();
+    std::size_t index = 0;
+    bool digits = false;
+    while (end < message.size() && std::isdigit(static_cast<unsigned char>(message[end])) &&
+           index < 1000000) {
+      index = index * 10 + static_cast<std::size_t>(message[end] - '0');
+      digits = true;
+      ++end;
+    }
+    if (digits) return index;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 json NumberOrNull(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
@@ -81,6 +185,12 @@ json IndicesDocument(const IndexSet& indices) {
 
 json ResultDocument(const Task& task, const StiffnessSolution& solution,
                     const TrajectorySamples& samples, double solve_time_ms) {
+  return ResultDocument(task, solution, samples, solve_time_ms, OptimizeOutcome{});
+}
+
+json ResultDocument(const Task& task, const StiffnessSolution& solution,
+                    const TrajectorySamples& samples, double solve_time_ms,
+                    const OptimizeOutcome& optimize) {
   const bool pea = task.actuation.type == ActuatorType::kPea;
   json doc;
   if (!task.name.empty()) doc["name"] = detail::SanitizeUtf8(task.name);
@@ -94,13 +204,7 @@ json ResultDocument(const Task& task, const StiffnessSolution& solution,
 
   json comparison = json::array();
   for (const ComparisonEntry& entry : solution.comparison) {
-    json e;
-    e["label"] = entry.label;
-    e["stiffness"] = Stiffnesses(entry.springs);
-    if (pea) e["preload"] = Preloads(entry.springs);
-    e["indices"] = IndicesDocument(entry.total);
-    e["per_joint"] = PerJoint(entry.per_joint);
-    comparison.push_back(std::move(e));
+    comparison.push_back(Entry(entry, entry.label, pea));
   }
   doc["comparison"] = std::move(comparison);
 
@@ -121,10 +225,43 @@ json ResultDocument(const Task& task, const StiffnessSolution& solution,
                        {"tau", JointMajor(samples.tau)},
                        {"omega", JointMajor(samples.omega)}};
 
-  // The stiffness problem is solved in closed form per joint: there are no iterations.
-  doc["solver"] = {
-      {"iterations", 0}, {"time_ms", NumberOrNull(solve_time_ms)}, {"status", "solved"}};
+  if (optimize.result != nullptr) {
+    AddOptimizeOutcome(task, solution, optimize, solve_time_ms, &doc);
+  } else {
+    // The stiffness problem is solved in closed form per joint: there are no iterations.
+    doc["solver"] = {
+        {"iterations", 0}, {"time_ms", NumberOrNull(solve_time_ms)}, {"status", "solved"}};
+  }
   return doc;
+}
+
+Error OptimizeError(const Task& task, const OptimizeSummary& summary) {
+  const std::string message = detail::SanitizeUtf8(
+      summary.message.empty() ? std::string("the trajectory optimisation found no trajectory (") +
+                                    ToString(summary.status) + ")"
+                              : summary.message);
+  if (summary.status != OptimizeStatus::kInfeasible) return Error{"solver_failed", message, ""};
+  std::string path = "/trajectory/optimize";
+  const auto waypoint = NamedWaypoint(summary.message);
+  if (waypoint && *waypoint < task.optimize_task.waypoints.size()) {
+    path += "/waypoints/" + std::to_string(*waypoint);
+  }
+  return Error{"infeasible", path + ": " + message, path};
+}
+
+json FourierDocument(const FourierTrajectory& trajectory) {
+  json joints = json::array();
+  for (int j = 0; j < trajectory.dof(); ++j) {
+    json cosines = json::array(), sines = json::array();
+    for (int k = 0; k < trajectory.harmonics(); ++k) {
+      cosines.push_back(NumberOrNull(trajectory.cos_coeff(j, k)));
+      sines.push_back(NumberOrNull(trajectory.sin_coeff(j, k)));
+    }
+    joints.push_back({{"offset", NumberOrNull(trajectory.offset(j))},
+                      {"cos", std::move(cosines)},
+                      {"sin", std::move(sines)}});
+  }
+  return {{"period", NumberOrNull(trajectory.period)}, {"joints", std::move(joints)}};
 }
 
 }  // namespace springtune::proto

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <exception>
@@ -19,6 +20,7 @@
 
 #include "json_reader.hpp"
 #include "json_text.hpp"
+#include "springtune/core/dynamics.hpp"
 
 namespace springtune::proto {
 namespace {
@@ -36,6 +38,14 @@ using nlohmann::json;
 
 std::string Plural(std::size_t n, const char* one, const char* many) {
   return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+int IntegerIn(const ObjectReader& r, const char* key, std::int64_t lo, std::int64_t hi,
+              int fallback, const std::string& expected) {
+  const auto v = r.OptionalInteger(key);
+  if (!v) return fallback;
+  Expect(*v >= lo && *v <= hi, r.PathOf(key), expected, std::to_string(*v));
+  return static_cast<int>(*v);
 }
 
 // ---- robot ---------------------------------------------------------------------------------
@@ -334,7 +344,287 @@ FourierTrajectory ParseSamples(const json& value, const std::string& path, int d
   }
 }
 
-void ParseTrajectory(const json& value, int dof, Task* task) {
+// ---- trajectory.optimize -------------------------------------------------------------------
+
+std::string Values(const double* v, int n, const char* unit) {
+  std::string out = "[";
+  for (int i = 0; i < n; ++i) out += (i == 0 ? "" : ", ") + FormatNumber(v[i]);
+  return out + "] " + unit;
+}
+
+std::string Values(const Eigen::VectorXd& v) {
+  return Values(v.data(), static_cast<int>(v.size()), "rad");
+}
+
+std::string Values(const std::array<double, 2>& p) { return Values(p.data(), 2, "m"); }
+
+// {"time", "q" | "point" (+ "elbow"), "rest"}.
+Waypoint ParseWaypoint(const json& value, const std::string& path, const ArmModel& arm,
+                       double period) {
+  const ObjectReader r(value, path, {"time", "q", "point", "elbow", "rest"});
+  const int dof = arm.dof();
+  Waypoint w;
+  w.time = r.RequireNumber("time", "s");
+  Expect(w.time >= 0.0 && w.time < period, r.PathOf("time"),
+         "a time in [0, period) = [0, " + FormatNumber(period) + ") s", FormatNumber(w.time));
+  const json* q = r.Find("q");
+  const json* point = r.Find("point");
+  if (q == nullptr && point == nullptr) {
+    Fail("missing_field", path,
+         path +
+             ": expected exactly one of \"q\" (the joint angles, rad) and \"point\" (the "
+             "end effector's [x, y], m), got none");
+  }
+  if (q != nullptr && point != nullptr) {
+    Fail("invalid_value", path, path + ": expected exactly one of \"q\" and \"point\", got both");
+  }
+  if (q != nullptr) {
+    const std::string qp = r.PathOf("q");
+    ReadArray(*q, qp);
+    if (q->size() != static_cast<std::size_t>(dof)) {
+      Fail("mismatch", qp,
+           qp + ": expected " + Plural(dof, "joint angle", "joint angles") +
+               " (one per link of /robot/links), got " + std::to_string(q->size()));
+    }
+    Eigen::VectorXd angles(dof);
+    for (int j = 0; j < dof; ++j) angles(j) = ReadNumber((*q)[j], Child(qp, j), "rad");
+    w.q = std::move(angles);
+  } else {
+    const std::string pp = r.PathOf("point");
+    if (dof == 1) {
+      Fail("invalid_value", pp,
+           pp + ": a one-link arm has no inverse kinematics (its end effector can only move on "
+                "a circle); give the joint angle as \"q\" instead");
+    }
+    ReadArray(*point, pp);
+    Expect(point->size() == 2, pp, "an end-effector point [x, y] of 2 numbers (m)",
+           Describe(*point));
+    w.point = std::array<double, 2>{ReadNumber((*point)[0], Child(pp, 0), "m"),
+                                    ReadNumber((*point)[1], Child(pp, 1), "m")};
+  }
+  const std::string ep = r.PathOf("elbow");
+  if (const json* elbow = r.Find("elbow")) {
+    if (q != nullptr) {
+      Fail("invalid_value", ep,
+           ep + ": \"elbow\" chooses the inverse kinematics of a \"point\" waypoint; this "
+                "waypoint gives its joint angles \"q\"");
+    }
+    if (dof != 2) {
+      Fail("invalid_value", ep,
+           ep +
+               ": \"elbow\" applies to two-link arms only (their closed-form inverse "
+               "kinematics has two branches); this arm has " +
+               Plural(dof, "link", "links") +
+               (dof > 2 ? ", whose \"point\" waypoints are constraints of the optimisation" : ""));
+    }
+    w.elbow = ReadChoice(*elbow, ep, {"up", "down"}) == 0 ? Elbow::kUp : Elbow::kDown;
+  } else if (point != nullptr && dof == 2) {
+    Fail("missing_field", ep,
+         ep + ": a \"point\" waypoint of a two-link arm needs its elbow branch, \"up\" or "
+              "\"down\" (the arm reaches the point in two configurations)");
+  }
+  if (const json* rest = r.Find("rest")) w.rest = detail::ReadBoolean(*rest, r.PathOf("rest"));
+  return w;
+}
+
+[[noreturn]] void FailContradiction(const std::string& path, std::size_t first, std::size_t second,
+                                    double time, const std::string& why) {
+  const std::string tp = Child(Child(path, second), "time");
+  Fail("invalid_value", tp,
+       tp + ": contradictory waypoints: waypoints " + std::to_string(first) + " and " +
+           std::to_string(second) + " are both at t = " + FormatNumber(time) + " s but ask for " +
+           why);
+}
+
+// Two waypoints at the same time must ask for the same configuration. Joint angles are compared
+// exactly, points exactly (and their elbow branch), a point with joint angles through the
+// forward kinematics (to 1 nm). What needs inverse kinematics or the joint limits to see is
+// left to the core's ResolveWaypoints (error "infeasible").
+void CheckContradictions(const std::vector<Waypoint>& waypoints, const std::string& path,
+                         const ArmModel& arm) {
+  constexpr double kPointTolerance = 1e-9;  // m
+  for (std::size_t i = 1; i < waypoints.size(); ++i) {
+    const Waypoint& b = waypoints[i];
+    for (std::size_t k = 0; k < i; ++k) {
+      const Waypoint& a = waypoints[k];
+      if (a.time != b.time) continue;
+      std::string why;
+      if (a.q && b.q) {
+        if (*a.q != *b.q) why = "q " + Values(*a.q) + " and q " + Values(*b.q);
+      } else if (a.point && b.point) {
+        if (*a.point != *b.point) {
+          why = "point " + Values(*a.point) + " and point " + Values(*b.point);
+        } else if (arm.dof() == 2 && a.elbow != b.elbow) {
+          why = "the same point with elbow \"up\" and elbow \"down\"";
+        }
+      } else {
+        const Waypoint& joint = a.q ? a : b;
+        const Waypoint& cartesian = a.q ? b : a;
+        const std::array<double, 2> p = ForwardKinematics(arm, joint.q->data());
+        const std::array<double, 2>& target = *cartesian.point;
+        if (std::hypot(p[0] - target[0], p[1] - target[1]) > kPointTolerance) {
+          why = "q " + Values(*joint.q) + " (end effector at " + Values(p) + ") and point " +
+                Values(target);
+        }
+      }
+      if (!why.empty()) FailContradiction(path, k, i, b.time, why);
+    }
+  }
+}
+
+std::vector<JointLimit> ParseJointLimits(const json& value, const std::string& path, int dof) {
+  ReadArray(value, path);
+  if (value.size() != static_cast<std::size_t>(dof)) {
+    Fail("mismatch", path,
+         path + ": expected " + Plural(dof, "joint limit", "joint limits") +
+             " (one per link of /robot/links), got " + std::to_string(value.size()));
+  }
+  std::vector<JointLimit> limits;
+  for (std::size_t j = 0; j < value.size(); ++j) {
+    const ObjectReader r(value[j], Child(path, j), {"min", "max"});
+    JointLimit limit;
+    limit.min = r.RequireNumber("min", "rad");
+    limit.max = r.RequireNumber("max", "rad");
+    Expect(limit.max > limit.min, r.PathOf("max"),
+           "a joint limit max > min (" + FormatNumber(limit.min) + " rad)",
+           FormatNumber(limit.max));
+    limits.push_back(limit);
+  }
+  return limits;
+}
+
+// torque_limit / speed_limit: one bound per joint, > 0, null for none (+inf); empty when absent.
+std::vector<double> ParseBounds(const ObjectReader& r, const char* key, const std::string& what,
+                                int dof) {
+  const json* value = r.Find(key);
+  if (value == nullptr) return {};
+  const std::string path = r.PathOf(key);
+  ReadArray(*value, path);
+  if (value->size() != static_cast<std::size_t>(dof)) {
+    Fail("mismatch", path,
+         path + ": expected " + Plural(dof, "limit", "limits") +
+             " (one per link of /robot/links; null for none), got " +
+             std::to_string(value->size()));
+  }
+  std::vector<double> bounds;
+  for (std::size_t j = 0; j < value->size(); ++j) {
+    const std::string p = Child(path, j);
+    if ((*value)[j].is_null()) {
+      bounds.push_back(kInfinity);
+      continue;
+    }
+    const double x = ReadNumber((*value)[j], p, "");
+    Expect(x > 0.0, p, what + " (null: no limit)", FormatNumber(x));
+    bounds.push_back(x);
+  }
+  return bounds;
+}
+
+// harmonics / max_harmonics: 1..kMaxOptimizeHarmonics.
+std::optional<int> ParseHarmonicCount(const ObjectReader& r, const char* key) {
+  const auto h = r.OptionalInteger(key);
+  if (!h) return std::nullopt;
+  const std::string p = r.PathOf(key);
+  Expect(*h >= 1, p, "a number of harmonics >= 1", std::to_string(*h));
+  if (*h > kMaxOptimizeHarmonics) {
+    Fail("too_large", p,
+         p + ": expected at most " + std::to_string(kMaxOptimizeHarmonics) + " harmonics, got " +
+             std::to_string(*h));
+  }
+  return static_cast<int>(*h);
+}
+
+void ParseSolver(const json& value, const std::string& path, OptimizeOptions* o) {
+  const ObjectReader r(value, path, {"max_iterations", "tolerance", "time_limit"});
+  o->max_iterations = IntegerIn(r, "max_iterations", 1, kMaxSolverIterations, o->max_iterations,
+                                "an integer in [1, " + std::to_string(kMaxSolverIterations) + "]");
+  if (const auto tolerance = r.OptionalNumber("tolerance", "")) {
+    Expect(*tolerance >= kMinSolverTolerance && *tolerance <= kMaxSolverTolerance,
+           r.PathOf("tolerance"),
+           "a tolerance in [" + FormatNumber(kMinSolverTolerance) + ", " +
+               FormatNumber(kMaxSolverTolerance) + "]",
+           FormatNumber(*tolerance));
+    o->tolerance = *tolerance;
+  }
+  if (const auto limit = r.OptionalNumber("time_limit", "s")) {
+    Expect(*limit > 0.0 && *limit <= kMaxTimeLimit, r.PathOf("time_limit"),
+           "a time limit > 0 s and <= " + FormatNumber(kMaxTimeLimit) + " s (one day)",
+           FormatNumber(*limit));
+    o->time_limit_s = *limit;
+  }
+}
+
+void ParseOptimize(const json& value, const std::string& path, const ArmModel& arm, Task* task) {
+  const ObjectReader r(value, path,
+                       {"period", "waypoints", "joint_limits", "torque_limit", "speed_limit",
+                        "harmonics", "max_harmonics", "samples", "solver"});
+  const int dof = arm.dof();
+  TrajectoryTask& t = task->optimize_task;
+  t.period = ParsePeriod(r);
+
+  const std::string wpath = r.PathOf("waypoints");
+  const json& waypoints = ReadArray(r.Require("waypoints"), wpath);
+  Expect(!waypoints.empty(), wpath, "at least 1 waypoint", "an empty array");
+  if (waypoints.size() > static_cast<std::size_t>(kMaxWaypoints)) {
+    Fail("too_large", wpath,
+         wpath + ": expected at most " + std::to_string(kMaxWaypoints) + " waypoints, got " +
+             std::to_string(waypoints.size()));
+  }
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    t.waypoints.push_back(ParseWaypoint(waypoints[i], Child(wpath, i), arm, t.period));
+  }
+  CheckContradictions(t.waypoints, wpath, arm);
+
+  if (const json* limits = r.Find("joint_limits")) {
+    t.joint_limits = ParseJointLimits(*limits, r.PathOf("joint_limits"), dof);
+  }
+  t.torque_limit = ParseBounds(r, "torque_limit", "a motor torque limit > 0 N·m", dof);
+  t.speed_limit = ParseBounds(r, "speed_limit", "a motor speed limit > 0 rad/s", dof);
+  // Valid, but the optimiser does not take motor limits yet: say so before any solving.
+  for (const char* key : {"torque_limit", "speed_limit"}) {
+    const std::vector<double>& bounds = std::string(key) == "torque_limit" ? t.torque_limit
+                                                                            : t.speed_limit;
+    for (std::size_t j = 0; j < bounds.size(); ++j) {
+      if (std::isfinite(bounds[j])) {
+        Fail("unsupported", Child(r.PathOf(key), j),
+             Child(r.PathOf(key), j) + ": motor " +
+                 (std::string(key) == "torque_limit" ? "torque" : "speed") +
+                 " limits are not supported by the trajectory optimiser yet; give null");
+      }
+    }
+  }
+
+  OptimizeOptions& o = task->optimize_options;
+  const std::optional<int> harmonics = ParseHarmonicCount(r, "harmonics");
+  const std::optional<int> max_harmonics = ParseHarmonicCount(r, "max_harmonics");
+  o.harmonics = harmonics.value_or(0);  // 0: automatic
+  if (max_harmonics) {
+    if (harmonics) {
+      Expect(*max_harmonics >= *harmonics, r.PathOf("max_harmonics"),
+             "max_harmonics >= harmonics (" + std::to_string(*harmonics) + ")",
+             std::to_string(*max_harmonics));
+    }
+    o.max_harmonics = *max_harmonics;
+  } else if (harmonics) {
+    o.max_harmonics = std::max(o.max_harmonics, *harmonics);
+  }
+  if (const auto samples = r.OptionalInteger("samples")) {
+    Expect(*samples == 0 || (*samples >= kMinOptimizeSamples && *samples <= kMaxOptimizeSamples),
+           r.PathOf("samples"),
+           "0 (automatic) or an integer in [" + std::to_string(kMinOptimizeSamples) + ", " +
+               std::to_string(kMaxOptimizeSamples) + "]",
+           std::to_string(*samples));
+    o.samples = static_cast<int>(*samples);
+  }
+  if (const json* solver = r.Find("solver")) ParseSolver(*solver, r.PathOf("solver"), &o);
+
+  // The core's own check of the options, the last line.
+  const std::string problem = o.Validate();
+  if (!problem.empty()) Fail("invalid_value", path, path + ": " + problem);
+}
+
+void ParseTrajectory(const json& value, const ArmModel& arm, Task* task) {
+  const int dof = arm.dof();
   const ObjectReader r(value, "/trajectory", {"fourier", "samples", "optimize"});
   std::vector<std::string> given;
   for (const char* kind : {"fourier", "samples", "optimize"}) {
@@ -361,26 +651,18 @@ void ParseTrajectory(const json& value, int dof, Task* task) {
     if (!optimize.is_object()) {
       Fail("type_error", path, path + ": expected an object, got " + Describe(optimize));
     }
-    // Copying a json recurses; documents from text are already depth-limited, this guards
-    // documents built in memory.
+    // Documents from text are already depth-limited; this refuses documents built in memory
+    // that nest deeper (as the text reader would) before anything walks them.
     if (detail::DeeperThan(optimize, kMaxNestingDepth)) {
       Fail("too_large", path,
            path + ": nests deeper than " + std::to_string(kMaxNestingDepth) + " levels");
     }
     task->kind = Task::Kind::kOptimize;
-    task->optimize = optimize;
+    ParseOptimize(optimize, path, arm, task);
   }
 }
 
 // ---- output, integration, name -------------------------------------------------------------
-
-int IntegerIn(const ObjectReader& r, const char* key, std::int64_t lo, std::int64_t hi,
-              int fallback, const std::string& expected) {
-  const auto v = r.OptionalInteger(key);
-  if (!v) return fallback;
-  Expect(*v >= lo && *v <= hi, r.PathOf(key), expected, std::to_string(*v));
-  return static_cast<int>(*v);
-}
 
 void ParseOutput(const json& value, Task* task) {
   const ObjectReader r(value, "/output", {"samples", "sweep_points"});
@@ -447,7 +729,7 @@ Task ParseDocument(const json& document) {
       }
     }
   }
-  ParseTrajectory(top.Require("trajectory"), dof, &task);
+  ParseTrajectory(top.Require("trajectory"), task.arm, &task);
   if (const json* output = top.Find("output")) ParseOutput(*output, &task);
   if (const json* integration = top.Find("integration")) ParseIntegration(*integration, &task);
   if (const json* name = top.Find("name")) {

@@ -1,5 +1,7 @@
 // The real springtune binary: every example solves with exit 0 and a result carrying the
-// contract's fields; invalid tasks exit 2 with the error document on stderr; stdin works.
+// contract's fields (optimize examples also their sinusoid, solver and fourier blocks, with the
+// waypoints met); invalid and infeasible tasks exit 2 with the error document on stderr; stdin
+// and --progress work.
 // Runs the program through /bin/sh (popen) with stderr redirected to a temporary file, so that
 // stdout and stderr are read separately.
 #include <gtest/gtest.h>
@@ -8,11 +10,13 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -113,6 +117,92 @@ void ExpectJointMajor(const json& m, std::size_t joints, std::size_t samples, co
   }
 }
 
+double Relative(double a, double b) { return std::fabs(a - b) / std::max(std::fabs(b), 1e-300); }
+
+// The sampled trajectory meets every waypoint that falls on a sample: position (joint or
+// Cartesian, by the forward kinematics of the task's links) and, at rest, zero velocity.
+void ExpectWaypointsMet(const json& task, const json& result) {
+  const json& optimize = task["trajectory"]["optimize"];
+  const double period = optimize["period"].get<double>();
+  const json& traj = result["trajectory"];
+  const std::size_t n = traj["t"].size();
+  const std::size_t dof = task["robot"]["links"].size();
+  for (std::size_t i = 0; i < optimize["waypoints"].size(); ++i) {
+    const json& w = optimize["waypoints"][i];
+    const double at = w["time"].get<double>() / period * static_cast<double>(n);
+    const auto k = static_cast<std::size_t>(std::llround(at));
+    if (std::fabs(at - static_cast<double>(k)) > 1e-9 || k >= n) continue;
+    SCOPED_TRACE("waypoint " + std::to_string(i));
+    if (w.contains("q")) {
+      for (std::size_t j = 0; j < dof; ++j) {
+        EXPECT_NEAR(traj["q"][j][k].get<double>(), w["q"][j].get<double>(), 1e-6) << j;
+      }
+    } else {
+      double x = 0.0, y = 0.0, angle = 0.0;
+      for (std::size_t j = 0; j < dof; ++j) {
+        angle += traj["q"][j][k].get<double>();
+        const double length = task["robot"]["links"][j]["length"].get<double>();
+        x += length * std::cos(angle);
+        y += length * std::sin(angle);
+      }
+      EXPECT_NEAR(x, w["point"][0].get<double>(), 1e-6);
+      EXPECT_NEAR(y, w["point"][1].get<double>(), 1e-6);
+    }
+    if (w.value("rest", false)) {
+      for (std::size_t j = 0; j < dof; ++j) {
+        EXPECT_NEAR(traj["qd"][j][k].get<double>(), 0.0, 1e-6) << j;
+      }
+    }
+  }
+}
+
+// What an optimize task's result adds to the stiffness document.
+void ExpectOptimizeParts(const json& task, const json& result) {
+  const std::size_t dof = task["robot"]["links"].size();
+  const std::string index = task["index"].get<std::string>();
+  const json& solver = result["solver"];
+  const std::string status = solver["status"].get<std::string>();
+  EXPECT_TRUE(status == "solved" || status == "acceptable") << status << ": " << solver["message"];
+  EXPECT_GT(solver["iterations"].get<int>(), 0);
+  EXPECT_GE(solver["harmonics"].get<int>(), 1);
+  EXPECT_LE(solver["constraint_violation"].get<double>(), 1e-6);
+  EXPECT_TRUE(solver["objective_by_harmonics"].is_array());
+  EXPECT_TRUE(solver["message"].is_string());
+  EXPECT_TRUE(solver["notes"].is_array());
+  // The optimiser's objective is the index of the whole arm at the optimal springs, on the
+  // optimiser's own grid (JT, with its unrecovered braking power, converges slowest in it).
+  EXPECT_LT(Relative(solver["objective"].get<double>(), result["indices"][index].get<double>()),
+            index == "JT" ? 2e-2 : 1e-3)
+      << solver["objective"] << " vs " << result["indices"][index];
+
+  const json* optimal = nullptr;
+  const json* sinusoid = nullptr;
+  for (const json& entry : result["comparison"]) {
+    if (entry["label"] == "optimal") optimal = &entry;
+    if (entry["label"] == "sinusoid") sinusoid = &entry;
+  }
+  ASSERT_NE(optimal, nullptr);
+  ASSERT_NE(sinusoid, nullptr) << solver["notes"];
+  EXPECT_EQ((*sinusoid)["stiffness"].size(), dof);
+  // The optimised trajectory is never worse than the best sinusoid, each with its own springs.
+  const double j_optimal = (*optimal)["indices"][index].get<double>();
+  const double j_sinusoid = (*sinusoid)["indices"][index].get<double>();
+  EXPECT_GE(j_sinusoid, j_optimal * (1.0 - 1e-6)) << index;
+  EXPECT_TRUE(result["savings_vs_sinusoid"].is_number());
+  EXPECT_TRUE(result["sinusoid"]["fourier"].is_object());
+
+  const json& fourier = result["fourier"];
+  EXPECT_DOUBLE_EQ(fourier["period"].get<double>(),
+                   task["trajectory"]["optimize"]["period"].get<double>());
+  ASSERT_EQ(fourier["joints"].size(), dof);
+  for (const json& joint : fourier["joints"]) {
+    EXPECT_TRUE(joint["offset"].is_number());
+    EXPECT_EQ(joint["cos"].size(), static_cast<std::size_t>(solver["harmonics"].get<int>()));
+    EXPECT_EQ(joint["sin"].size(), joint["cos"].size());
+  }
+  ExpectWaypointsMet(task, result);
+}
+
 class ExampleTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ExampleTest, SolvesWithTheContractFields) {
@@ -161,7 +251,12 @@ TEST_P(ExampleTest, SolvesWithTheContractFields) {
   for (const char* key : {"q", "qd", "qdd", "theta", "tau", "omega"}) {
     ExpectJointMajor(traj[key], dof, samples, key);
   }
-  EXPECT_EQ(result["solver"]["status"], "solved");
+  if (task["trajectory"].contains("optimize")) {
+    ExpectOptimizeParts(task, result);
+  } else {
+    EXPECT_EQ(result["solver"]["status"], "solved");
+    EXPECT_FALSE(result.contains("fourier"));
+  }
   EXPECT_TRUE(result["solver"]["time_ms"].is_number());
   EXPECT_EQ(result["index"], task["index"]);
   EXPECT_EQ(result["per_joint"].size(), dof);
@@ -219,15 +314,87 @@ TEST(CliSolveTest, UnreadableFileIsAnIoError) {
   EXPECT_EQ(ParseOrFail(run.err)["error"]["code"], "io_error");
 }
 
-TEST(CliSolveTest, OptimizeIsUnsupportedForNow) {
-  json task = ParseOrFail(ContractExample());
-  task["trajectory"] = json::parse(R"({"optimize": {"period": 6.283, "waypoints": []}})");
+json Example(const std::string& name) {
+  return ParseOrFail(ReadFile(std::string(SPRINGTUNE_SOURCE_DIR) + "/examples/" + name));
+}
+
+TEST(CliSolveTest, UnreachablePointIsInfeasible) {
+  json task = Example("pick_and_place_cartesian.json");
+  task["trajectory"]["optimize"]["waypoints"][1]["point"] = {0.3, 0.0};  // the arm reaches 0.2 m
+  const TempFile file(task.dump());
+  const Outcome run = Springtune("solve " + Quote(file.path()));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_TRUE(run.out.empty()) << run.out;
+  const json error = ParseOrFail(run.err);
+  EXPECT_EQ(error["error"]["code"], "infeasible");
+  EXPECT_EQ(error["error"]["path"], "/trajectory/optimize/waypoints/1");
+  EXPECT_NE(error["error"]["message"].get<std::string>().find("reach"), std::string::npos) << error;
+}
+
+TEST(CliSolveTest, WaypointOutsideTheJointLimitsIsInfeasible) {
+  json task = Example("table3_sea_j2_optimize.json");
+  task["trajectory"]["optimize"]["joint_limits"] =
+      json::parse(R"([{"min": -3, "max": 3}, {"min": -1.5, "max": 1.8}])");  // q2(0) = -1.7
   const TempFile file(task.dump());
   const Outcome run = Springtune("solve " + Quote(file.path()));
   EXPECT_EQ(run.exit_code, 2);
   const json error = ParseOrFail(run.err);
-  EXPECT_EQ(error["error"]["code"], "unsupported");
-  EXPECT_EQ(error["error"]["path"], "/trajectory/optimize");
+  EXPECT_EQ(error["error"]["code"], "infeasible");
+  EXPECT_EQ(error["error"]["path"], "/trajectory/optimize/waypoints/0");
+}
+
+// The result's fourier block, resubmitted as a fourier task, gives the same springs and indices.
+TEST(CliSolveTest, FourierBlockResubmits) {
+  const json task = Example("table3_sea_j2_optimize.json");
+  const Outcome optimized = Springtune("solve " + Quote(std::string(SPRINGTUNE_SOURCE_DIR) +
+                                                        "/examples/table3_sea_j2_optimize.json"));
+  ASSERT_EQ(optimized.exit_code, 0) << optimized.err;
+  const json result = ParseOrFail(optimized.out);
+
+  json again = task;
+  again["trajectory"] = {{"fourier", result["fourier"]}};
+  const TempFile file(again.dump());
+  const Outcome run = Springtune("solve " + Quote(file.path()));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const json fourier = ParseOrFail(run.out);
+  EXPECT_EQ(fourier["solver"]["status"], "solved");
+  for (const char* index : {"J1", "J2", "JT"}) {
+    EXPECT_LT(
+        Relative(fourier["indices"][index].get<double>(), result["indices"][index].get<double>()),
+        1e-9)
+        << index;
+  }
+  EXPECT_EQ(fourier["stiffness"].size(), result["stiffness"].size());
+  for (std::size_t j = 0; j < result["stiffness"].size(); ++j) {
+    EXPECT_LT(Relative(fourier["stiffness"][j].get<double>(), result["stiffness"][j].get<double>()),
+              1e-9);
+  }
+}
+
+TEST(CliSolveTest, ProgressPrintsOneLinePerIteration) {
+  json task = Example("table3_sea_j2_optimize.json");
+  task["trajectory"]["optimize"]["harmonics"] = 3;
+  const TempFile file(task.dump());
+  const Outcome quiet = Springtune("solve " + Quote(file.path()));
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.err;
+  EXPECT_TRUE(quiet.err.empty()) << quiet.err;
+
+  const Outcome run = Springtune("solve --progress " + Quote(file.path()));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const json result = ParseOrFail(run.out);
+  const std::regex line(R"(harmonics [13] iter \d+ objective \S+ infeasibility \S+)");
+  std::istringstream lines(run.err);
+  std::string text;
+  int count = 0;
+  while (std::getline(lines, text)) {
+    EXPECT_TRUE(std::regex_match(text, line)) << text;
+    ++count;
+  }
+  EXPECT_GT(count, 0);
+  EXPECT_GE(count, result["solver"]["iterations"].get<int>());
+  // The best sinusoid, then 3 harmonics; the better of the two is the result.
+  EXPECT_GE(result["solver"]["harmonics"].get<int>(), 1);
+  EXPECT_LE(result["solver"]["harmonics"].get<int>(), 3);
 }
 
 TEST(CliSolveTest, HelpAndVersion) {
@@ -242,7 +409,8 @@ TEST(CliSolveTest, HelpAndVersion) {
 }
 
 TEST(CliSolveTest, BadUsageExitsTwoWithUsageOnStderr) {
-  for (const char* args : {"", "frobnicate", "solve", "solve a.json b.json"}) {
+  for (const char* args : {"", "frobnicate", "solve", "solve a.json b.json", "solve --progress",
+                           "solve --fast a.json"}) {
     const Outcome run = Springtune(args);
     EXPECT_EQ(run.exit_code, 2) << args;
     EXPECT_TRUE(run.out.empty()) << args;

@@ -1,5 +1,6 @@
 // Task documents shared by the proto tests: the contract's example verbatim, and variants of it
-// with a samples trajectory and with a PEA.
+// with a samples trajectory, with a PEA, and with optimised trajectories (the paper's Table III
+// in joint and in Cartesian space, a three-link arm, a single joint).
 #pragma once
 
 #include <cmath>
@@ -61,6 +62,50 @@ inline nlohmann::json PeaTask() {
     joint["stiffness"] = {{"min", 0.0}, {"max", 2.0}};
     joint["preload"] = {{"min", -3.2}, {"max", 3.2}};
   }
+  return task;
+}
+
+// The paper's Table III: T = 2π, q(0) = (1.4, −1.7), q(T/2) = (1.6, 1.7), at rest.
+inline nlohmann::json OptimizeTask() {
+  nlohmann::json task = ContractTask();
+  task["trajectory"] = nlohmann::json::parse(R"json({"optimize": {
+      "period": 6.283185307179586,
+      "waypoints": [{"time": 0, "q": [1.4, -1.7], "rest": true},
+                    {"time": 3.141592653589793, "q": [1.6, 1.7], "rest": true}]}})json");
+  return task;
+}
+
+// The same waypoints as end-effector points of the contract's 0.1 m links, elbow up.
+inline nlohmann::json CartesianTask() {
+  nlohmann::json task = OptimizeTask();
+  task["trajectory"]["optimize"]["waypoints"] = nlohmann::json::parse(R"json([
+      {"time": 0, "point": [0.1125, 0.069], "elbow": "up", "rest": true},
+      {"time": 3.141592653589793, "point": [-0.1017, 0.0842], "elbow": "up", "rest": true}])json");
+  return task;
+}
+
+// Three links; its point waypoints have no elbow (they are constraints of the optimisation).
+inline nlohmann::json ThreeLinkTask() {
+  nlohmann::json task = ContractTask();
+  task["robot"]["plane"] = "vertical";
+  task["robot"]["links"].push_back(task["robot"]["links"][0]);
+  task["actuator"]["joints"].push_back(task["actuator"]["joints"][0]);
+  task["trajectory"] = nlohmann::json::parse(R"json({"optimize": {
+      "period": 2,
+      "waypoints": [{"time": 0, "point": [0.2, 0.1], "rest": true},
+                    {"time": 1, "point": [0.05, 0.25], "rest": true}],
+      "joint_limits": [{"min": -3, "max": 3}, {"min": -3, "max": 3}, {"min": -3, "max": 3}]}})json");
+  return task;
+}
+
+// A single joint: waypoints in q only.
+inline nlohmann::json OneLinkTask() {
+  nlohmann::json task = ContractTask();
+  task["robot"]["links"].erase(1);
+  task["actuator"]["joints"].erase(1);
+  task["trajectory"] = nlohmann::json::parse(R"json({"optimize": {
+      "period": 1.5,
+      "waypoints": [{"time": 0, "q": [0.5], "rest": true}, {"time": 0.75, "q": [-0.5]}]}})json");
   return task;
 }
 

@@ -19,9 +19,13 @@ namespace springtune::proto {
 namespace {
 
 using nlohmann::json;
+using testing::CartesianTask;
 using testing::ContractTask;
+using testing::OneLinkTask;
+using testing::OptimizeTask;
 using testing::PeaTask;
 using testing::SamplesTask;
+using testing::ThreeLinkTask;
 
 struct InvalidCase {
   const char* name;
@@ -65,6 +69,12 @@ json& Link(json& t, int j) { return t["robot"]["links"][j]; }
 json& Joint(json& t, int j) { return t["actuator"]["joints"][j]; }
 json& FourierJoint(json& t, int j) { return t["trajectory"]["fourier"]["joints"][j]; }
 json& Samples(json& t) { return t["trajectory"]["samples"]; }
+json& Optimize(json& t) { return t["trajectory"]["optimize"]; }
+json& Waypoint(json& t, int i) { return Optimize(t)["waypoints"][i]; }
+
+std::function<std::string()> EditOptimize(std::function<void(json&)> edit) {
+  return Edit(OptimizeTask, std::move(edit));
+}
 
 json Numbers(std::size_t n, double value) { return json(std::vector<double>(n, value)); }
 
@@ -281,6 +291,156 @@ const std::vector<InvalidCase>& Cases() {
        Edit([] { return SamplesTask(8); }, [](json& t) { Samples(t)["max_harmonic"] = 0; }),
        "out_of_range", "/trajectory/samples/max_harmonic"},
 
+      // trajectory.optimize: the co-optimisation's waypoints, limits and solver settings.
+      {"OptimizeMissingPeriod", EditOptimize([](json& t) { Optimize(t).erase("period"); }),
+       "missing_field", "/trajectory/optimize/period"},
+      {"OptimizePeriodZero", EditOptimize([](json& t) { Optimize(t)["period"] = 0.0; }),
+       "invalid_value", "/trajectory/optimize/period"},
+      {"OptimizeTypo", EditOptimize([](json& t) {
+         Optimize(t)["waypoint"] = Optimize(t)["waypoints"];
+         Optimize(t).erase("waypoints");
+       }),
+       "unknown_field", "/trajectory/optimize/waypoint"},
+      {"OptimizeMissingWaypoints", EditOptimize([](json& t) { Optimize(t).erase("waypoints"); }),
+       "missing_field", "/trajectory/optimize/waypoints"},
+      {"OptimizeNoWaypoints",
+       EditOptimize([](json& t) { Optimize(t)["waypoints"] = json::array(); }), "invalid_value",
+       "/trajectory/optimize/waypoints"},
+      {"OptimizeTooManyWaypoints", EditOptimize([](json& t) {
+         json many = json::array();
+         for (int i = 0; i <= kMaxWaypoints; ++i) {
+           many.push_back({{"time", 0.05 * i}, {"q", {1.0, 0.01 * i}}});
+         }
+         Optimize(t)["waypoints"] = many;
+       }),
+       "too_large", "/trajectory/optimize/waypoints"},
+      {"WaypointIsNumber", EditOptimize([](json& t) { Waypoint(t, 1) = 3.14; }), "type_error",
+       "/trajectory/optimize/waypoints/1"},
+      {"WaypointMissingTime", EditOptimize([](json& t) { Waypoint(t, 0).erase("time"); }),
+       "missing_field", "/trajectory/optimize/waypoints/0/time"},
+      {"WaypointTimeAtPeriod",
+       EditOptimize([](json& t) { Waypoint(t, 1)["time"] = 6.283185307179586; }), "invalid_value",
+       "/trajectory/optimize/waypoints/1/time"},
+      {"WaypointTimeNegative", EditOptimize([](json& t) { Waypoint(t, 0)["time"] = -0.1; }),
+       "invalid_value", "/trajectory/optimize/waypoints/0/time"},
+      {"WaypointWithoutPosition", EditOptimize([](json& t) { Waypoint(t, 0).erase("q"); }),
+       "missing_field", "/trajectory/optimize/waypoints/0"},
+      {"WaypointQWrongLength", EditOptimize([](json& t) { Waypoint(t, 0)["q"] = {1.4}; }),
+       "mismatch", "/trajectory/optimize/waypoints/0/q"},
+      {"WaypointQNotFinite",
+       WithLiteral(
+           OptimizeTask, [](json& t) { Waypoint(t, 1)["q"][0] = "@LITERAL@"; }, "1e999"),
+       "invalid_value", "/trajectory/optimize/waypoints/1/q/0"},
+      {"WaypointQIsString", EditOptimize([](json& t) { Waypoint(t, 1)["q"][1] = "1.7"; }),
+       "type_error", "/trajectory/optimize/waypoints/1/q/1"},
+      {"WaypointQAndPoint", EditOptimize([](json& t) {
+         Waypoint(t, 0)["point"] = {0.1125, 0.069};
+       }),
+       "invalid_value", "/trajectory/optimize/waypoints/0"},
+      {"WaypointElbowMissing", Edit(CartesianTask, [](json& t) { Waypoint(t, 0).erase("elbow"); }),
+       "missing_field", "/trajectory/optimize/waypoints/0/elbow"},
+      {"WaypointElbowUnknown",
+       Edit(CartesianTask, [](json& t) { Waypoint(t, 1)["elbow"] = "left"; }), "invalid_value",
+       "/trajectory/optimize/waypoints/1/elbow"},
+      {"WaypointElbowWithQ", EditOptimize([](json& t) { Waypoint(t, 0)["elbow"] = "up"; }),
+       "invalid_value", "/trajectory/optimize/waypoints/0/elbow"},
+      {"WaypointElbowOnThreeLinks",
+       Edit(ThreeLinkTask, [](json& t) { Waypoint(t, 0)["elbow"] = "down"; }), "invalid_value",
+       "/trajectory/optimize/waypoints/0/elbow"},
+      {"WaypointPointOnOneLink",
+       Edit(OneLinkTask,
+            [](json& t) {
+              Waypoint(t, 0).erase("q");
+              Waypoint(t, 0)["point"] = {0.1, 0.0};
+            }),
+       "invalid_value", "/trajectory/optimize/waypoints/0/point"},
+      {"WaypointPointOfOneNumber",
+       Edit(CartesianTask, [](json& t) { Waypoint(t, 0)["point"] = {0.1}; }), "invalid_value",
+       "/trajectory/optimize/waypoints/0/point"},
+      {"WaypointRestIsString", EditOptimize([](json& t) { Waypoint(t, 0)["rest"] = "yes"; }),
+       "type_error", "/trajectory/optimize/waypoints/0/rest"},
+      {"WaypointUnknownField", EditOptimize([](json& t) { Waypoint(t, 1)["velocity"] = 0.0; }),
+       "unknown_field", "/trajectory/optimize/waypoints/1/velocity"},
+      {"ContradictoryWaypoints", EditOptimize([](json& t) { Waypoint(t, 1)["time"] = 0.0; }),
+       "invalid_value", "/trajectory/optimize/waypoints/1/time"},
+      {"ContradictoryElbows",
+       Edit(CartesianTask,
+            [](json& t) {
+              json again = Waypoint(t, 0);
+              again["elbow"] = "down";
+              Optimize(t)["waypoints"].push_back(again);
+            }),
+       "invalid_value", "/trajectory/optimize/waypoints/2/time"},
+      {"ContradictoryPointAndQ", EditOptimize([](json& t) {
+         Optimize(t)["waypoints"].push_back(
+             {{"time", 0.0}, {"point", {0.0, 0.15}}, {"elbow", "up"}});
+       }),
+       "invalid_value", "/trajectory/optimize/waypoints/2/time"},
+      {"JointLimitsMinAboveMax", EditOptimize([](json& t) {
+         Optimize(t)["joint_limits"] = {{{"min", -3.0}, {"max", 3.0}},
+                                        {{"min", 2.0}, {"max", 2.0}}};
+       }),
+       "invalid_value", "/trajectory/optimize/joint_limits/1/max"},
+      {"JointLimitsCount", EditOptimize([](json& t) {
+         Optimize(t)["joint_limits"] = {{{"min", -3.0}, {"max", 3.0}}};
+       }),
+       "mismatch", "/trajectory/optimize/joint_limits"},
+      {"JointLimitWithoutMax", EditOptimize([](json& t) {
+         Optimize(t)["joint_limits"] = {{{"min", -3.0}, {"max", 3.0}}, {{"min", -3.0}}};
+       }),
+       "missing_field", "/trajectory/optimize/joint_limits/1/max"},
+      {"TorqueLimitZero", EditOptimize([](json& t) {
+         Optimize(t)["torque_limit"] = {0.0, 1.0};
+       }),
+       "invalid_value", "/trajectory/optimize/torque_limit/0"},
+      {"TorqueLimitUnsupported",
+       EditOptimize([](json& t) { Optimize(t)["torque_limit"] = {nullptr, 2.0}; }),
+       "unsupported", "/trajectory/optimize/torque_limit/1"},
+      {"SpeedLimitUnsupported",
+       EditOptimize([](json& t) { Optimize(t)["speed_limit"] = {5.0, nullptr}; }),
+       "unsupported", "/trajectory/optimize/speed_limit/0"},
+      {"TorqueLimitCount", EditOptimize([](json& t) { Optimize(t)["torque_limit"] = {1.0}; }),
+       "mismatch", "/trajectory/optimize/torque_limit"},
+      {"SpeedLimitNegative", EditOptimize([](json& t) {
+         Optimize(t)["speed_limit"] = {nullptr, -2.0};
+       }),
+       "invalid_value", "/trajectory/optimize/speed_limit/1"},
+      {"HarmonicsZero", EditOptimize([](json& t) { Optimize(t)["harmonics"] = 0; }),
+       "invalid_value", "/trajectory/optimize/harmonics"},
+      {"HarmonicsAboveTheLimit",
+       EditOptimize([](json& t) { Optimize(t)["harmonics"] = kMaxOptimizeHarmonics + 1; }),
+       "too_large", "/trajectory/optimize/harmonics"},
+      {"HarmonicsFraction", EditOptimize([](json& t) { Optimize(t)["harmonics"] = 2.5; }),
+       "type_error", "/trajectory/optimize/harmonics"},
+      {"MaxHarmonicsBelowHarmonics", EditOptimize([](json& t) {
+         Optimize(t)["harmonics"] = 5;
+         Optimize(t)["max_harmonics"] = 3;
+       }),
+       "invalid_value", "/trajectory/optimize/max_harmonics"},
+      {"MaxHarmonicsAboveTheLimit",
+       EditOptimize([](json& t) { Optimize(t)["max_harmonics"] = 51; }), "too_large",
+       "/trajectory/optimize/max_harmonics"},
+      {"OptimizeSamplesTooFew", EditOptimize([](json& t) { Optimize(t)["samples"] = 8; }),
+       "invalid_value", "/trajectory/optimize/samples"},
+      {"SolverIsArray", EditOptimize([](json& t) { Optimize(t)["solver"] = json::array(); }),
+       "type_error", "/trajectory/optimize/solver"},
+      {"SolverToleranceOne", EditOptimize([](json& t) {
+         Optimize(t)["solver"] = {{"tolerance", 1}};
+       }),
+       "invalid_value", "/trajectory/optimize/solver/tolerance"},
+      {"SolverMaxIterationsZero", EditOptimize([](json& t) {
+         Optimize(t)["solver"] = {{"max_iterations", 0}};
+       }),
+       "invalid_value", "/trajectory/optimize/solver/max_iterations"},
+      {"SolverTimeLimitAboveADay", EditOptimize([](json& t) {
+         Optimize(t)["solver"] = {{"time_limit", 86401}};
+       }),
+       "invalid_value", "/trajectory/optimize/solver/time_limit"},
+      {"SolverTypo", EditOptimize([](json& t) {
+         Optimize(t)["solver"] = {{"max_iter", 10}};
+       }),
+       "unknown_field", "/trajectory/optimize/solver/max_iter"},
+
       // Absurd sizes.
       {"TooManyLinks", EditContract([](json& t) {
          for (int i = 0; i < 31; ++i) t["robot"]["links"].push_back(Link(t, 0));
@@ -366,6 +526,37 @@ TEST(InvalidTaskMessageTest, SaysWhatWasExpectedAndWhatCame) {
   ASSERT_TRUE(parsed.error);
   EXPECT_NE(parsed.error->message.find(">= 0"), std::string::npos) << parsed.error->message;
   EXPECT_NE(parsed.error->message.find("-0.25"), std::string::npos) << parsed.error->message;
+}
+
+TEST(InvalidTaskMessageTest, ContradictoryWaypointsNameBoth) {
+  json task = OptimizeTask();
+  Waypoint(task, 1)["time"] = 0.0;
+  const ParsedTask parsed = ParseTask(task.dump());
+  ASSERT_TRUE(parsed.error);
+  const std::string& message = parsed.error->message;
+  EXPECT_NE(message.find("contradictory waypoints"), std::string::npos) << message;
+  EXPECT_NE(message.find("waypoints 0 and 1"), std::string::npos) << message;
+  EXPECT_NE(message.find("[1.4, -1.7]"), std::string::npos) << message;
+}
+
+TEST(InvalidTaskMessageTest, PointOnOneLinkSaysGiveQ) {
+  json task = OneLinkTask();
+  Waypoint(task, 1).erase("q");
+  Waypoint(task, 1)["point"] = {0.0, 0.1};
+  const ParsedTask parsed = ParseTask(task.dump());
+  ASSERT_TRUE(parsed.error);
+  EXPECT_EQ(parsed.error->path, "/trajectory/optimize/waypoints/1/point");
+  EXPECT_NE(parsed.error->message.find("\"q\""), std::string::npos) << parsed.error->message;
+}
+
+TEST(InvalidTaskMessageTest, ElbowOnThreeLinksExplains) {
+  json task = ThreeLinkTask();
+  Waypoint(task, 1)["elbow"] = "up";
+  const ParsedTask parsed = ParseTask(task.dump());
+  ASSERT_TRUE(parsed.error);
+  EXPECT_NE(parsed.error->message.find("two-link arms only"), std::string::npos)
+      << parsed.error->message;
+  EXPECT_NE(parsed.error->message.find("3 links"), std::string::npos) << parsed.error->message;
 }
 
 TEST(InvalidTaskMessageTest, TooFewSamplesForHarmonicExplains) {

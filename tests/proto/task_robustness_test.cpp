@@ -15,14 +15,17 @@ namespace springtune::proto {
 namespace {
 
 using nlohmann::json;
+using testing::CartesianTask;
 using testing::ContractTask;
 using testing::kContractExample;
+using testing::OptimizeTask;
 using testing::SamplesTask;
+using testing::ThreeLinkTask;
 
 const std::set<std::string>& KnownCodes() {
   static const std::set<std::string> codes = {"parse_error",   "type_error",    "unknown_field",
                                               "missing_field", "invalid_value", "mismatch",
-                                              "too_large",     "out_of_range"};
+                                              "too_large",     "out_of_range",  "unsupported"};
   return codes;
 }
 
@@ -87,6 +90,38 @@ TEST(TaskRobustnessTest, EveryFieldReplacedByEveryKindOfValue) {
       ExpectAnswer(edited.dump());
     }
   }
+}
+
+TEST(TaskRobustnessTest, EveryOptimizeFieldReplacedByEveryKindOfValue) {
+  const json values[] = {
+      nullptr,       true, -1, 0, 2.5, "x", json::array(), json::object(), json::array({1, 2, 3}),
+      json{{"a", 1}}};
+  for (json base : {OptimizeTask(), CartesianTask(), ThreeLinkTask()}) {
+    base["trajectory"]["optimize"]["joint_limits"] =
+        json::array({{{"min", -3}, {"max", 3}}, {{"min", -3}, {"max", 3}}});
+    if (base["robot"]["links"].size() == 3) {
+      base["trajectory"]["optimize"]["joint_limits"].push_back({{"min", -3}, {"max", 3}});
+    }
+    base["trajectory"]["optimize"]["torque_limit"] = json::array();
+    for (std::size_t j = 0; j < base["robot"]["links"].size(); ++j) {
+      base["trajectory"]["optimize"]["torque_limit"].push_back(nullptr);
+    }
+    base["trajectory"]["optimize"]["solver"] = {{"max_iterations", 10}, {"tolerance", 1e-6}};
+    const json flat = base["trajectory"].flatten();
+    for (const auto& item : flat.items()) {
+      const json::json_pointer pointer("/trajectory" + item.key());
+      for (const json& v : values) {
+        json edited = base;
+        edited[pointer] = v;
+        ExpectAnswer(edited.dump());
+      }
+    }
+  }
+}
+
+TEST(TaskRobustnessTest, EveryPrefixOfAnOptimizeTask) {
+  const std::string text = CartesianTask().dump();
+  for (std::size_t n = 0; n < text.size(); ++n) ExpectAnswer(text.substr(0, n));
 }
 
 TEST(TaskRobustnessTest, DeepNestingIsRefusedNotRecursed) {

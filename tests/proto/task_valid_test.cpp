@@ -1,5 +1,6 @@
 // Valid task documents: the contract's example read field by field, the defaults, samples
-// converted to a Fourier series, and every file of examples/.
+// converted to a Fourier series, optimised trajectories (joint and Cartesian waypoints, limits,
+// solver settings), and every file of examples/.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,10 +17,14 @@ namespace springtune::proto {
 namespace {
 
 using nlohmann::json;
+using testing::CartesianTask;
 using testing::ContractTask;
 using testing::kContractExample;
+using testing::OneLinkTask;
+using testing::OptimizeTask;
 using testing::PeaTask;
 using testing::SamplesTask;
+using testing::ThreeLinkTask;
 
 Task ParseOk(const std::string& text) {
   ParsedTask parsed = ParseTask(text);
@@ -68,7 +73,7 @@ TEST(ValidTaskTest, ContractExampleParsesWithItsValues) {
   EXPECT_DOUBLE_EQ(task.trajectory.sin_coeff(0, 0), 0.0);
   EXPECT_DOUBLE_EQ(task.trajectory.sin_coeff(1, 0), 0.0);
   EXPECT_EQ(task.output_samples, 256);
-  EXPECT_TRUE(task.optimize.is_null());
+  EXPECT_TRUE(task.optimize_task.waypoints.empty());
 }
 
 TEST(ValidTaskTest, DefaultsWhenOptionalPartsAreLeftOut) {
@@ -178,15 +183,130 @@ TEST(ValidTaskTest, FewestSamplesForTheHighestHarmonic) {
   EXPECT_EQ(task.trajectory.harmonics(), 3);
 }
 
-TEST(ValidTaskTest, OptimizeIsKeptRaw) {
-  json doc = ContractTask();
-  const json optimize = {{"period", 6.283185307179586},
-                         {"waypoints", {{{"time", 0.0}, {"q", {1.4, -1.7}}, {"rest", true}}}}};
-  doc["trajectory"] = {{"optimize", optimize}};
-  const Task task = ParseOk(doc.dump());
+TEST(ValidTaskTest, TableThreeOptimizeTask) {
+  const Task task = ParseOk(OptimizeTask().dump());
   EXPECT_EQ(task.kind, Task::Kind::kOptimize);
-  EXPECT_EQ(task.optimize, optimize);
   EXPECT_STREQ(ToString(task.kind), "optimize");
+  EXPECT_EQ(task.trajectory.dof(), 0);  // the optimiser chooses it
+  const TrajectoryTask& t = task.optimize_task;
+  EXPECT_DOUBLE_EQ(t.period, 2.0 * testing::kPi);
+  ASSERT_EQ(t.waypoints.size(), 2u);
+  EXPECT_EQ(t.waypoints[0].time, 0.0);
+  EXPECT_DOUBLE_EQ(t.waypoints[1].time, testing::kPi);
+  ASSERT_TRUE(t.waypoints[0].q.has_value());
+  ASSERT_TRUE(t.waypoints[1].q.has_value());
+  EXPECT_EQ(*t.waypoints[0].q, Eigen::Vector2d(1.4, -1.7));
+  EXPECT_EQ(*t.waypoints[1].q, Eigen::Vector2d(1.6, 1.7));
+  for (const Waypoint& w : t.waypoints) {
+    EXPECT_FALSE(w.point.has_value());
+    EXPECT_TRUE(w.rest);
+  }
+  EXPECT_TRUE(t.joint_limits.empty());
+  EXPECT_TRUE(t.torque_limit.empty());
+  EXPECT_TRUE(t.speed_limit.empty());
+
+  // The defaults of the optimiser.
+  const OptimizeOptions defaults;
+  const OptimizeOptions& o = task.optimize_options;
+  EXPECT_EQ(o.harmonics, 0);  // automatic
+  EXPECT_EQ(o.max_harmonics, 10);
+  EXPECT_EQ(o.max_iterations, 500);
+  EXPECT_EQ(o.tolerance, 1e-8);
+  EXPECT_EQ(o.time_limit_s, 120.0);
+  EXPECT_EQ(o.samples, 0);
+  EXPECT_EQ(o.min_improvement, defaults.min_improvement);
+  EXPECT_FALSE(o.on_iteration);
+  EXPECT_TRUE(o.Validate().empty());
+  // The stiffness options are read as for every other kind.
+  EXPECT_EQ(task.stiffness_options.sweep_points, 64);
+}
+
+TEST(ValidTaskTest, CartesianWaypointsOfATwoLinkArm) {
+  json doc = CartesianTask();
+  doc["trajectory"]["optimize"]["waypoints"][1]["elbow"] = "down";
+  doc["trajectory"]["optimize"]["waypoints"][1].erase("rest");
+  const Task task = ParseOk(doc.dump());
+  const std::vector<Waypoint>& w = task.optimize_task.waypoints;
+  ASSERT_EQ(w.size(), 2u);
+  ASSERT_TRUE(w[0].point.has_value());
+  EXPECT_FALSE(w[0].q.has_value());
+  EXPECT_EQ((*w[0].point)[0], 0.1125);
+  EXPECT_EQ((*w[0].point)[1], 0.069);
+  EXPECT_EQ(w[0].elbow, Elbow::kUp);
+  EXPECT_TRUE(w[0].rest);
+  EXPECT_EQ(w[1].elbow, Elbow::kDown);
+  EXPECT_FALSE(w[1].rest);  // rest defaults to false
+}
+
+TEST(ValidTaskTest, ThreeLinkArmWithPointWaypoints) {
+  const Task task = ParseOk(ThreeLinkTask().dump());
+  EXPECT_EQ(task.arm.dof(), 3);
+  const TrajectoryTask& t = task.optimize_task;
+  ASSERT_EQ(t.waypoints.size(), 2u);
+  for (const Waypoint& w : t.waypoints) {
+    ASSERT_TRUE(w.point.has_value());
+    EXPECT_FALSE(w.q.has_value());
+  }
+  EXPECT_EQ((*t.waypoints[1].point)[1], 0.25);
+  ASSERT_EQ(t.joint_limits.size(), 3u);
+  EXPECT_EQ(t.joint_limits[2].min, -3.0);
+  EXPECT_EQ(t.joint_limits[2].max, 3.0);
+}
+
+TEST(ValidTaskTest, OneLinkWaypointsInQ) {
+  const Task task = ParseOk(OneLinkTask().dump());
+  const std::vector<Waypoint>& w = task.optimize_task.waypoints;
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_EQ((*w[1].q)(0), -0.5);
+  EXPECT_TRUE(w[0].rest);
+  EXPECT_FALSE(w[1].rest);
+}
+
+TEST(ValidTaskTest, OptimizeLimitsAndSolverSettings) {
+  json doc = OptimizeTask();
+  json& o = doc["trajectory"]["optimize"];
+  o["joint_limits"] = json::parse(R"([{"min": -3.2, "max": 3.2}, {"min": -2, "max": 2.5}])");
+  o["torque_limit"] = {nullptr, nullptr};  // null: no limit (finite ones: unsupported yet)
+  o["speed_limit"] = {nullptr, nullptr};
+  o["harmonics"] = 3;
+  o["samples"] = 128.0;  // an integer
+  o["solver"] = {{"max_iterations", 50}, {"tolerance", 1e-6}, {"time_limit", 7.5}};
+  Task task = ParseOk(doc.dump());
+  const TrajectoryTask& t = task.optimize_task;
+  ASSERT_EQ(t.joint_limits.size(), 2u);
+  EXPECT_EQ(t.joint_limits[1].min, -2.0);
+  EXPECT_EQ(t.joint_limits[1].max, 2.5);
+  EXPECT_EQ(t.torque_limit, (std::vector<double>{kInfinity, kInfinity}));
+  EXPECT_EQ(t.speed_limit, (std::vector<double>{kInfinity, kInfinity}));
+  EXPECT_EQ(task.optimize_options.harmonics, 3);
+  EXPECT_EQ(task.optimize_options.max_harmonics, 10);
+  EXPECT_EQ(task.optimize_options.samples, 128);
+  EXPECT_EQ(task.optimize_options.max_iterations, 50);
+  EXPECT_EQ(task.optimize_options.tolerance, 1e-6);
+  EXPECT_EQ(task.optimize_options.time_limit_s, 7.5);
+
+  // A fixed harmonic count above the default cap raises the cap with it.
+  o["harmonics"] = 12;
+  task = ParseOk(doc.dump());
+  EXPECT_EQ(task.optimize_options.harmonics, 12);
+  EXPECT_EQ(task.optimize_options.max_harmonics, 12);
+  EXPECT_TRUE(task.optimize_options.Validate().empty());
+
+  o.erase("harmonics");
+  o["max_harmonics"] = 4;
+  task = ParseOk(doc.dump());
+  EXPECT_EQ(task.optimize_options.harmonics, 0);
+  EXPECT_EQ(task.optimize_options.max_harmonics, 4);
+}
+
+TEST(ValidTaskTest, AgreeingWaypointsAtTheSameTime) {
+  json doc = OptimizeTask();
+  json& w = doc["trajectory"]["optimize"]["waypoints"];
+  w[0]["q"] = {0.0, 0.0};  // the end effector at (0.2, 0)
+  w.push_back({{"time", 0.0}, {"q", {0.0, 0.0}}});
+  w.push_back({{"time", 0.0}, {"point", {0.2, 0.0}}, {"elbow", "up"}});
+  const Task task = ParseOk(doc.dump());
+  EXPECT_EQ(task.optimize_task.waypoints.size(), 4u);
 }
 
 TEST(ValidTaskTest, JtWithMotorsOnEveryJoint) {

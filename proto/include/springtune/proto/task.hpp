@@ -13,6 +13,7 @@
 #include "springtune/core/model.hpp"
 #include "springtune/core/stiffness_solver.hpp"
 #include "springtune/core/trajectory.hpp"
+#include "springtune/core/trajectory_optimizer.hpp"
 #include "springtune/proto/error.hpp"
 
 namespace springtune::proto {
@@ -32,6 +33,15 @@ inline constexpr int kMaxIntegrationSamples = 1 << 20;
 inline constexpr double kMinTolerance = 1e-14;
 inline constexpr double kMaxTolerance = 1e-3;
 inline constexpr int kMaxNestingDepth = 64;  // of the JSON text, to keep every walk shallow
+// trajectory.optimize
+inline constexpr int kMaxWaypoints = 100;
+inline constexpr int kMaxOptimizeHarmonics = 50;
+inline constexpr int kMinOptimizeSamples = 16;
+inline constexpr int kMaxOptimizeSamples = 1 << 16;
+inline constexpr int kMaxSolverIterations = 100000;
+inline constexpr double kMinSolverTolerance = 1e-12;
+inline constexpr double kMaxSolverTolerance = 1e-2;
+inline constexpr double kMaxTimeLimit = 86400.0;  // s
 
 struct Task {
   enum class Kind { kFourier, kSamples, kOptimize };
@@ -42,12 +52,14 @@ struct Task {
   springtune::CostIndex index = springtune::CostIndex::kJ2;
   Kind kind = Kind::kFourier;
   // The trajectory for kFourier and kSamples (samples are converted with FourierFromSamples);
-  // empty for kOptimize.
+  // empty for kOptimize (the optimiser chooses it).
   springtune::FourierTrajectory trajectory;
   int output_samples = 256;
   springtune::StiffnessOptions stiffness_options;
-  // kOptimize only: the raw "optimize" object, validated by the co-optimisation's parser.
-  nlohmann::json optimize;
+  // kOptimize only: the waypoints and limits, and how the optimiser runs (on_iteration is left
+  // empty: the caller sets it).
+  springtune::TrajectoryTask optimize_task;
+  springtune::OptimizeOptions optimize_options;
 };
 
 // Exactly one of the two is set.
