@@ -20,5 +20,10 @@ for e in d["comparison"]:
     cells = "  ".join(f"{k}={'-' if idx[k] is None else f'{idx[k]:.4g}'}" for k in ("J1", "J2", "JT"))
     print(f"   {e['label']:<14} {cells}")
 print(f"   savings vs rigid: {100 * d['savings_vs_rigid']:.1f} %")
+s = d["solver"]
+if "sinusoid_objective" in s:
+    print(f"   optimised: {s['status']}, {s['harmonics']} harmonics, {s['iterations']} iterations,"
+          f" {s['time_ms']:.0f} ms; {100 * (1 - s['objective'] / s['sinusoid_objective']):.1f} %"
+          f" less {d['index']} than the best sinusoid")
 PY
 done
