@@ -1,6 +1,7 @@
 // The co-optimisation objective and its exact gradient (cooptimization_objective.hpp).
 #include "cooptimization_objective.hpp"
 
+#include <Eigen/LU>
 #include <cmath>
 #include <stdexcept>
 
@@ -21,6 +22,10 @@ double SmoothLoss(double x, double eta, double eps) {
 }
 double SmoothLossSlope(double x, double eta, double eps) {
   return eta + (1.0 - eta) * 0.5 * (1.0 + x / std::sqrt(x * x + eps * eps));
+}
+double SmoothLossCurvature(double x, double eta, double eps) {
+  const double r = std::sqrt(x * x + eps * eps);
+  return (1.0 - eta) * 0.5 * eps * eps / (r * r * r);
 }
 
 }  // namespace
@@ -199,6 +204,45 @@ double CoOptimizationObjective::JointValue(const JointSignals& s, int joint, Spr
   return w * value;
 }
 
+void CoOptimizationObjective::DynamicsJacobian(const Kinematics& kin, Eigen::MatrixXd* dyn) const {
+  // Forward mode, five directions (q_k^(0..4)) per pass over joint k. Row m·3n + 3j + s holds
+  // the derivatives of f_j (s = 0), ḟ_j (1), f̈_j (2) at sample m; column 5k + r: by q_k^(r).
+  const int n = dof();
+  const int M = kin.samples();
+  dyn->resize(static_cast<Eigen::Index>(3) * n * M, 5 * n);
+  using D5 = Dual<5>;
+  using T = Taylor<2, D5>;
+  DynamicsData<T> data(arm_);
+  std::vector<T> q(n), dq(n), ddq(n), f(n);
+  for (int m = 0; m < M; ++m) {
+    for (int k = 0; k < n; ++k) {
+      for (int j = 0; j < n; ++j) {
+        q[j].c = {D5(kin.d[0](j, m)), D5(kin.d[1](j, m)), D5(0.5 * kin.d[2](j, m))};
+        dq[j].c = {D5(kin.d[1](j, m)), D5(kin.d[2](j, m)), D5(0.5 * kin.d[3](j, m))};
+        ddq[j].c = {D5(kin.d[2](j, m)), D5(kin.d[3](j, m)), D5(0.5 * kin.d[4](j, m))};
+      }
+      // Seeds: q_k^(r) enters q.c[r], dq.c[r−1], ddq.c[r−2] with the Taylor factor 1/2 on c[2].
+      q[k].c[0].d[0] = 1.0;
+      q[k].c[1].d[1] = 1.0;
+      dq[k].c[0].d[1] = 1.0;
+      q[k].c[2].d[2] = 0.5;
+      dq[k].c[1].d[2] = 1.0;
+      ddq[k].c[0].d[2] = 1.0;
+      dq[k].c[2].d[3] = 0.5;
+      ddq[k].c[1].d[3] = 1.0;
+      ddq[k].c[2].d[4] = 0.5;
+      InverseDynamics(arm_, data, q.data(), dq.data(), ddq.data(), f.data());
+      for (int j = 0; j < n; ++j) {
+        for (int r = 0; r < 5; ++r) {
+          (*dyn)(m * 3 * n + 3 * j, 5 * k + r) = f[j].c[0].d[r];
+          (*dyn)(m * 3 * n + 3 * j + 1, 5 * k + r) = f[j].c[1].d[r];
+          (*dyn)(m * 3 * n + 3 * j + 2, 5 * k + r) = 2.0 * f[j].c[2].d[r];
+        }
+      }
+    }
+  }
+}
+
 double CoOptimizationObjective::Evaluate(const Eigen::VectorXd& x, Eigen::VectorXd* grad,
                                          std::vector<SpringSetting>* springs,
                                          Eigen::MatrixXd* hessian) const {
@@ -229,39 +273,21 @@ double CoOptimizationObjective::Evaluate(const Eigen::VectorXd& x, Eigen::Vector
     S[1].row(j) += partials[j].dq.transpose();
     S[2].row(j) += partials[j].ddq.transpose();
   }
-  // Dynamics Jacobian by forward mode, five directions (q_k^(0..4)) per pass over joint k.
-  using D5 = Dual<5>;
-  using T = Taylor<2, D5>;
-  DynamicsData<T> data(arm_);
-  std::vector<T> q(n), dq(n), ddq(n), f(n);
+  Eigen::MatrixXd dyn;
+  DynamicsJacobian(kin, &dyn);
   for (int m = 0; m < M; ++m) {
     for (int k = 0; k < n; ++k) {
-      for (int j = 0; j < n; ++j) {
-        q[j].c = {D5(kin.d[0](j, m)), D5(kin.d[1](j, m)), D5(0.5 * kin.d[2](j, m))};
-        dq[j].c = {D5(kin.d[1](j, m)), D5(kin.d[2](j, m)), D5(0.5 * kin.d[3](j, m))};
-        ddq[j].c = {D5(kin.d[2](j, m)), D5(kin.d[3](j, m)), D5(0.5 * kin.d[4](j, m))};
-      }
-      // Seeds: q_k^(r) enters q.c[r], dq.c[r−1], ddq.c[r−2] with the Taylor factor 1/2 on c[2].
-      q[k].c[0].d[0] = 1.0;
-      q[k].c[1].d[1] = 1.0;
-      dq[k].c[0].d[1] = 1.0;
-      q[k].c[2].d[2] = 0.5;
-      dq[k].c[1].d[2] = 1.0;
-      ddq[k].c[0].d[2] = 1.0;
-      dq[k].c[2].d[3] = 0.5;
-      ddq[k].c[1].d[3] = 1.0;
-      ddq[k].c[2].d[4] = 0.5;
-      InverseDynamics(arm_, data, q.data(), dq.data(), ddq.data(), f.data());
       for (int r = 0; r < 5; ++r) {
         double acc = 0.0;
         for (int j = 0; j < n; ++j) {
-          acc += partials[j].f(m) * f[j].c[0].d[r] + partials[j].df(m) * f[j].c[1].d[r] +
-                 partials[j].ddf(m) * 2.0 * f[j].c[2].d[r];
+          const double df = dyn(m * 3 * n + 3 * j, 5 * k + r);
+          const double ddf = dyn(m * 3 * n + 3 * j + 1, 5 * k + r);
+          const double dddf = dyn(m * 3 * n + 3 * j + 2, 5 * k + r);
+          acc += partials[j].f(m) * df + partials[j].df(m) * ddf + partials[j].ddf(m) * dddf;
           if (gauss_newton) {
             const double Jm = actuation_.joints[j].motor_inertia;
-            dtau[j](m, 5 * k + r) =
-                f[j].c[0].d[r] + partials[j].u * Jm * 2.0 * f[j].c[2].d[r];
-            domega[j](m, 5 * k + r) = partials[j].u * f[j].c[1].d[r];
+            dtau[j](m, 5 * k + r) = df + partials[j].u * Jm * dddf;
+            domega[j](m, 5 * k + r) = partials[j].u * ddf;
           }
         }
         S[r](k, m) += acc;
@@ -305,6 +331,137 @@ double CoOptimizationObjective::Evaluate(const Eigen::VectorXd& x, Eigen::Vector
     }
   }
   return total;
+}
+
+CoOptimizationObjective::MotorMotionJacobian CoOptimizationObjective::MotorMotionWithJacobian(
+    const Eigen::VectorXd& x) const {
+  const int n = dof();
+  const int M = samples_;
+  const int P = coefficients_per_joint();
+  const int N = num_coefficients();
+  const Kinematics kin = KinematicsOf(x);
+  const LoadProfile load = ComputeLoad(arm_, kin);
+  Eigen::MatrixXd dyn;
+  DynamicsJacobian(kin, &dyn);
+  // Jacobian of q_j^(r) on the grid, and of f_j^(s) (s = 0, 1, 2).
+  auto q_jac = [&](int j, int r) {
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(M, N);
+    J.middleCols(j * P, P) = basis_[r];
+    return J;
+  };
+  auto f_jac = [&](int j, int sdx) {
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(M, N);
+    Eigen::VectorXd col(M);
+    for (int k = 0; k < n; ++k) {
+      for (int r = 0; r < 5; ++r) {
+        for (int m = 0; m < M; ++m) col(m) = dyn(m * 3 * n + 3 * j + sdx, 5 * k + r);
+        J.middleCols(k * P, P) += col.asDiagonal() * basis_[r];
+      }
+    }
+    return J;
+  };
+  MotorMotionJacobian out;
+  const double w = period_ / M;
+  for (int j = 0; j < n; ++j) {
+    const JointActuator& a = actuation_.joints[j];
+    const JointSignals s = ExtractJoint(kin, load, j, a.motor_inertia);
+    SpringSetting spring;
+    Partials pj;
+    JointValue(s, j, &spring, &pj);
+    const double Jm = a.motor_inertia;
+    // The index's integrand γ τ² + ℓ(P) and the derivatives of ℓ at each sample.
+    double gamma = 0.0;
+    Eigen::VectorXd power = pj.tau.cwiseProduct(pj.omega), l1(M), l2(M);
+    for (int m = 0; m < M; ++m) {
+      switch (index_) {
+        case CostIndex::kJ2: gamma = 1.0; l1(m) = 0.0; l2(m) = 0.0; break;
+        case CostIndex::kJ1: l1(m) = 2.0 * power(m); l2(m) = 2.0; break;
+        case CostIndex::kJT:
+          gamma = a.motor->copper_weight();
+          l1(m) = SmoothLossSlope(power(m), a.motor->recovery, epsilon_);
+          l2(m) = SmoothLossCurvature(power(m), a.motor->recovery, epsilon_);
+          break;
+      }
+    }
+    const Eigen::MatrixXd Jf = f_jac(j, 0), Jdf = f_jac(j, 1), Jddf = f_jac(j, 2);
+    const Eigen::MatrixXd Jdq = q_jac(j, 1);
+    Eigen::MatrixXd Jtau = Jm * q_jac(j, 2) + Jf;
+    Eigen::MatrixXd Jomega = Jdq;
+    if (actuation_.type == ActuatorType::kSea) {
+      const double u = pj.u;
+      Jtau += (u * Jm) * Jddf;
+      Jomega += u * Jdf;
+      const Eigen::MatrixXd Jb = Jm * Jddf;
+      const double lo = std::isfinite(a.k_max) ? 1.0 / a.k_max : 0.0;
+      const double hi = 1.0 / a.k_min;
+      if (u > lo && u < hi) {
+        Eigen::RowVectorXd phi_ux = Eigen::RowVectorXd::Zero(N);
+        double phi_uu = 0.0;
+        for (int m = 0; m < M; ++m) {
+          const double tau = pj.tau(m), om = pj.omega(m), b = s.b(m), df = s.df(m);
+          const double Pu = b * om + tau * df;
+          const double h_tau = 2.0 * gamma * b + l2(m) * om * Pu + l1(m) * df;
+          const double h_om = l2(m) * tau * Pu + l1(m) * b;
+          const double h_b = 2.0 * gamma * tau + l1(m) * om;
+          const double h_df = l1(m) * tau;
+          phi_ux += w * (h_tau * Jtau.row(m) + h_om * Jomega.row(m) + h_b * Jb.row(m) +
+                         h_df * Jdf.row(m));
+          phi_uu += w * (2.0 * gamma * b * b + l2(m) * Pu * Pu + l1(m) * 2.0 * b * df);
+        }
+        if (phi_uu > 0.0) {
+          const Eigen::RowVectorXd du = -phi_ux / phi_uu;
+          Jtau += s.b * du;
+          Jomega += s.df * du;
+        }
+      }
+    } else {  // PEA: τ = a + K q − p, ω = q̇; θ = (K, p)
+      const double K = pj.K;
+      const double p = K * spring.preload;
+      const Eigen::MatrixXd Jq = q_jac(j, 0);
+      Jtau += K * Jq;
+      Eigen::Matrix2d H = Eigen::Matrix2d::Zero();
+      Eigen::MatrixXd Hx = Eigen::MatrixXd::Zero(2, N);
+      for (int m = 0; m < M; ++m) {
+        const double tau = pj.tau(m), dq = s.dq(m);
+        const Eigen::Vector2d v(s.q(m), -1.0);
+        const double g = 2.0 * gamma * tau + l1(m) * dq;
+        const double g_tau = 2.0 * gamma + l2(m) * dq * dq;
+        const double g_dq = l2(m) * tau * dq + l1(m);
+        H += w * g_tau * v * v.transpose();
+        Hx += w * v * (g_tau * Jtau.row(m) + g_dq * Jdq.row(m));
+        Hx.row(0) += w * g * Jq.row(m);
+      }
+      const bool k_fixed = K <= a.k_min || K >= a.k_max;
+      const double scale = 1e-12 * (1.0 + std::fabs(p));
+      const bool at_min = K > 0.0 && std::fabs(p - K * a.preload_min) <= scale;
+      const bool at_max = K > 0.0 && std::fabs(p - K * a.preload_max) <= scale;
+      Eigen::RowVectorXd dK = Eigen::RowVectorXd::Zero(N), dp = Eigen::RowVectorXd::Zero(N);
+      if (!k_fixed && !at_min && !at_max) {
+        const Eigen::Matrix2d Hi = H.inverse();
+        if (Hi.allFinite()) {
+          const Eigen::MatrixXd d = -Hi * Hx;
+          dK = d.row(0);
+          dp = d.row(1);
+        }
+      } else if (k_fixed && !at_min && !at_max && K > 0.0) {
+        if (H(1, 1) > 0.0) dp = -Hx.row(1) / H(1, 1);
+      } else if (!k_fixed && (at_min || at_max)) {
+        const double qe = at_min ? a.preload_min : a.preload_max;
+        const Eigen::Vector2d d(1.0, qe);
+        const double hdd = d.dot(H * d);
+        if (hdd > 0.0) {
+          dK = -(d.transpose() * Hx) / hdd;
+          dp = qe * dK;
+        }
+      }
+      Jtau += s.q * dK - Eigen::VectorXd::Ones(M) * dp;
+    }
+    out.tau.push_back(pj.tau);
+    out.omega.push_back(pj.omega);
+    out.dtau.push_back(std::move(Jtau));
+    out.domega.push_back(std::move(Jomega));
+  }
+  return out;
 }
 
 }  // namespace springtune::internal

@@ -61,6 +61,16 @@ class CoOptimizationObjective {
   // worse.) JT has no such form: L-BFGS there.
   bool has_gauss_newton() const { return index_ != CostIndex::kJT; }
 
+  // Motor torque τ_j and speed ω_j on the grid at the optimal springs, with their total
+  // derivatives by x (samples × n(2H + 1) per joint). The springs move with x: where K̂ is
+  // interior, the implicit function theorem on the inner optimality condition gives
+  // ∂θ̂/∂x = −φ_θθ⁻¹ φ_θx (θ = u for an SEA, (K, p) for a PEA, reduced to the free ones).
+  struct MotorMotionJacobian {
+    std::vector<Eigen::VectorXd> tau, omega;
+    std::vector<Eigen::MatrixXd> dtau, domega;
+  };
+  MotorMotionJacobian MotorMotionWithJacobian(const Eigen::VectorXd& x) const;
+
  private:
   // Per joint and sample, the partials of the weighted integrand with respect to the
   // joint's signals.
@@ -73,6 +83,7 @@ class CoOptimizationObjective {
   double JointValue(const JointSignals& s, int joint, SpringSetting* spring,
                     Partials* partials) const;
   Kinematics KinematicsOf(const Eigen::VectorXd& x) const;
+  void DynamicsJacobian(const Kinematics& kin, Eigen::MatrixXd* dyn) const;
 
   ArmModel arm_;
   Actuation actuation_;

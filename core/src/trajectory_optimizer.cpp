@@ -101,12 +101,20 @@ class CoOptimizationNlp : public NlpProblem {
     for (std::size_t i = 0; i < wps.size(); ++i) {
       if (wps[i].point && !wps[i].q) cartesian_.push_back(static_cast<int>(i));
     }
-    (void)n;
+    for (int j = 0; j < n; ++j) {
+      if (j < static_cast<int>(task.torque_limit.size()) && std::isfinite(task.torque_limit[j])) {
+        motor_rows_.push_back({j, false, task.torque_limit[j]});
+      }
+      if (j < static_cast<int>(task.speed_limit.size()) && std::isfinite(task.speed_limit[j])) {
+        motor_rows_.push_back({j, true, task.speed_limit[j]});
+      }
+    }
   }
 
   int num_variables() const override { return static_cast<int>(Z_.cols()); }
   int num_constraints() const override {
-    return static_cast<int>(L_.rows()) + 2 * static_cast<int>(cartesian_.size());
+    return static_cast<int>(L_.rows()) + 2 * static_cast<int>(cartesian_.size()) +
+           static_cast<int>(motor_rows_.size()) * obj_.samples();
   }
 
   void ConstraintBounds(Eigen::VectorXd* lo, Eigen::VectorXd* hi) const override {
@@ -114,6 +122,13 @@ class CoOptimizationNlp : public NlpProblem {
     *hi = Eigen::VectorXd::Zero(num_constraints());
     lo->head(L_.rows()) = lower_;
     hi->head(L_.rows()) = upper_;
+    const int M = obj_.samples();
+    Eigen::Index r = num_constraints() - static_cast<Eigen::Index>(motor_rows_.size()) * M;
+    for (const MotorRow& row : motor_rows_) {
+      lo->segment(r, M).setConstant(-row.limit);
+      hi->segment(r, M).setConstant(row.limit);
+      r += M;
+    }
   }
 
   // Ipopt asks for f at trial points and for ∇f and the Hessian at accepted ones: the value
@@ -140,8 +155,22 @@ class CoOptimizationNlp : public NlpProblem {
       jac->resize(rows, Z_.cols());
       jac->topRows(L_.rows()) = LZ_;
     }
-    if (cartesian_.empty()) return;
     const Eigen::VectorXd x = x0_ + Z_ * y;
+    if (!motor_rows_.empty()) {
+      // |τ_j| and |ω_j| at the optimal springs, which move with the trajectory.
+      const int M = obj_.samples();
+      const auto motion = obj_.MotorMotionWithJacobian(x);
+      Eigen::Index r = rows - static_cast<Eigen::Index>(motor_rows_.size()) * M;
+      for (const MotorRow& row : motor_rows_) {
+        g->segment(r, M) = row.speed ? motion.omega[row.joint] : motion.tau[row.joint];
+        if (jac) {
+          jac->middleRows(r, M) =
+              (row.speed ? motion.domega[row.joint] : motion.dtau[row.joint]) * Z_;
+        }
+        r += M;
+      }
+    }
+    if (cartesian_.empty()) return;
     const int n = obj_.dof();
     const int P = obj_.coefficients_per_joint();
     Eigen::Index r = L_.rows();
@@ -231,6 +260,13 @@ class CoOptimizationNlp : public NlpProblem {
   Eigen::MatrixXd L_, LZ_;
   Eigen::VectorXd Lx0_, lower_, upper_;
   std::vector<int> cartesian_;
+  struct MotorRow {
+    int joint;
+    bool speed;  // false: torque
+    double limit;
+  };
+  std::vector<MotorRow> motor_rows_;
+
   void Derivatives(const Eigen::VectorXd& y) {
     if (cached_ && y == y_cache_) return;
     const Eigen::VectorXd x = x0_ + Z_ * y;
@@ -558,20 +594,12 @@ OptimizeResult OptimizeTrajectory(const ArmModel& arm, const Actuation& act, Cos
     sum.time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     return result;
   };
-  for (double l : task.torque_limit) {
-    if (std::isfinite(l)) {
-      sum.status = OptimizeStatus::kFailed;
-      sum.message = "motor torque limits are not supported by the optimiser yet";
-      sum.constraint_violation = kInfinity;
-      return finish();
+  for (const std::vector<double>* limits : {&task.torque_limit, &task.speed_limit}) {
+    if (!limits->empty() && static_cast<int>(limits->size()) != arm.dof()) {
+      throw std::invalid_argument("optimize: torque and speed limits need one entry per joint");
     }
-  }
-  for (double l : task.speed_limit) {
-    if (std::isfinite(l)) {
-      sum.status = OptimizeStatus::kFailed;
-      sum.message = "motor speed limits are not supported by the optimiser yet";
-      sum.constraint_violation = kInfinity;
-      return finish();
+    for (double l : *limits) {
+      if (!(l > 0.0)) throw std::invalid_argument("optimize: motor limits must be > 0");
     }
   }
   std::vector<Waypoint> wps;

@@ -580,19 +580,6 @@ void ParseOptimize(const json& value, const std::string& path, const ArmModel& a
   }
   t.torque_limit = ParseBounds(r, "torque_limit", "a motor torque limit > 0 N·m", dof);
   t.speed_limit = ParseBounds(r, "speed_limit", "a motor speed limit > 0 rad/s", dof);
-  // Valid, but the optimiser does not take motor limits yet: say so before any solving.
-  for (const char* key : {"torque_limit", "speed_limit"}) {
-    const std::vector<double>& bounds = std::string(key) == "torque_limit" ? t.torque_limit
-                                                                            : t.speed_limit;
-    for (std::size_t j = 0; j < bounds.size(); ++j) {
-      if (std::isfinite(bounds[j])) {
-        Fail("unsupported", Child(r.PathOf(key), j),
-             Child(r.PathOf(key), j) + ": motor " +
-                 (std::string(key) == "torque_limit" ? "torque" : "speed") +
-                 " limits are not supported by the trajectory optimiser yet; give null");
-      }
-    }
-  }
 
   OptimizeOptions& o = task->optimize_options;
   const std::optional<int> harmonics = ParseHarmonicCount(r, "harmonics");

@@ -222,6 +222,54 @@ TEST(OptimizeTrajectory, ProgressIsReportedAndAStopReturnsPromptly) {
   ExpectWaypointsMet(arm, r.trajectory, TableIII());
 }
 
+// Peak |τ_j| and |ω_j| of a trajectory with its optimal springs, on a grid of M samples.
+void PeakMotion(const ArmModel& arm, const Actuation& act, CostIndex index,
+                const FourierTrajectory& traj, int M, Eigen::VectorXd* tau, Eigen::VectorXd* omega) {
+  const StiffnessSolution sol = SolveStiffness(arm, act, index, traj);
+  const TrajectorySamples s = SampleSolution(arm, act, traj, sol.springs, M);
+  *tau = s.tau.cwiseAbs().rowwise().maxCoeff();
+  *omega = s.omega.cwiseAbs().rowwise().maxCoeff();
+}
+
+TEST(OptimizeTrajectory, MotorTorqueAndSpeedLimitsHold) {
+  struct Case {
+    const char* name;
+    ArmModel arm;
+    Actuation act;
+    TrajectoryTask task;
+    bool speed;
+  };
+  TrajectoryTask pea_task;
+  pea_task.period = 2 * kPi;
+  pea_task.waypoints = {JointWaypoint(0.0, Eigen::Vector2d(1.0, 0.2)),
+                        JointWaypoint(kPi, Eigen::Vector2d(1.5, -0.3))};
+  const std::vector<Case> cases = {
+      {"sea torque", testing::PaperArm(), testing::SeaActuation(2, 1e-4, 0.82), TableIII(), false},
+      {"sea speed", testing::PaperArm(), testing::SeaActuation(2, 1e-4, 0.82), TableIII(), true},
+      {"pea torque", testing::PaperArm(Plane::kVertical),
+       testing::PeaActuation(2, 0.0, 2.0, -3.2, 3.2), pea_task, false}};
+  for (const Case& c : cases) {
+    OptimizeOptions options;
+    options.harmonics = 5;
+    const OptimizeResult free = OptimizeTrajectory(c.arm, c.act, CostIndex::kJ2, c.task, options);
+    ASSERT_TRUE(free.summary.usable()) << c.name;
+    const int M = 128;  // the optimiser's grid for 5 harmonics
+    Eigen::VectorXd tau, omega;
+    PeakMotion(c.arm, c.act, CostIndex::kJ2, free.trajectory, M, &tau, &omega);
+    // Limit joint 0 to 90 % of what the unconstrained optimum needs.
+    TrajectoryTask limited = c.task;
+    std::vector<double>& limits = c.speed ? limited.speed_limit : limited.torque_limit;
+    limits = {0.9 * (c.speed ? omega(0) : tau(0)), kInfinity};
+    const OptimizeResult r = OptimizeTrajectory(c.arm, c.act, CostIndex::kJ2, limited, options);
+    ASSERT_TRUE(r.summary.usable()) << c.name << ": " << r.summary.BriefReport();
+    ExpectWaypointsMet(c.arm, r.trajectory, limited);
+    PeakMotion(c.arm, c.act, CostIndex::kJ2, r.trajectory, M, &tau, &omega);
+    EXPECT_LE(c.speed ? omega(0) : tau(0), limits[0] * (1 + 1e-5)) << c.name;
+    // The limit costs something: no better than the free optimum.
+    EXPECT_GE(r.summary.objective, free.summary.objective * (1 - 1e-9)) << c.name;
+  }
+}
+
 TEST(OptimizeTrajectory, IpoptDerivativeCheckerFindsNoError) {
   for (CostIndex index : {CostIndex::kJ2, CostIndex::kJ1, CostIndex::kJT}) {
     const ArmModel arm = testing::ThreeLinkArm(Plane::kVertical);
@@ -236,6 +284,26 @@ TEST(OptimizeTrajectory, IpoptDerivativeCheckerFindsNoError) {
     options.check_derivatives = true;
     const OptimizeResult r = OptimizeTrajectory(arm, act, index, task, options);
     EXPECT_EQ(r.summary.derivative_errors, 0) << ToString(index) << " " << r.summary.BriefReport();
+  }
+  // The motor limits' Jacobians, through the springs' implicit dependence on the trajectory.
+  for (ActuatorType type : {ActuatorType::kSea, ActuatorType::kPea}) {
+    for (CostIndex index : {CostIndex::kJ2, CostIndex::kJ1, CostIndex::kJT}) {
+      if (type == ActuatorType::kPea && index == CostIndex::kJT) continue;
+      const ArmModel arm = testing::PaperArm(Plane::kVertical);
+      const Actuation act = type == ActuatorType::kSea
+                                ? testing::SeaActuation(2, 0.01, 5.0)
+                                : testing::PeaActuation(2, 0.0, 2.0, -3.2, 3.2);
+      TrajectoryTask task = TableIII();
+      task.torque_limit = {0.5, 0.5};
+      task.speed_limit = {20.0, 20.0};
+      OptimizeOptions options;
+      options.harmonics = 3;
+      options.max_iterations = 3;
+      options.check_derivatives = true;
+      const OptimizeResult r = OptimizeTrajectory(arm, act, index, task, options);
+      EXPECT_EQ(r.summary.derivative_errors, 0)
+          << ToString(type) << " " << ToString(index) << " " << r.summary.BriefReport();
+    }
   }
 }
 

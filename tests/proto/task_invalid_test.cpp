@@ -393,12 +393,6 @@ const std::vector<InvalidCase>& Cases() {
          Optimize(t)["torque_limit"] = {0.0, 1.0};
        }),
        "invalid_value", "/trajectory/optimize/torque_limit/0"},
-      {"TorqueLimitUnsupported",
-       EditOptimize([](json& t) { Optimize(t)["torque_limit"] = {nullptr, 2.0}; }),
-       "unsupported", "/trajectory/optimize/torque_limit/1"},
-      {"SpeedLimitUnsupported",
-       EditOptimize([](json& t) { Optimize(t)["speed_limit"] = {5.0, nullptr}; }),
-       "unsupported", "/trajectory/optimize/speed_limit/0"},
       {"TorqueLimitCount", EditOptimize([](json& t) { Optimize(t)["torque_limit"] = {1.0}; }),
        "mismatch", "/trajectory/optimize/torque_limit"},
       {"SpeedLimitNegative", EditOptimize([](json& t) {

@@ -104,7 +104,7 @@ TEST(TaskRobustnessTest, EveryOptimizeFieldReplacedByEveryKindOfValue) {
     }
     base["trajectory"]["optimize"]["torque_limit"] = json::array();
     for (std::size_t j = 0; j < base["robot"]["links"].size(); ++j) {
-      base["trajectory"]["optimize"]["torque_limit"].push_back(nullptr);
+      base["trajectory"]["optimize"]["torque_limit"].push_back(1.0);
     }
     base["trajectory"]["optimize"]["solver"] = {{"max_iterations", 10}, {"tolerance", 1e-6}};
     const json flat = base["trajectory"].flatten();

@@ -266,8 +266,8 @@ TEST(ValidTaskTest, OptimizeLimitsAndSolverSettings) {
   json doc = OptimizeTask();
   json& o = doc["trajectory"]["optimize"];
   o["joint_limits"] = json::parse(R"([{"min": -3.2, "max": 3.2}, {"min": -2, "max": 2.5}])");
-  o["torque_limit"] = {nullptr, nullptr};  // null: no limit (finite ones: unsupported yet)
-  o["speed_limit"] = {nullptr, nullptr};
+  o["torque_limit"] = {0.5, nullptr};  // null: no limit
+  o["speed_limit"] = {nullptr, 30.0};
   o["harmonics"] = 3;
   o["samples"] = 128.0;  // an integer
   o["solver"] = {{"max_iterations", 50}, {"tolerance", 1e-6}, {"time_limit", 7.5}};
@@ -276,8 +276,8 @@ TEST(ValidTaskTest, OptimizeLimitsAndSolverSettings) {
   ASSERT_EQ(t.joint_limits.size(), 2u);
   EXPECT_EQ(t.joint_limits[1].min, -2.0);
   EXPECT_EQ(t.joint_limits[1].max, 2.5);
-  EXPECT_EQ(t.torque_limit, (std::vector<double>{kInfinity, kInfinity}));
-  EXPECT_EQ(t.speed_limit, (std::vector<double>{kInfinity, kInfinity}));
+  EXPECT_EQ(t.torque_limit, (std::vector<double>{0.5, kInfinity}));
+  EXPECT_EQ(t.speed_limit, (std::vector<double>{kInfinity, 30.0}));
   EXPECT_EQ(task.optimize_options.harmonics, 3);
   EXPECT_EQ(task.optimize_options.max_harmonics, 10);
   EXPECT_EQ(task.optimize_options.samples, 128);

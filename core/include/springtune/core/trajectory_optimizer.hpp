@@ -5,7 +5,8 @@
 // objective: the optimiser sees only the trajectory's Fourier coefficients. The waypoint
 // equalities are linear in the coefficients, so they are eliminated exactly (a particular
 // solution plus a null-space basis); Ipopt then works on the free directions, with joint
-// limits on the grid and the Cartesian equalities of arms with n > 2 as constraints. Gradients
+// limits and motor torque/speed limits on the grid and the Cartesian equalities of arms with
+// n > 2 as constraints. Gradients
 // are exact: the envelope theorem gives d/dq min_K J = ∂J/∂q at K̂, and ∂f, ∂ḟ, ∂f̈ come from
 // forward-mode dual numbers over the Taylor-mode dynamics.
 //
@@ -43,8 +44,10 @@ struct TrajectoryTask {
   double period = 0.0;
   std::vector<Waypoint> waypoints;
   std::vector<JointLimit> joint_limits;  // empty, or one per joint
-  // |τ_j(t)| and |ω_j(t)| bounds on the grid, with the springs at their optimum; empty, or one
-  // per joint (+∞: none).
+  // |τ_j(t)| <= torque_limit[j] and |ω_j(t)| <= speed_limit[j] on the grid, with the springs
+  // at their optimum for each trajectory (exact constraint gradients: the springs' own
+  // dependence on the trajectory by the implicit function theorem). Empty, or one per joint
+  // (+∞: none).
   std::vector<double> torque_limit;
   std::vector<double> speed_limit;
 };
