@@ -190,6 +190,14 @@ NlpOutcome SolveWithIpopt(NlpProblem& problem, const Eigen::VectorXd& start,
   app->Options()->SetNumericValue("max_cpu_time", settings.time_limit_s);
   app->Options()->SetStringValue("mu_strategy", "adaptive");
   app->Options()->SetNumericValue("obj_scaling_factor", settings.objective_scale);
+  // The KKT systems here are tiny and dense, and MUMPS's per-call fixed costs dominate: its
+  // scaling passes and Ipopt's iterative refinement solves are switched off (measured with
+  // bench/optimize_bench: Table III 8.5–13.3 -> 7.7–7.8 ms median, the three-link task
+  // 28–41 -> 26 ms, same iterations and objectives).
+  app->Options()->SetIntegerValue("mumps_scaling", 0);
+  app->Options()->SetIntegerValue("mumps_permuting_scaling", 0);
+  app->Options()->SetIntegerValue("min_refinement_steps", 0);
+  app->Options()->SetIntegerValue("max_refinement_steps", 0);
   std::string checker_output;
   std::FILE* capture = nullptr;
   int saved_stdout = -1;
