@@ -102,13 +102,19 @@ TEST(OptimizeTrajectory, CartesianPickAndPlace) {
   EXPECT_LE(r.summary.objective, r.summary.sinusoid_objective);
 }
 
-TEST(OptimizeTrajectory, ThreeLinkArmWithCartesianWaypointsAndLimits) {
-  const ArmModel arm = testing::ThreeLinkArm(Plane::kVertical);
-  const Actuation act = testing::SeaActuation(3, 1.0, 200.0, 0.05);
+// A vertical three-link arm through two Cartesian points at rest, joints within ±3 rad.
+TrajectoryTask ThreeLinkTask() {
   TrajectoryTask task;
   task.period = 2.0;
   task.waypoints = {PointWaypoint(0.0, 0.45, 0.2), PointWaypoint(1.0, 0.1, 0.5)};
   task.joint_limits.assign(3, JointLimit{-3.0, 3.0});
+  return task;
+}
+
+TEST(OptimizeTrajectory, ThreeLinkArmWithCartesianWaypointsAndLimits) {
+  const ArmModel arm = testing::ThreeLinkArm(Plane::kVertical);
+  const Actuation act = testing::SeaActuation(3, 1.0, 200.0, 0.05);
+  const TrajectoryTask task = ThreeLinkTask();
   OptimizeOptions options;
   options.max_harmonics = 4;
   const OptimizeResult r = OptimizeTrajectory(arm, act, CostIndex::kJ2, task, options);
@@ -274,10 +280,7 @@ TEST(OptimizeTrajectory, IpoptDerivativeCheckerFindsNoError) {
   for (CostIndex index : {CostIndex::kJ2, CostIndex::kJ1, CostIndex::kJT}) {
     const ArmModel arm = testing::ThreeLinkArm(Plane::kVertical);
     const Actuation act = testing::SeaActuation(3, 1.0, 200.0, 0.05);
-    TrajectoryTask task;
-    task.period = 2.0;
-    task.waypoints = {PointWaypoint(0.0, 0.45, 0.2), PointWaypoint(1.0, 0.1, 0.5)};
-    task.joint_limits.assign(3, JointLimit{-3.0, 3.0});
+    const TrajectoryTask task = ThreeLinkTask();
     OptimizeOptions options;
     options.harmonics = 3;
     options.max_iterations = 3;
