@@ -2,8 +2,8 @@
 // q2 = 1.5 cos 4.5t + 0.1, K in [0.05, 0.82]) at 256 and 4096 samples for J2, J1 and JT.
 // One solve = the kinematics on the grid, the load and its exact derivatives (Taylor-mode
 // Newton–Euler), and the optimal spring of both joints with the optimised index's value
-// (for JT: the global sweep and the polish on the spectrally accurate integral). Prints median, p10–p90 and ns per sample.
-// Targets (issue 2, one core): J2 < 50 µs at 256 samples, JT < 0.5 ms.
+// (for JT: the global sweep and the polish on the spectrally accurate integral). Prints median,
+// p10–p90 and ns per sample. Targets (issue 2, one core): J2 < 50 µs at 256 samples, JT < 0.5 ms.
 #include <malloc.h>
 
 #include <algorithm>
@@ -73,8 +73,8 @@ int main() {
   const Actuation act = PaperActuation();
   const FourierTrajectory traj = TableII();
   std::printf("springtune stiffness-only solve, paper Table II case (2-link SEA), one thread\n");
-  std::printf("%-5s %8s %12s %12s %12s %12s\n", "index", "samples", "median_us", "p10_us",
-              "p90_us", "ns/sample");
+  std::printf("%-5s %8s %12s %12s %12s %12s\n", "index", "samples", "median_us", "p10_us", "p90_us",
+              "ns/sample");
   for (CostIndex index : {CostIndex::kJ2, CostIndex::kJ1, CostIndex::kJT}) {
     for (int samples : {256, 4096}) {
       const int runs = samples <= 256 ? 2000 : 200;

@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
-# Set up, build warning-free, run every test through ctest, then clang-tidy over the sources.
+# Set up, build warning-free, run every test through ctest, then check the format and run
+# clang-tidy over the sources.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 (cd build && ctest --output-on-failure -j "$(nproc)")
+echo "clang-format: every C++ source follows .clang-format"
+git ls-files '*.cpp' '*.hpp' | xargs clang-format --dry-run --Werror
+echo "clang-format: clean"
 echo "clang-tidy: core, proto, client"
 run-clang-tidy -p build -quiet -j "$(nproc)" 'core/src/.*\.cpp$' 'proto/src/.*\.cpp$' \
   'client/src/.*\.cpp$' > build/clang-tidy.log 2>&1 || {

@@ -33,7 +33,11 @@ double SmoothLossCurvature(double x, double eta, double eps) {
 CoOptimizationObjective::CoOptimizationObjective(const ArmModel& arm, const Actuation& actuation,
                                                  CostIndex index, double period, int harmonics,
                                                  int samples)
-    : arm_(arm), actuation_(actuation), index_(index), period_(period), harmonics_(harmonics),
+    : arm_(arm),
+      actuation_(actuation),
+      index_(index),
+      period_(period),
+      harmonics_(harmonics),
       samples_(samples) {
   if (index == CostIndex::kJT && actuation.type == ActuatorType::kPea) {
     throw std::invalid_argument(
@@ -57,10 +61,22 @@ Eigen::RowVectorXd CoOptimizationObjective::Basis(double t, int order) const {
     // d^r/dt^r of cos and sin cycle through (c, −s, −c, s) and (s, c, −s, −c), times (kΩ)^r.
     const double scale = std::pow(kw, order);
     switch (order % 4) {
-      case 0: row(k) = c; row(H + k) = s; break;
-      case 1: row(k) = -s; row(H + k) = c; break;
-      case 2: row(k) = -c; row(H + k) = -s; break;
-      default: row(k) = s; row(H + k) = -c; break;
+      case 0:
+        row(k) = c;
+        row(H + k) = s;
+        break;
+      case 1:
+        row(k) = -s;
+        row(H + k) = c;
+        break;
+      case 2:
+        row(k) = -c;
+        row(H + k) = -s;
+        break;
+      default:
+        row(k) = s;
+        row(H + k) = -c;
+        break;
     }
     row(k) *= scale;
     row(H + k) *= scale;
@@ -319,10 +335,11 @@ double CoOptimizationObjective::Evaluate(const Eigen::VectorXd& x, Eigen::Vector
       Eigen::MatrixXd Jr = Eigen::MatrixXd::Zero(M, num_coefficients());
       for (int k = 0; k < n; ++k) {
         for (int r = 0; r < 5; ++r) {
-          Eigen::VectorXd col = index_ == CostIndex::kJ2
-                                    ? Eigen::VectorXd(dtau[j].col(5 * k + r))
-                                    : Eigen::VectorXd(pj.omega.cwiseProduct(dtau[j].col(5 * k + r)) +
-                                                      pj.tau.cwiseProduct(domega[j].col(5 * k + r)));
+          Eigen::VectorXd col =
+              index_ == CostIndex::kJ2
+                  ? Eigen::VectorXd(dtau[j].col(5 * k + r))
+                  : Eigen::VectorXd(pj.omega.cwiseProduct(dtau[j].col(5 * k + r)) +
+                                    pj.tau.cwiseProduct(domega[j].col(5 * k + r)));
           Jr.middleCols(k * P, P) += col.asDiagonal() * basis_[r];
         }
       }
@@ -374,8 +391,15 @@ CoOptimizationObjective::MotorMotionJacobian CoOptimizationObjective::MotorMotio
     Eigen::VectorXd power = pj.tau.cwiseProduct(pj.omega), l1(M), l2(M);
     for (int m = 0; m < M; ++m) {
       switch (index_) {
-        case CostIndex::kJ2: gamma = 1.0; l1(m) = 0.0; l2(m) = 0.0; break;
-        case CostIndex::kJ1: l1(m) = 2.0 * power(m); l2(m) = 2.0; break;
+        case CostIndex::kJ2:
+          gamma = 1.0;
+          l1(m) = 0.0;
+          l2(m) = 0.0;
+          break;
+        case CostIndex::kJ1:
+          l1(m) = 2.0 * power(m);
+          l2(m) = 2.0;
+          break;
         case CostIndex::kJT:
           gamma = a.motor->copper_weight();
           l1(m) = SmoothLossSlope(power(m), a.motor->recovery, epsilon_);

@@ -183,8 +183,8 @@ std::vector<Crossing> FindCrossings(const Eigen::VectorXd& x, double period,
     if ((x(prev) > 0.0) != pos_here) continue;
     const double curv = x(next) - 2.0 * x(m) + x(prev);
     const double slope = 0.5 * (x(next) - x(prev));
-    const bool extremum = pos_here ? (x(m) <= x(prev) && x(m) <= x(next))
-                                   : (x(m) >= x(prev) && x(m) >= x(next));
+    const bool extremum =
+        pos_here ? (x(m) <= x(prev) && x(m) <= x(next)) : (x(m) >= x(prev) && x(m) >= x(next));
     if (!extremum || curv == 0.0) continue;
     const double vertex = x(m) - slope * slope / (2.0 * curv);
     if (std::fabs(vertex) > 0.5 * std::fabs(x(m)) && (vertex > 0.0) == pos_here) continue;
@@ -202,8 +202,7 @@ std::vector<Crossing> FindCrossings(const Eigen::VectorXd& x, double period,
 }
 
 // ∫ g over the set where x > 0, with g's interpolant integrated exactly between crossings.
-double IntegralOverPositiveSet(const std::vector<Crossing>& crossings,
-                               const TrigInterpolant& g) {
+double IntegralOverPositiveSet(const std::vector<Crossing>& crossings, const TrigInterpolant& g) {
   const double period = g.period();
   // Positive stretches run from a rising crossing to the following falling one, cyclically.
   double total = 0.0;

@@ -1,6 +1,7 @@
 // The Ipopt bridge (ipopt_adapter.hpp).
 #include "ipopt_adapter.hpp"
 
+#include <unistd.h>
 #include <IpIpoptApplication.hpp>
 #include <IpIpoptCalculatedQuantities.hpp>
 #include <IpIpoptData.hpp>
@@ -9,7 +10,6 @@
 #include <cstdlib>
 #include <exception>
 #include <string>
-#include <unistd.h>
 
 namespace springtune::internal {
 namespace {
@@ -47,16 +47,16 @@ class Tnlp : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*,
-                          Index, bool init_lambda, Number*) override {
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index,
+                          bool init_lambda, Number*) override {
     if (!init_x || init_z || init_lambda) return false;
     Eigen::Map<Eigen::VectorXd>(x, n) = start_;
     return true;
   }
 
   bool eval_f(Index n, const Number* x, bool, Number& obj_value) override {
-    return Guard([&] { obj_value = problem_.Objective(Eigen::Map<const Eigen::VectorXd>(x, n),
-                                                      nullptr); });
+    return Guard(
+        [&] { obj_value = problem_.Objective(Eigen::Map<const Eigen::VectorXd>(x, n), nullptr); });
   }
 
   bool eval_grad_f(Index n, const Number* x, bool, Number* grad_f) override {
@@ -124,8 +124,7 @@ class Tnlp : public Ipopt::TNLP {
 
   bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj_value, Number inf_pr,
                              Number, Number, Number, Number, Number, Number, Index,
-                             const Ipopt::IpoptData*,
-                             Ipopt::IpoptCalculatedQuantities*) override {
+                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     iterations_ = iter;
     if (!settings_.on_iteration) return true;
     try {
@@ -219,7 +218,8 @@ NlpOutcome SolveWithIpopt(NlpProblem& problem, const Eigen::VectorXd& start,
     std::rewind(capture);
     char buffer[4096];
     std::size_t got;
-    while ((got = std::fread(buffer, 1, sizeof buffer, capture)) > 0) checker_output.append(buffer, got);
+    while ((got = std::fread(buffer, 1, sizeof buffer, capture)) > 0)
+      checker_output.append(buffer, got);
     std::fclose(capture);
     out.derivative_errors = CountDerivativeErrors(checker_output);
   }

@@ -38,8 +38,15 @@ struct NlpSettings {
   std::function<bool(int, double, double)> on_iteration;
 };
 
-enum class NlpStatus { kSolved, kAcceptable, kIterationLimit, kTimeLimit, kStopped, kInfeasible,
-                       kFailed };
+enum class NlpStatus {
+  kSolved,
+  kAcceptable,
+  kIterationLimit,
+  kTimeLimit,
+  kStopped,
+  kInfeasible,
+  kFailed
+};
 
 struct NlpOutcome {
   NlpStatus status = NlpStatus::kFailed;

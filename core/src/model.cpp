@@ -33,18 +33,24 @@ void ArmModel::Validate() const {
 
 const char* ToString(ActuatorType type) {
   switch (type) {
-    case ActuatorType::kSea: return "sea";
-    case ActuatorType::kPea: return "pea";
-    case ActuatorType::kRigid: return "rigid";
+    case ActuatorType::kSea:
+      return "sea";
+    case ActuatorType::kPea:
+      return "pea";
+    case ActuatorType::kRigid:
+      return "rigid";
   }
   return "?";
 }
 
 const char* ToString(CostIndex index) {
   switch (index) {
-    case CostIndex::kJ1: return "J1";
-    case CostIndex::kJ2: return "J2";
-    case CostIndex::kJT: return "JT";
+    case CostIndex::kJ1:
+      return "J1";
+    case CostIndex::kJ2:
+      return "J2";
+    case CostIndex::kJT:
+      return "JT";
   }
   return "?";
 }
@@ -57,9 +63,9 @@ bool Actuation::has_motors() const {
 }
 
 void Actuation::Validate(int dof) const {
-  Require(static_cast<int>(joints.size()) == dof,
-          "actuation: expected " + std::to_string(dof) + " joints (one per link), got " +
-              std::to_string(joints.size()));
+  Require(static_cast<int>(joints.size()) == dof, "actuation: expected " + std::to_string(dof) +
+                                                      " joints (one per link), got " +
+                                                      std::to_string(joints.size()));
   for (std::size_t j = 0; j < joints.size(); ++j) {
     const JointActuator& a = joints[j];
     const std::string at = "joint " + std::to_string(j) + ": ";
@@ -71,9 +77,9 @@ void Actuation::Validate(int dof) const {
       Require(a.k_min >= 0.0, at + "stiffness min must be >= 0");
     }
     Require(!std::isnan(a.k_max) && a.k_max >= a.k_min, at + "stiffness max must be >= min");
-    Require(!std::isnan(a.preload_min) && !std::isnan(a.preload_max) &&
-                a.preload_min <= a.preload_max,
-            at + "preload min must be <= max");
+    Require(
+        !std::isnan(a.preload_min) && !std::isnan(a.preload_max) && a.preload_min <= a.preload_max,
+        at + "preload min must be <= max");
     if (a.motor) {
       const MotorModel& m = *a.motor;
       Require(NonNegative(m.resistance), at + "motor resistance must be >= 0");
@@ -92,9 +98,12 @@ void Actuation::Validate(int dof) const {
 
 double IndexSet::Get(CostIndex index) const {
   switch (index) {
-    case CostIndex::kJ1: return J1;
-    case CostIndex::kJ2: return J2;
-    case CostIndex::kJT: return JT;
+    case CostIndex::kJ1:
+      return J1;
+    case CostIndex::kJ2:
+      return J2;
+    case CostIndex::kJT:
+      return JT;
   }
   return std::numeric_limits<double>::quiet_NaN();
 }

@@ -268,8 +268,7 @@ double AccurateJTSlope(const JointSignals& s, const MotorModel& motor, const Eig
                        const Eigen::VectorXd& power, const Eigen::VectorXd& dtau,
                        const Eigen::VectorXd& dpower) {
   const double eta = motor.recovery;
-  double d = 2.0 * motor.copper_weight() * s.weight * tau.dot(dtau) +
-             eta * s.weight * dpower.sum();
+  double d = 2.0 * motor.copper_weight() * s.weight * tau.dot(dtau) + eta * s.weight * dpower.sum();
   if (eta < 1.0) d += (1.0 - eta) * PositiveSetIntegral(power, dpower, s.period);
   return d;
 }
@@ -315,8 +314,8 @@ SpringOptimum SeaJT(const JointSignals& s, const JointActuator& a, bool polish) 
   double best = SeaAccurateJT(s, motor, u);
   const auto [blo, bhi] = PolishBracket(u, lo, hi);
   if (bhi > blo) {
-    const double p = MinimizeNear([&](double x) { return SeaAccurateJTSlope(s, motor, x); }, u,
-                                  blo, bhi);
+    const double p =
+        MinimizeNear([&](double x) { return SeaAccurateJTSlope(s, motor, x); }, u, blo, bhi);
     const double v = SeaAccurateJT(s, motor, p);
     if (v < best) {
       best = v;
@@ -578,16 +577,19 @@ int RealCubicRoots(double c3, double c2, double c1, double c0, double roots[3]) 
   return count;
 }
 
-SpringOptimum OptimalSpring(const JointSignals& s, ActuatorType type,
-                            const JointActuator& actuator, CostIndex index, bool polish_jt) {
+SpringOptimum OptimalSpring(const JointSignals& s, ActuatorType type, const JointActuator& actuator,
+                            CostIndex index, bool polish_jt) {
   if (index == CostIndex::kJT && !actuator.motor) {
     throw std::invalid_argument("OptimalSpring: index JT needs the joint's motor data");
   }
   if (type == ActuatorType::kSea) {
     switch (index) {
-      case CostIndex::kJ1: return SeaJ1(s, actuator);
-      case CostIndex::kJ2: return SeaJ2(s, actuator);
-      case CostIndex::kJT: return SeaJT(s, actuator, polish_jt);
+      case CostIndex::kJ1:
+        return SeaJ1(s, actuator);
+      case CostIndex::kJ2:
+        return SeaJ2(s, actuator);
+      case CostIndex::kJT:
+        return SeaJT(s, actuator, polish_jt);
     }
   }
   if (type == ActuatorType::kPea) {

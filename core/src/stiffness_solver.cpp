@@ -203,7 +203,8 @@ StiffnessSolution SolveStiffness(const ArmModel& arm, const Actuation& act, Cost
   while (true) {
     const int next = 2 * M;
     if (next > options.max_integration_samples) {
-      StiffnessSolution out = SolveStiffnessAt(arm, act, index, trajectory, M, options.sweep_points);
+      StiffnessSolution out =
+          SolveStiffnessAt(arm, act, index, trajectory, M, options.sweep_points);
       out.relative_change = coarse.relative_change;
       out.converged = false;
       return out;

@@ -30,8 +30,9 @@ void FourierTrajectory::Validate() const {
   }
   if (cos_coeff.rows() != offset.size() || sin_coeff.rows() != offset.size() ||
       cos_coeff.cols() != sin_coeff.cols()) {
-    throw std::invalid_argument("trajectory: expected offset, cos and sin for every joint with "
-                                "as many cos as sin coefficients");
+    throw std::invalid_argument(
+        "trajectory: expected offset, cos and sin for every joint with "
+        "as many cos as sin coefficients");
   }
   if (!offset.allFinite() || !cos_coeff.allFinite() || !sin_coeff.allFinite()) {
     throw std::invalid_argument("trajectory: coefficients must be finite");
@@ -52,9 +53,9 @@ FourierTrajectory FourierFromSamples(double period, const Eigen::MatrixXd& q, in
   }
   const int resolved = MaxResolvedHarmonic(N);
   if (max_harmonic > resolved) {
-    throw std::invalid_argument("samples: " + std::to_string(N) + " samples resolve harmonics up to " +
-                                std::to_string(resolved) + ", asked for " +
-                                std::to_string(max_harmonic));
+    throw std::invalid_argument("samples: " + std::to_string(N) +
+                                " samples resolve harmonics up to " + std::to_string(resolved) +
+                                ", asked for " + std::to_string(max_harmonic));
   }
   const int H = max_harmonic < 0 ? resolved : max_harmonic;
   FourierTrajectory traj;

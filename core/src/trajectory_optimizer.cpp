@@ -83,8 +83,8 @@ class CoOptimizationNlp : public NlpProblem {
       const JointLimit& l = task.joint_limits[j];
       if (std::isfinite(l.min) || std::isfinite(l.max)) joints.push_back(j);
     }
-    L_ = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(joints.size()) * M,
-                               obj.num_coefficients());
+    L_ =
+        Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(joints.size()) * M, obj.num_coefficients());
     lower_.resize(L_.rows());
     upper_.resize(L_.rows());
     for (std::size_t i = 0; i < joints.size(); ++i) {
@@ -298,13 +298,20 @@ struct Stage {
 
 OptimizeStatus FromNlp(NlpStatus s) {
   switch (s) {
-    case NlpStatus::kSolved: return OptimizeStatus::kSolved;
-    case NlpStatus::kAcceptable: return OptimizeStatus::kAcceptable;
-    case NlpStatus::kIterationLimit: return OptimizeStatus::kIterationLimit;
-    case NlpStatus::kTimeLimit: return OptimizeStatus::kTimeLimit;
-    case NlpStatus::kStopped: return OptimizeStatus::kStopped;
-    case NlpStatus::kInfeasible: return OptimizeStatus::kInfeasible;
-    case NlpStatus::kFailed: return OptimizeStatus::kFailed;
+    case NlpStatus::kSolved:
+      return OptimizeStatus::kSolved;
+    case NlpStatus::kAcceptable:
+      return OptimizeStatus::kAcceptable;
+    case NlpStatus::kIterationLimit:
+      return OptimizeStatus::kIterationLimit;
+    case NlpStatus::kTimeLimit:
+      return OptimizeStatus::kTimeLimit;
+    case NlpStatus::kStopped:
+      return OptimizeStatus::kStopped;
+    case NlpStatus::kInfeasible:
+      return OptimizeStatus::kInfeasible;
+    case NlpStatus::kFailed:
+      return OptimizeStatus::kFailed;
   }
   return OptimizeStatus::kFailed;
 }
@@ -315,7 +322,12 @@ class Optimizer {
  public:
   Optimizer(const ArmModel& arm, const Actuation& act, CostIndex index, const TrajectoryTask& task,
             std::vector<Waypoint> wps, const OptimizeOptions& options, Clock::time_point deadline)
-      : arm_(arm), act_(act), index_(index), task_(task), wps_(std::move(wps)), options_(options),
+      : arm_(arm),
+        act_(act),
+        index_(index),
+        task_(task),
+        wps_(std::move(wps)),
+        options_(options),
         deadline_(deadline) {}
 
   // Optimise with H harmonics, from `start` (or the least-squares point of the waypoints).
@@ -343,9 +355,9 @@ class Optimizer {
       const Eigen::VectorXd& sv = svd.singularValues();
       int rank = 0;
       while (rank < sv.size() && sv(rank) > 1e-10 * sv(0)) ++rank;
-      x0 = D.asDiagonal() * (svd.matrixV().leftCols(rank) *
-                             (sv.head(rank).cwiseInverse().asDiagonal() *
-                              (svd.matrixU().leftCols(rank).transpose() * b)));
+      x0 = D.asDiagonal() *
+           (svd.matrixV().leftCols(rank) * (sv.head(rank).cwiseInverse().asDiagonal() *
+                                            (svd.matrixU().leftCols(rank).transpose() * b)));
       const double residual = (A * x0 - b).cwiseAbs().maxCoeff();
       if (residual > 1e-9 * (1.0 + b.cwiseAbs().maxCoeff())) {
         st.status = OptimizeStatus::kInfeasible;
@@ -372,8 +384,7 @@ class Optimizer {
     CoOptimizationNlp nlp(obj, arm_, task_, wps_, x0, Z);
     Eigen::VectorXd y = y0;
     if (Z.cols() > 0 && nlp.num_constraints() + Z.cols() > 0) {
-      const double remaining =
-          std::chrono::duration<double>(deadline_ - Clock::now()).count();
+      const double remaining = std::chrono::duration<double>(deadline_ - Clock::now()).count();
       if (remaining <= 0.0) {
         st.status = OptimizeStatus::kTimeLimit;
         st.message = "time limit reached";
@@ -457,19 +468,27 @@ std::string OptimizeOptions::Validate() const {
   if (max_iterations < 1 || max_iterations > 100000) return "max_iterations must be in [1, 100000]";
   if (!(tolerance >= 1e-12 && tolerance <= 1e-2)) return "tolerance must be in [1e-12, 1e-2]";
   if (!(time_limit_s > 0.0 && time_limit_s <= 86400.0)) return "time_limit must be in (0, 86400] s";
-  if (samples != 0 && (samples < 16 || samples > 65536)) return "samples must be 0 or in [16, 65536]";
+  if (samples != 0 && (samples < 16 || samples > 65536))
+    return "samples must be 0 or in [16, 65536]";
   return "";
 }
 
 const char* ToString(OptimizeStatus status) {
   switch (status) {
-    case OptimizeStatus::kSolved: return "solved";
-    case OptimizeStatus::kAcceptable: return "acceptable";
-    case OptimizeStatus::kIterationLimit: return "iteration_limit";
-    case OptimizeStatus::kTimeLimit: return "time_limit";
-    case OptimizeStatus::kStopped: return "stopped";
-    case OptimizeStatus::kInfeasible: return "infeasible";
-    case OptimizeStatus::kFailed: return "failed";
+    case OptimizeStatus::kSolved:
+      return "solved";
+    case OptimizeStatus::kAcceptable:
+      return "acceptable";
+    case OptimizeStatus::kIterationLimit:
+      return "iteration_limit";
+    case OptimizeStatus::kTimeLimit:
+      return "time_limit";
+    case OptimizeStatus::kStopped:
+      return "stopped";
+    case OptimizeStatus::kInfeasible:
+      return "infeasible";
+    case OptimizeStatus::kFailed:
+      return "failed";
   }
   return "?";
 }
@@ -482,8 +501,8 @@ bool OptimizeSummary::usable() const {
 std::string OptimizeSummary::BriefReport() const {
   std::ostringstream s;
   s << "springtune optimize: " << ToString(status) << ", " << harmonics << " harmonics, "
-    << iterations << " iterations, " << time_ms << " ms, objective " << objective
-    << " (sinusoid " << sinusoid_objective << "), violation " << constraint_violation;
+    << iterations << " iterations, " << time_ms << " ms, objective " << objective << " (sinusoid "
+    << sinusoid_objective << "), violation " << constraint_violation;
   if (!message.empty()) s << ": " << message;
   return s.str();
 }
@@ -516,8 +535,9 @@ std::string ResolveWaypoints(const ArmModel& arm, const TrajectoryTask& task,
         std::array<double, 2> q;
         if (!InverseKinematics2(arm, *w.point, w.elbow, &q)) {
           const double lo = std::fabs(arm.links[0].length - arm.links[1].length);
-          return at + "the point (" + Num(x) + ", " + Num(y) + ") m is out of reach: its distance " +
-                 Num(r) + " m is outside the arm's annulus [" + Num(lo) + ", " + Num(reach) + "] m";
+          return at + "the point (" + Num(x) + ", " + Num(y) +
+                 ") m is out of reach: its distance " + Num(r) +
+                 " m is outside the arm's annulus [" + Num(lo) + ", " + Num(reach) + "] m";
         }
         // The angle representative: the principal value that inverse kinematics gives (the
         // elbow then moves through the stretched arm, not through the folded one), shifted by
@@ -588,7 +608,7 @@ OptimizeResult OptimizeTrajectory(const ArmModel& arm, const Actuation& act, Cos
   }
   OptimizeResult result;
   OptimizeSummary& sum = result.summary;
-  int* derivative_errors = nullptr;
+  int* derivative_errors = nullptr;  // set once the optimiser exists (early exits check none)
   auto finish = [&]() -> OptimizeResult {
     if (derivative_errors) sum.derivative_errors = *derivative_errors;
     sum.time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -610,8 +630,8 @@ OptimizeResult OptimizeTrajectory(const ArmModel& arm, const Actuation& act, Cos
     sum.constraint_violation = kInfinity;
     return finish();
   }
-  const auto deadline =
-      t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.time_limit_s));
+  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
+                                 std::chrono::duration<double>(options.time_limit_s));
   Optimizer opt(arm, act, index, task, wps, options, deadline);
   opt.derivative_test_ = options.check_derivatives;
   derivative_errors = &opt.derivative_errors_;
@@ -643,10 +663,7 @@ OptimizeResult OptimizeTrajectory(const ArmModel& arm, const Actuation& act, Cos
     sum.objective_by_harmonics.push_back(st.usable ? st.objective
                                                    : std::numeric_limits<double>::quiet_NaN());
     last = st;
-    if (!st.usable) {
-      if (st.status == OptimizeStatus::kInfeasible && !best.usable) continue;  // more freedom
-      continue;
-    }
+    if (!st.usable) continue;  // more harmonics may meet the constraints
     const double improvement =
         best.usable ? (best.objective - st.objective) / std::max(std::fabs(best.objective), 1e-300)
                     : 1.0;
@@ -661,12 +678,14 @@ OptimizeResult OptimizeTrajectory(const ArmModel& arm, const Actuation& act, Cos
     if (automatic && small_in_a_row >= 2) break;
   }
   if (!best.usable) {
-    sum.status = last.status == OptimizeStatus::kStopped || last.status == OptimizeStatus::kTimeLimit
-                     ? last.status
-                     : OptimizeStatus::kInfeasible;
-    sum.message = last.message.empty() ? "no trajectory meets the waypoints and the joint limits"
-                                       : "no trajectory meets the waypoints and the joint limits (" +
-                                             last.message + ")";
+    sum.status =
+        last.status == OptimizeStatus::kStopped || last.status == OptimizeStatus::kTimeLimit
+            ? last.status
+            : OptimizeStatus::kInfeasible;
+    sum.message =
+        last.message.empty()
+            ? "no trajectory meets the waypoints and the joint limits"
+            : "no trajectory meets the waypoints and the joint limits (" + last.message + ")";
     sum.constraint_violation = kInfinity;
     return finish();
   }
@@ -675,9 +694,10 @@ OptimizeResult OptimizeTrajectory(const ArmModel& arm, const Actuation& act, Cos
   sum.objective = best.objective;
   sum.constraint_violation = best.violation;
   // The status says how the search ended; the trajectory is the best feasible one seen.
-  sum.status = (last.status == OptimizeStatus::kInfeasible || last.status == OptimizeStatus::kFailed)
-                   ? best.status
-                   : last.status;
+  sum.status =
+      (last.status == OptimizeStatus::kInfeasible || last.status == OptimizeStatus::kFailed)
+          ? best.status
+          : last.status;
   sum.message = last.message;
   return finish();
 }

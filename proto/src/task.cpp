@@ -182,8 +182,9 @@ Actuation ParseActuator(const json& value, int dof) {
       ParsePreload(*preload, r.PathOf("preload"), &a);
     } else if (!sea) {
       Fail("missing_field", r.PathOf("preload"),
-           r.PathOf("preload") + ": a \"pea\" joint needs its preload range {\"min\", \"max\"} "
-                                 "in rad (the spring's rest angle q_e)");
+           r.PathOf("preload") +
+               ": a \"pea\" joint needs its preload range {\"min\", \"max\"} "
+               "in rad (the spring's rest angle q_e)");
     }
     if (const json* motor = r.Find("motor")) a.motor = ParseMotor(*motor, r.PathOf("motor"));
     actuation.joints.push_back(std::move(a));

@@ -29,7 +29,8 @@ std::array<double, 2> PaperFormula(const ArmModel& arm, const double* q, const d
   const double m2 = L2.mass, c2 = L2.com, I2 = L2.inertia;
   const double g = arm.gravity();
   const double h = m2 * l1 * c2;
-  const double M11 = I1 + I2 + m1 * c1 * c1 + m2 * (l1 * l1 + c2 * c2 + 2 * l1 * c2 * std::cos(q[1]));
+  const double M11 =
+      I1 + I2 + m1 * c1 * c1 + m2 * (l1 * l1 + c2 * c2 + 2 * l1 * c2 * std::cos(q[1]));
   const double M12 = I2 + m2 * (c2 * c2 + l1 * c2 * std::cos(q[1]));
   const double M22 = I2 + m2 * c2 * c2;
   const double C1 = -h * std::sin(q[1]) * (2 * dq[0] * dq[1] + dq[1] * dq[1]);
@@ -199,9 +200,9 @@ TEST(Kinematics, InverseOfThePapersPickAndPlacePoints) {
   EXPECT_NEAR(q[0], 1.6, 5e-3);
   EXPECT_NEAR(q[1], 1.7, 5e-3);
   for (Elbow e : {Elbow::kUp, Elbow::kDown}) {
-    for (const std::array<double, 2>& p : {std::array<double, 2>{0.12, 0.05},
-                                           std::array<double, 2>{-0.05, -0.13},
-                                           std::array<double, 2>{0.0, 0.15}}) {
+    for (const std::array<double, 2>& p :
+         {std::array<double, 2>{0.12, 0.05}, std::array<double, 2>{-0.05, -0.13},
+          std::array<double, 2>{0.0, 0.15}}) {
       ASSERT_TRUE(InverseKinematics2(arm, p, e, &q));
       const auto back = ForwardKinematics(arm, q.data());
       EXPECT_NEAR(back[0], p[0], 1e-14);

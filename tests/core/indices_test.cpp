@@ -81,8 +81,8 @@ TEST(IndexConvergence, AutomaticSampleCountConvergesTo1e9Relative) {
         const StiffnessSolution coarse = SolveStiffness(arm, act, index, traj, opt);
         ASSERT_TRUE(coarse.converged);
         EXPECT_LE(coarse.relative_change, 1e-10);
-        const StiffnessSolution fine = SolveStiffnessAt(
-            arm, act, index, traj, 4 * coarse.integration_samples, 0);
+        const StiffnessSolution fine =
+            SolveStiffnessAt(arm, act, index, traj, 4 * coarse.integration_samples, 0);
         for (std::size_t e = 0; e < 4; ++e) {
           for (CostIndex i : {CostIndex::kJ1, CostIndex::kJ2, CostIndex::kJT}) {
             const double x = coarse.comparison[e].total.Get(i);

@@ -81,8 +81,8 @@ TEST(SeaJT, RecoveryOneGivesTheJ2Optimum) {
 }
 
 // The index the optimiser minimises, on the same grid (JT unpolished: the trapezoidal rule).
-double Objective(const JointSignals& s, ActuatorType type, const JointActuator& a,
-                 CostIndex index, const SpringSetting& spring) {
+double Objective(const JointSignals& s, ActuatorType type, const JointActuator& a, CostIndex index,
+                 const SpringSetting& spring) {
   if (index == CostIndex::kJT) return TrapezoidalJT(s, type, *a.motor, spring);
   Eigen::VectorXd tau, omega;
   MotorMotion(s, type, spring, &tau, &omega);
@@ -153,31 +153,28 @@ TEST_P(DenseGrid, OptimumIsNoWorseThanAnyGridPoint) {
         double accurate_grid = kInfinity;
         for (std::size_t g = 0; g < grid.size(); g += 7) {
           if (std::isfinite(a.k_max) && grid[g].stiffness > a.k_max) continue;
-          accurate_grid =
-              std::min(accurate_grid, JointIndices(signals[j], p.type, a, grid[g]).JT);
+          accurate_grid = std::min(accurate_grid, JointIndices(signals[j], p.type, a, grid[g]).JT);
         }
         EXPECT_LE(polished.value, accurate_grid * (1 + 1e-9));
-        EXPECT_LE(polished.value,
-                  JointIndices(signals[j], p.type, a, o.spring).JT * (1 + 1e-12));
+        EXPECT_LE(polished.value, JointIndices(signals[j], p.type, a, o.spring).JT * (1 + 1e-12));
       }
     }
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    AllKinds, DenseGrid,
-    ::testing::Values(GridCase{ActuatorType::kSea, CostIndex::kJ1, true},
-                      GridCase{ActuatorType::kSea, CostIndex::kJ1, false},
-                      GridCase{ActuatorType::kSea, CostIndex::kJ2, true},
-                      GridCase{ActuatorType::kSea, CostIndex::kJ2, false},
-                      GridCase{ActuatorType::kSea, CostIndex::kJT, true},
-                      GridCase{ActuatorType::kSea, CostIndex::kJT, false},
-                      GridCase{ActuatorType::kPea, CostIndex::kJ1, true},
-                      GridCase{ActuatorType::kPea, CostIndex::kJ1, false},
-                      GridCase{ActuatorType::kPea, CostIndex::kJ2, true},
-                      GridCase{ActuatorType::kPea, CostIndex::kJ2, false},
-                      GridCase{ActuatorType::kPea, CostIndex::kJT, true},
-                      GridCase{ActuatorType::kPea, CostIndex::kJT, false}));
+INSTANTIATE_TEST_SUITE_P(AllKinds, DenseGrid,
+                         ::testing::Values(GridCase{ActuatorType::kSea, CostIndex::kJ1, true},
+                                           GridCase{ActuatorType::kSea, CostIndex::kJ1, false},
+                                           GridCase{ActuatorType::kSea, CostIndex::kJ2, true},
+                                           GridCase{ActuatorType::kSea, CostIndex::kJ2, false},
+                                           GridCase{ActuatorType::kSea, CostIndex::kJT, true},
+                                           GridCase{ActuatorType::kSea, CostIndex::kJT, false},
+                                           GridCase{ActuatorType::kPea, CostIndex::kJ1, true},
+                                           GridCase{ActuatorType::kPea, CostIndex::kJ1, false},
+                                           GridCase{ActuatorType::kPea, CostIndex::kJ2, true},
+                                           GridCase{ActuatorType::kPea, CostIndex::kJ2, false},
+                                           GridCase{ActuatorType::kPea, CostIndex::kJT, true},
+                                           GridCase{ActuatorType::kPea, CostIndex::kJT, false}));
 
 // Synthetic signals whose JT(u) has many local minima: few samples with large, random
 // coefficients make a piecewise quadratic with kinks everywhere.

@@ -90,8 +90,8 @@ TEST(SolveStiffness, PeaPreloadCarriesGravity) {
   EXPECT_GT(sol.savings_vs_rigid, 0.9);
   // Mean torque of joint 1 is about (m1 c1 + m2 l1) g cos q1: the spring at its mean position
   // must supply it, K (q̄ − q_e) ≈ −τ̄.
-  const double mean_load = (0.2 * 0.05 + 0.2 * 0.1) * 9.81 * std::cos(0.2) +
-                           0.2 * 0.05 * 9.81 * std::cos(0.3);
+  const double mean_load =
+      (0.2 * 0.05 + 0.2 * 0.1) * 9.81 * std::cos(0.2) + 0.2 * 0.05 * 9.81 * std::cos(0.3);
   const SpringSetting& s = sol.springs[0];
   EXPECT_NEAR(s.stiffness * (0.2 - s.preload), -mean_load, 0.1 * mean_load);
 }
@@ -107,8 +107,7 @@ TEST(SampleSolution, MotorAngleAndTorqueFollowTheSpring) {
   for (int j = 0; j < 2; ++j) {
     for (int m = 0; m < 100; m += 7) {
       EXPECT_NEAR(out.theta(j, m), out.q(j, m) + signals[j].f(m) / springs[j].stiffness, 1e-12);
-      EXPECT_NEAR(out.tau(j, m),
-                  signals[j].a(m) + signals[j].b(m) / springs[j].stiffness, 1e-12);
+      EXPECT_NEAR(out.tau(j, m), signals[j].a(m) + signals[j].b(m) / springs[j].stiffness, 1e-12);
     }
   }
   EXPECT_NEAR(out.t(1), traj.period / 100, 1e-15);

@@ -67,7 +67,8 @@ TEST(OptimizeTrajectory, TableIIIBeatsTheSinusoidAndItsSpringsAreTheClosedForm) 
   const OptimizeResult r = OptimizeTrajectory(arm, act, CostIndex::kJ2, task);
   ASSERT_TRUE(r.summary.usable()) << r.summary.BriefReport();
   EXPECT_TRUE(r.summary.status == OptimizeStatus::kSolved ||
-              r.summary.status == OptimizeStatus::kAcceptable) << r.summary.BriefReport();
+              r.summary.status == OptimizeStatus::kAcceptable)
+      << r.summary.BriefReport();
   ASSERT_TRUE(r.has_sinusoid);
   EXPECT_LE(r.summary.constraint_violation, 1e-6);
   ExpectWaypointsMet(arm, r.trajectory, task);
@@ -230,7 +231,8 @@ TEST(OptimizeTrajectory, ProgressIsReportedAndAStopReturnsPromptly) {
 
 // Peak |τ_j| and |ω_j| of a trajectory with its optimal springs, on a grid of M samples.
 void PeakMotion(const ArmModel& arm, const Actuation& act, CostIndex index,
-                const FourierTrajectory& traj, int M, Eigen::VectorXd* tau, Eigen::VectorXd* omega) {
+                const FourierTrajectory& traj, int M, Eigen::VectorXd* tau,
+                Eigen::VectorXd* omega) {
   const StiffnessSolution sol = SolveStiffness(arm, act, index, traj);
   const TrajectorySamples s = SampleSolution(arm, act, traj, sol.springs, M);
   *tau = s.tau.cwiseAbs().rowwise().maxCoeff();

@@ -214,12 +214,14 @@ const std::vector<InvalidCase>& Cases() {
               Joint(t, 1)["preload"] = {{"min", 1.0}, {"max", -1.0}};
             }),
        "invalid_value", "/actuator/joints/1/preload/max"},
-      {"PeaWithoutPreload",
-       Edit(PeaTask, [](json& t) { Joint(t, 1).erase("preload"); }), "missing_field",
-       "/actuator/joints/1/preload"},
+      {"PeaWithoutPreload", Edit(PeaTask, [](json& t) { Joint(t, 1).erase("preload"); }),
+       "missing_field", "/actuator/joints/1/preload"},
       {"PeaPreloadWithoutMin",
-       Edit(PeaTask, [](json& t) { Joint(t, 0)["preload"] = {{"max", 1.0}}; }), "missing_field",
-       "/actuator/joints/0/preload/min"},
+       Edit(PeaTask,
+            [](json& t) {
+              Joint(t, 0)["preload"] = {{"max", 1.0}};
+            }),
+       "missing_field", "/actuator/joints/0/preload/min"},
       {"PeriodZero", EditContract([](json& t) { t["trajectory"]["fourier"]["period"] = 0; }),
        "invalid_value", "/trajectory/fourier/period"},
       {"PeriodNegativeSamples",

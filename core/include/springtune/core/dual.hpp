@@ -36,9 +36,13 @@ struct Dual {
 };
 
 template <int N>
-Dual<N> operator+(Dual<N> a, const Dual<N>& b) { return a += b; }
+Dual<N> operator+(Dual<N> a, const Dual<N>& b) {
+  return a += b;
+}
 template <int N>
-Dual<N> operator-(Dual<N> a, const Dual<N>& b) { return a -= b; }
+Dual<N> operator-(Dual<N> a, const Dual<N>& b) {
+  return a -= b;
+}
 template <int N>
 Dual<N> operator-(Dual<N> a) {
   a.v = -a.v;
@@ -46,7 +50,9 @@ Dual<N> operator-(Dual<N> a) {
   return a;
 }
 template <int N>
-Dual<N> operator*(Dual<N> a, const Dual<N>& b) { return a *= b; }
+Dual<N> operator*(Dual<N> a, const Dual<N>& b) {
+  return a *= b;
+}
 template <int N>
 Dual<N> operator*(Dual<N> a, double s) {
   a.v *= s;
@@ -54,7 +60,9 @@ Dual<N> operator*(Dual<N> a, double s) {
   return a;
 }
 template <int N>
-Dual<N> operator*(double s, Dual<N> a) { return a * s; }
+Dual<N> operator*(double s, Dual<N> a) {
+  return a * s;
+}
 
 template <int N>
 Dual<N> sin(const Dual<N>& x) {

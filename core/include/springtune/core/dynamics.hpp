@@ -21,8 +21,8 @@ namespace springtune {
 // Preallocated workspace of the Newton–Euler passes (Pinocchio's Data).
 template <typename S>
 struct DynamicsData {
-  explicit DynamicsData(const ArmModel& model) : n(model.dof()), sin_phi(n), cos_phi(n),
-      omega(n), alpha(n), acx(n), acy(n) {}
+  explicit DynamicsData(const ArmModel& model)
+      : n(model.dof()), sin_phi(n), cos_phi(n), omega(n), alpha(n), acx(n), acy(n) {}
   int n;
   std::vector<S> sin_phi, cos_phi;  // absolute link angle φ_j = Σ_{i<=j} q_i
   std::vector<S> omega, alpha;      // absolute angular velocity and acceleration of link j

@@ -23,8 +23,8 @@ struct SpringOptimum {
 
 // polish_jt = false returns, for JT, the exact global minimum of the trapezoidal JT on the grid
 // (TrapezoidalJT), before the polish on the accurate integral: what the robustness tests check.
-SpringOptimum OptimalSpring(const JointSignals& s, ActuatorType type,
-                            const JointActuator& actuator, CostIndex index, bool polish_jt = true);
+SpringOptimum OptimalSpring(const JointSignals& s, ActuatorType type, const JointActuator& actuator,
+                            CostIndex index, bool polish_jt = true);
 
 // PEA only: the best preload for a fixed stiffness K (for the comparison and the J(K) sweep).
 SpringOptimum BestPreload(const JointSignals& s, const JointActuator& actuator, CostIndex index,

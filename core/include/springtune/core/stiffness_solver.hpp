@@ -43,7 +43,7 @@ struct StiffnessSweep {
 struct StiffnessSolution {
   std::vector<SpringSetting> springs;  // the optimum, per joint
   std::vector<IndexSet> per_joint;
-  IndexSet indices;  // of the whole arm at the optimum
+  IndexSet indices;               // of the whole arm at the optimum
   double savings_vs_rigid = 0.0;  // 1 − J(optimal) / J(rigid) for the optimised index
   std::vector<ComparisonEntry> comparison;
   std::vector<StiffnessSweep> sweeps;
@@ -59,9 +59,9 @@ StiffnessSolution SolveStiffness(const ArmModel& arm, const Actuation& actuation
                                  const StiffnessOptions& options = {});
 
 // Evaluate every configuration for one sample count (no doubling).
-StiffnessSolution SolveStiffnessAt(const ArmModel& arm, const Actuation& actuation,
-                                   CostIndex index, const FourierTrajectory& trajectory,
-                                   int samples, int sweep_points);
+StiffnessSolution SolveStiffnessAt(const ArmModel& arm, const Actuation& actuation, CostIndex index,
+                                   const FourierTrajectory& trajectory, int samples,
+                                   int sweep_points);
 
 // Uniform samples of one period of the solution (result document's `trajectory`).
 struct TrajectorySamples {

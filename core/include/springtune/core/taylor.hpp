@@ -41,15 +41,25 @@ struct Taylor {
 };
 
 template <int D, typename S>
-Taylor<D, S> operator+(Taylor<D, S> a, const Taylor<D, S>& b) { return a += b; }
+Taylor<D, S> operator+(Taylor<D, S> a, const Taylor<D, S>& b) {
+  return a += b;
+}
 template <int D, typename S>
-Taylor<D, S> operator-(Taylor<D, S> a, const Taylor<D, S>& b) { return a -= b; }
+Taylor<D, S> operator-(Taylor<D, S> a, const Taylor<D, S>& b) {
+  return a -= b;
+}
 template <int D, typename S>
-Taylor<D, S> operator-(Taylor<D, S> a) { return a *= S(-1.0); }
+Taylor<D, S> operator-(Taylor<D, S> a) {
+  return a *= S(-1.0);
+}
 template <int D, typename S>
-Taylor<D, S> operator*(Taylor<D, S> a, double s) { return a *= S(s); }
+Taylor<D, S> operator*(Taylor<D, S> a, double s) {
+  return a *= S(s);
+}
 template <int D, typename S>
-Taylor<D, S> operator*(double s, Taylor<D, S> a) { return a *= S(s); }
+Taylor<D, S> operator*(double s, Taylor<D, S> a) {
+  return a *= S(s);
+}
 
 template <int D, typename S>
 Taylor<D, S> operator*(const Taylor<D, S>& a, const Taylor<D, S>& b) {

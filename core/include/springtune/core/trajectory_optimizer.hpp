@@ -29,10 +29,10 @@ namespace springtune {
 
 struct Waypoint {
   double time = 0.0;
-  std::optional<Eigen::VectorXd> q;             // joint space, one value per joint
-  std::optional<std::array<double, 2>> point;   // Cartesian end-effector position
-  Elbow elbow = Elbow::kUp;                     // branch of a two-link arm's inverse kinematics
-  bool rest = false;                            // zero joint velocity there
+  std::optional<Eigen::VectorXd> q;            // joint space, one value per joint
+  std::optional<std::array<double, 2>> point;  // Cartesian end-effector position
+  Elbow elbow = Elbow::kUp;                    // branch of a two-link arm's inverse kinematics
+  bool rest = false;                           // zero joint velocity there
 };
 
 struct JointLimit {
@@ -77,8 +77,15 @@ struct OptimizeOptions {
   std::string Validate() const;  // empty when valid
 };
 
-enum class OptimizeStatus { kSolved, kAcceptable, kIterationLimit, kTimeLimit, kStopped,
-                            kInfeasible, kFailed };
+enum class OptimizeStatus {
+  kSolved,
+  kAcceptable,
+  kIterationLimit,
+  kTimeLimit,
+  kStopped,
+  kInfeasible,
+  kFailed
+};
 const char* ToString(OptimizeStatus status);
 
 struct OptimizeSummary {
@@ -88,8 +95,8 @@ struct OptimizeSummary {
   double time_ms = 0.0;
   double constraint_violation = 0.0;  // of the returned trajectory
   int harmonics = 0;
-  double objective = 0.0;             // Σ_j min_K J_j of the returned trajectory
-  double sinusoid_objective = 0.0;    // the same for the best sinusoid
+  double objective = 0.0;                      // Σ_j min_K J_j of the returned trajectory
+  double sinusoid_objective = 0.0;             // the same for the best sinusoid
   std::vector<double> objective_by_harmonics;  // entry h−1: the optimum with h harmonics
   int derivative_errors = -1;  // with check_derivatives: entries Ipopt's checker flagged
 
@@ -112,8 +119,7 @@ std::string ResolveWaypoints(const ArmModel& arm, const TrajectoryTask& task,
 
 // Throws std::invalid_argument for inputs that disagree (sizes, invalid model); infeasible
 // tasks come back as summary.status == kInfeasible with a message.
-OptimizeResult OptimizeTrajectory(const ArmModel& arm, const Actuation& actuation,
-                                  CostIndex index, const TrajectoryTask& task,
-                                  const OptimizeOptions& options = {});
+OptimizeResult OptimizeTrajectory(const ArmModel& arm, const Actuation& actuation, CostIndex index,
+                                  const TrajectoryTask& task, const OptimizeOptions& options = {});
 
 }  // namespace springtune
