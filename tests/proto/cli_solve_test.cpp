@@ -182,14 +182,21 @@ void ExpectOptimizeParts(const json& task, const json& result) {
     if (entry["label"] == "sinusoid") sinusoid = &entry;
   }
   ASSERT_NE(optimal, nullptr);
-  ASSERT_NE(sinusoid, nullptr) << solver["notes"];
-  EXPECT_EQ((*sinusoid)["stiffness"].size(), dof);
-  // The optimised trajectory is never worse than the best sinusoid, each with its own springs.
-  const double j_optimal = (*optimal)["indices"][index].get<double>();
-  const double j_sinusoid = (*sinusoid)["indices"][index].get<double>();
-  EXPECT_GE(j_sinusoid, j_optimal * (1.0 - 1e-6)) << index;
-  EXPECT_TRUE(result["savings_vs_sinusoid"].is_number());
-  EXPECT_TRUE(result["sinusoid"]["fourier"].is_object());
+  if (result["sinusoid"].is_null()) {
+    // No sinusoid meets the task's constraints (the torque-limited example): the entry is
+    // left out and the solver's notes say why.
+    EXPECT_EQ(sinusoid, nullptr);
+    ASSERT_FALSE(solver["notes"].empty());
+  } else {
+    ASSERT_NE(sinusoid, nullptr) << solver["notes"];
+    EXPECT_EQ((*sinusoid)["stiffness"].size(), dof);
+    // The optimised trajectory is never worse than the best sinusoid, each with its own springs.
+    const double j_optimal = (*optimal)["indices"][index].get<double>();
+    const double j_sinusoid = (*sinusoid)["indices"][index].get<double>();
+    EXPECT_GE(j_sinusoid, j_optimal * (1.0 - 1e-6)) << index;
+    EXPECT_TRUE(result["savings_vs_sinusoid"].is_number());
+    EXPECT_TRUE(result["sinusoid"]["fourier"].is_object());
+  }
 
   const json& fourier = result["fourier"];
   EXPECT_DOUBLE_EQ(fourier["period"].get<double>(),
