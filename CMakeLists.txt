@@ -30,6 +30,7 @@ find_package(nlohmann_json 3.11 REQUIRED)
 add_subdirectory(core)
 add_subdirectory(proto)
 add_subdirectory(client)
+add_subdirectory(server)
 
 if(SPRINGTUNE_BUILD_BENCH)
   add_subdirectory(bench)

@@ -15,4 +15,5 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(proto)
+add_subdirectory(server)
 add_subdirectory(install)

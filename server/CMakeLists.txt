@@ -1,0 +1,7 @@
+# server: the daemon springtuned (issue 4). So far: the durable job store.
+find_package(SQLite3 REQUIRED)
+add_library(springtune_server_store src/sqlite_job_store.cpp)
+add_library(springtune::server_store ALIAS springtune_server_store)
+target_include_directories(springtune_server_store PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(springtune_server_store PUBLIC SQLite::SQLite3)

@@ -1,0 +1,73 @@
+// The daemon's durable job queue (issue 4): tasks, their states
+//   queued → running → succeeded | failed | cancelled,
+// progress, results, errors and timestamps. An interface, so that the embedded SQLite store
+// of one daemon and a shared PostgreSQL store of several (issue 7) are interchangeable; every
+// call that changes a job is durable when it returns, so the daemon may answer 202 right after
+// Submit and nothing it accepted is lost to a crash. Documents are kept as JSON text: the store
+// neither parses nor validates them (proto/ does, before Submit).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace springtune::server {
+
+enum class JobState { kQueued, kRunning, kSucceeded, kFailed, kCancelled };
+
+const char* ToString(JobState state);
+std::optional<JobState> JobStateFromString(const std::string& text);
+bool IsFinal(JobState state);
+
+struct JobRecord {
+  std::string id;
+  JobState state = JobState::kQueued;
+  std::string task;              // the task document (JSON text)
+  std::string progress;          // JSON text, "{}" until a worker reports
+  std::string result;            // JSON text when succeeded, else empty
+  std::string error;             // JSON error document when failed, else empty
+  std::string idempotency_key;   // empty when the client gave none
+  int attempts = 0;              // times a worker has taken it
+  std::int64_t created_ms = 0;   // Unix time in ms
+  std::int64_t started_ms = 0;   // 0 until taken
+  std::int64_t finished_ms = 0;  // 0 until final
+};
+
+struct SubmitOutcome {
+  JobRecord job;
+  bool existed = false;  // the idempotency key named a job submitted before: that one came back
+};
+
+class JobStore {
+ public:
+  virtual ~JobStore() = default;
+
+  // Stores a new queued job, or returns the job an earlier Submit stored with the same
+  // non-empty idempotency key.
+  virtual SubmitOutcome Submit(const std::string& task, const std::string& idempotency_key) = 0;
+  virtual std::optional<JobRecord> Get(const std::string& id) = 0;
+  // Newest first; `limit` jobs created before the job `before` (all when empty).
+  virtual std::vector<JobRecord> List(int limit, const std::string& before) = 0;
+  // The oldest queued job, now running with one more attempt; nothing when the queue is empty.
+  virtual std::optional<JobRecord> ClaimNext() = 0;
+  virtual bool UpdateProgress(const std::string& id, const std::string& progress) = 0;
+  // running → succeeded (result) or failed (error). False when the job is not running (for
+  // example cancelled meanwhile): the outcome is then dropped.
+  virtual bool Finish(const std::string& id, JobState state, const std::string& result,
+                      const std::string& error) = 0;
+  // queued or running → cancelled; false when the job is unknown or already final.
+  virtual bool Cancel(const std::string& id) = 0;
+  // After a restart: jobs left running go back to the queue, or fail with reason
+  // "interrupted" once they have been taken max_attempts times. Returns how many were requeued.
+  virtual int RecoverInterrupted(int max_attempts) = 0;
+  virtual int Count(JobState state) = 0;
+};
+
+// The embedded store: one SQLite file in WAL mode with synchronous=FULL, so a commit survives
+// a power cut as well as a kill -9. Safe to call from several threads (one connection behind a
+// mutex). Throws std::runtime_error when the file cannot be opened or created.
+std::unique_ptr<JobStore> OpenSqliteJobStore(const std::string& path);
+
+}  // namespace springtune::server

@@ -1,0 +1,313 @@
+// The embedded SQLite job store (job_store.hpp). SQLite rather than a hand-written log: it is
+// a Debian package (libsqlite3-dev), crash-safe with WAL + synchronous=FULL, and queries like
+// "oldest queued" and "newest first, paged" come for free.
+#include <sqlite3.h>
+
+#include <chrono>
+#include <cstdio>
+#include <mutex>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "springtune/server/job_store.hpp"
+
+namespace springtune::server {
+namespace {
+
+std::int64_t NowMs() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// 128 random bits as 32 hex digits: ids that no two daemons (or restarts) share.
+std::string NewId() {
+  static thread_local std::random_device device;
+  std::string id;
+  char part[9];
+  for (int i = 0; i < 4; ++i) {
+    std::snprintf(part, sizeof part, "%08x", static_cast<unsigned>(device()));
+    id += part;
+  }
+  return id;
+}
+
+// A prepared statement, finalised on scope exit.
+class Statement {
+ public:
+  Statement(sqlite3* db, const char* sql) : db_(db) {
+    if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK) {
+      throw std::runtime_error(std::string("job store: ") + sqlite3_errmsg(db));
+    }
+  }
+  ~Statement() { sqlite3_finalize(stmt_); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  Statement& Bind(int i, const std::string& v) {
+    sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+    return *this;
+  }
+  Statement& Bind(int i, std::int64_t v) {
+    sqlite3_bind_int64(stmt_, i, v);
+    return *this;
+  }
+  // True while a row is available.
+  bool Step() {
+    const int rc = sqlite3_step(stmt_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    throw std::runtime_error(std::string("job store: ") + sqlite3_errmsg(db_));
+  }
+  std::string Text(int col) const {
+    const unsigned char* t = sqlite3_column_text(stmt_, col);
+    return t ? std::string(reinterpret_cast<const char*>(t)) : std::string();
+  }
+  std::int64_t Int(int col) const { return sqlite3_column_int64(stmt_, col); }
+
+ private:
+  sqlite3* db_;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+constexpr const char* kColumns =
+    "id, state, task, progress, result, error, idempotency_key, attempts, created_ms, "
+    "started_ms, finished_ms";
+
+JobRecord ReadRecord(const Statement& s) {
+  JobRecord r;
+  r.id = s.Text(0);
+  r.state = JobStateFromString(s.Text(1)).value_or(JobState::kFailed);
+  r.task = s.Text(2);
+  r.progress = s.Text(3);
+  r.result = s.Text(4);
+  r.error = s.Text(5);
+  r.idempotency_key = s.Text(6);
+  r.attempts = static_cast<int>(s.Int(7));
+  r.created_ms = s.Int(8);
+  r.started_ms = s.Int(9);
+  r.finished_ms = s.Int(10);
+  return r;
+}
+
+class SqliteJobStore : public JobStore {
+ public:
+  explicit SqliteJobStore(const std::string& path) {
+    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
+        SQLITE_OK) {
+      const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
+      sqlite3_close(db_);
+      throw std::runtime_error("job store: cannot open " + path + ": " + why);
+    }
+    sqlite3_busy_timeout(db_, 5000);
+    Exec("PRAGMA journal_mode=WAL");
+    Exec("PRAGMA synchronous=FULL");
+    Exec(
+        "CREATE TABLE IF NOT EXISTS jobs ("
+        " seq INTEGER PRIMARY KEY AUTOINCREMENT,"
+        " id TEXT NOT NULL UNIQUE,"
+        " state TEXT NOT NULL,"
+        " task TEXT NOT NULL,"
+        " progress TEXT NOT NULL DEFAULT '{}',"
+        " result TEXT NOT NULL DEFAULT '',"
+        " error TEXT NOT NULL DEFAULT '',"
+        " idempotency_key TEXT NOT NULL DEFAULT '',"
+        " attempts INTEGER NOT NULL DEFAULT 0,"
+        " created_ms INTEGER NOT NULL,"
+        " started_ms INTEGER NOT NULL DEFAULT 0,"
+        " finished_ms INTEGER NOT NULL DEFAULT 0)");
+    Exec(
+        "CREATE UNIQUE INDEX IF NOT EXISTS jobs_idempotency ON jobs(idempotency_key)"
+        " WHERE idempotency_key != ''");
+    Exec("CREATE INDEX IF NOT EXISTS jobs_state ON jobs(state, seq)");
+  }
+
+  ~SqliteJobStore() override { sqlite3_close(db_); }
+
+  SubmitOutcome Submit(const std::string& task, const std::string& key) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    SubmitOutcome out;
+    if (!key.empty()) {
+      Statement s(
+          db_,
+          (std::string("SELECT ") + kColumns + " FROM jobs WHERE idempotency_key = ?1").c_str());
+      s.Bind(1, key);
+      if (s.Step()) {
+        out.job = ReadRecord(s);
+        out.existed = true;
+        return out;
+      }
+    }
+    JobRecord r;
+    r.id = NewId();
+    r.task = task;
+    r.progress = "{}";
+    r.idempotency_key = key;
+    r.created_ms = NowMs();
+    Statement s(db_,
+                "INSERT INTO jobs (id, state, task, idempotency_key, created_ms)"
+                " VALUES (?1, 'queued', ?2, ?3, ?4)");
+    s.Bind(1, r.id).Bind(2, task).Bind(3, key).Bind(4, r.created_ms).Step();
+    out.job = r;
+    return out;
+  }
+
+  std::optional<JobRecord> Get(const std::string& id) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Statement s(db_, (std::string("SELECT ") + kColumns + " FROM jobs WHERE id = ?1").c_str());
+    s.Bind(1, id);
+    if (!s.Step()) return std::nullopt;
+    return ReadRecord(s);
+  }
+
+  std::vector<JobRecord> List(int limit, const std::string& before) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<JobRecord> out;
+    const std::string cut =
+        before.empty() ? "" : " WHERE seq < (SELECT seq FROM jobs WHERE id = ?2)";
+    Statement s(db_, (std::string("SELECT ") + kColumns + " FROM jobs" + cut +
+                      " ORDER BY seq DESC LIMIT ?1")
+                         .c_str());
+    s.Bind(1, static_cast<std::int64_t>(limit));
+    if (!before.empty()) s.Bind(2, before);
+    while (s.Step()) out.push_back(ReadRecord(s));
+    return out;
+  }
+
+  std::optional<JobRecord> ClaimNext() override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Exec("BEGIN IMMEDIATE");
+    try {
+      Statement pick(db_, "SELECT id FROM jobs WHERE state = 'queued' ORDER BY seq LIMIT 1");
+      if (!pick.Step()) {
+        Exec("COMMIT");
+        return std::nullopt;
+      }
+      const std::string id = pick.Text(0);
+      Statement claim(db_,
+                      "UPDATE jobs SET state = 'running', attempts = attempts + 1,"
+                      " started_ms = ?2 WHERE id = ?1");
+      claim.Bind(1, id).Bind(2, NowMs()).Step();
+      Statement read(db_, (std::string("SELECT ") + kColumns + " FROM jobs WHERE id = ?1").c_str());
+      read.Bind(1, id);
+      read.Step();
+      JobRecord r = ReadRecord(read);
+      Exec("COMMIT");
+      return r;
+    } catch (...) {
+      Exec("ROLLBACK");
+      throw;
+    }
+  }
+
+  bool UpdateProgress(const std::string& id, const std::string& progress) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Statement s(db_, "UPDATE jobs SET progress = ?2 WHERE id = ?1 AND state = 'running'");
+    s.Bind(1, id).Bind(2, progress).Step();
+    return sqlite3_changes(db_) > 0;
+  }
+
+  bool Finish(const std::string& id, JobState state, const std::string& result,
+              const std::string& error) override {
+    if (state != JobState::kSucceeded && state != JobState::kFailed) {
+      throw std::invalid_argument("job store: Finish takes succeeded or failed");
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    Statement s(db_,
+                "UPDATE jobs SET state = ?2, result = ?3, error = ?4, finished_ms = ?5"
+                " WHERE id = ?1 AND state = 'running'");
+    s.Bind(1, id).Bind(2, std::string(ToString(state))).Bind(3, result).Bind(4, error);
+    s.Bind(5, NowMs()).Step();
+    return sqlite3_changes(db_) > 0;
+  }
+
+  bool Cancel(const std::string& id) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Statement s(db_,
+                "UPDATE jobs SET state = 'cancelled', finished_ms = ?2"
+                " WHERE id = ?1 AND state IN ('queued', 'running')");
+    s.Bind(1, id).Bind(2, NowMs()).Step();
+    return sqlite3_changes(db_) > 0;
+  }
+
+  int RecoverInterrupted(int max_attempts) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Exec("BEGIN IMMEDIATE");
+    try {
+      Statement fail(db_,
+                     "UPDATE jobs SET state = 'failed', finished_ms = ?2, error ="
+                     " '{\"error\": {\"code\": \"interrupted\", \"message\": \"the daemon "
+                     "stopped during this job too many times\"}}'"
+                     " WHERE state = 'running' AND attempts >= ?1");
+      fail.Bind(1, static_cast<std::int64_t>(max_attempts)).Bind(2, NowMs()).Step();
+      Statement requeue(db_,
+                        "UPDATE jobs SET state = 'queued', started_ms = 0 WHERE state = 'running'");
+      requeue.Step();
+      const int requeued = sqlite3_changes(db_);
+      Exec("COMMIT");
+      return requeued;
+    } catch (...) {
+      Exec("ROLLBACK");
+      throw;
+    }
+  }
+
+  int Count(JobState state) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Statement s(db_, "SELECT COUNT(*) FROM jobs WHERE state = ?1");
+    s.Bind(1, std::string(ToString(state)));
+    s.Step();
+    return static_cast<int>(s.Int(0));
+  }
+
+ private:
+  void Exec(const char* sql) {
+    char* message = nullptr;
+    if (sqlite3_exec(db_, sql, nullptr, nullptr, &message) != SQLITE_OK) {
+      const std::string why = message ? message : "unknown error";
+      sqlite3_free(message);
+      throw std::runtime_error("job store: " + why + " in: " + sql);
+    }
+  }
+
+  std::mutex mutex_;
+  sqlite3* db_ = nullptr;
+};
+
+}  // namespace
+
+const char* ToString(JobState state) {
+  switch (state) {
+    case JobState::kQueued:
+      return "queued";
+    case JobState::kRunning:
+      return "running";
+    case JobState::kSucceeded:
+      return "succeeded";
+    case JobState::kFailed:
+      return "failed";
+    case JobState::kCancelled:
+      return "cancelled";
+  }
+  return "?";
+}
+
+std::optional<JobState> JobStateFromString(const std::string& text) {
+  for (JobState s : {JobState::kQueued, JobState::kRunning, JobState::kSucceeded, JobState::kFailed,
+                     JobState::kCancelled}) {
+    if (text == ToString(s)) return s;
+  }
+  return std::nullopt;
+}
+
+bool IsFinal(JobState state) {
+  return state == JobState::kSucceeded || state == JobState::kFailed ||
+         state == JobState::kCancelled;
+}
+
+std::unique_ptr<JobStore> OpenSqliteJobStore(const std::string& path) {
+  return std::make_unique<SqliteJobStore>(path);
+}
+
+}  // namespace springtune::server
