@@ -6,6 +6,7 @@ add_library(springtune_proto
   src/json_text.cpp
   src/task.cpp
   src/result.cpp
+  src/solve.cpp
 )
 add_library(springtune::proto ALIAS springtune_proto)
 set_target_properties(springtune_proto PROPERTIES OUTPUT_NAME springtune_proto EXPORT_NAME proto)

@@ -1,19 +1,16 @@
-// The solve command (solve_command.hpp): parse, (optimise the trajectory,) solve the springs,
-// time, print.
+// The solve command (solve_command.hpp): read, parse, solve (proto/solve.hpp), print.
 #include "solve_command.hpp"
 
 #include <cerrno>
-#include <chrono>
 #include <cstring>
 #include <exception>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
-#include "springtune/core/stiffness_solver.hpp"
-#include "springtune/core/trajectory_optimizer.hpp"
 #include "springtune/proto/error.hpp"
-#include "springtune/proto/result.hpp"
+#include "springtune/proto/solve.hpp"
 #include "springtune/proto/task.hpp"
 
 namespace springtune::client {
@@ -45,55 +42,6 @@ std::optional<std::string> ReadAll(std::FILE* file, std::string* why) {
   return text;
 }
 
-double MillisecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
-}
-
-int SolveFourier(const proto::Task& task, std::ostream& out) {
-  const auto start = std::chrono::steady_clock::now();
-  const StiffnessSolution solution =
-      SolveStiffness(task.arm, task.actuation, task.index, task.trajectory, task.stiffness_options);
-  const TrajectorySamples samples = SampleSolution(task.arm, task.actuation, task.trajectory,
-                                                   solution.springs, task.output_samples);
-  Print(out, proto::ResultDocument(task, solution, samples, MillisecondsSince(start)));
-  return kExitOk;
-}
-
-// The trajectory first, then its springs (and the best sinusoid's, for the comparison).
-int SolveOptimize(const proto::Task& task, std::ostream& out, std::ostream& err,
-                  const SolveFlags& flags) {
-  const auto start = std::chrono::steady_clock::now();
-  OptimizeOptions options = task.optimize_options;
-  if (flags.progress) {
-    options.on_iteration = [&err](const IterationInfo& info) {
-      err << "harmonics " << info.harmonics << " iter " << info.iteration << " objective "
-          << info.objective << " infeasibility " << info.infeasibility << '\n';
-      err.flush();
-      return true;
-    };
-  }
-  const OptimizeResult result =
-      OptimizeTrajectory(task.arm, task.actuation, task.index, task.optimize_task, options);
-  if (!result.summary.usable()) {
-    const proto::Error error = proto::OptimizeError(task, result.summary);
-    // An infeasible task is the task's fault (exit 2), anything else the solver's.
-    return Report(err, error.code == "infeasible" ? kExitInvalid : kExitSolverFailed, error);
-  }
-  const StiffnessSolution solution = SolveStiffness(task.arm, task.actuation, task.index,
-                                                    result.trajectory, task.stiffness_options);
-  std::optional<StiffnessSolution> sinusoid;
-  if (result.has_sinusoid) {
-    sinusoid = SolveStiffness(task.arm, task.actuation, task.index, result.sinusoid,
-                              task.stiffness_options);
-  }
-  const TrajectorySamples samples = SampleSolution(task.arm, task.actuation, result.trajectory,
-                                                   solution.springs, task.output_samples);
-  const proto::OptimizeOutcome outcome{&result, sinusoid ? &*sinusoid : nullptr};
-  Print(out, proto::ResultDocument(task, solution, samples, MillisecondsSince(start), outcome));
-  return kExitOk;
-}
-
 }  // namespace
 
 int RunSolve(const std::string& source, std::FILE* input, std::ostream& out, std::ostream& err,
@@ -120,14 +68,22 @@ int RunSolve(const std::string& source, std::FILE* input, std::ostream& out, std
   if (!parsed.ok()) return Report(err, kExitInvalid, *parsed.error);
   const proto::Task& task = *parsed.task;
 
-  try {
-    if (task.kind == proto::Task::Kind::kOptimize) return SolveOptimize(task, out, err, flags);
-    return SolveFourier(task, out);
-  } catch (const std::exception& e) {
-    return Report(err, kExitSolverFailed, {"solver_failed", e.what(), ""});
-  } catch (...) {
-    return Report(err, kExitSolverFailed, {"solver_failed", "the solver failed", ""});
+  std::function<bool(const IterationInfo&)> progress;
+  if (flags.progress) {
+    progress = [&err](const IterationInfo& info) {
+      err << "harmonics " << info.harmonics << " iter " << info.iteration << " objective "
+          << info.objective << " infeasibility " << info.infeasibility << '\n';
+      err.flush();
+      return true;
+    };
   }
+  const proto::SolveOutcome outcome = proto::SolveTask(task, progress);
+  if (outcome.error) {
+    // An infeasible task is the task's fault (exit 2), anything else the solver's.
+    return Report(err, outcome.task_at_fault ? kExitInvalid : kExitSolverFailed, *outcome.error);
+  }
+  Print(out, *outcome.result);
+  return kExitOk;
 }
 
 }  // namespace springtune::client
