@@ -5,3 +5,9 @@ add_library(springtune::server_store ALIAS springtune_server_store)
 target_include_directories(springtune_server_store PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(springtune_server_store PUBLIC SQLite::SQLite3)
+
+# The worker process: one solve at a time, JSON lines over stdin/stdout (worker_main.cpp).
+find_package(Threads REQUIRED)
+add_executable(springtune-worker src/worker_main.cpp)
+target_link_libraries(springtune-worker PRIVATE springtune::proto Threads::Threads)
+install(TARGETS springtune-worker RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
