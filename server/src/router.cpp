@@ -1,0 +1,229 @@
+// The pure router (router.hpp).
+#include "springtune/server/router.hpp"
+
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "springtune/proto/error.hpp"
+#include "springtune/proto/task.hpp"
+
+namespace springtune::server {
+namespace {
+
+using nlohmann::json;
+
+std::optional<Role> RoleFromString(const std::string& s) {
+  if (s == "submit") return Role::kSubmit;
+  if (s == "read") return Role::kRead;
+  if (s == "driver") return Role::kDriver;
+  if (s == "admin") return Role::kAdmin;
+  return std::nullopt;
+}
+
+// Equal-length comparison whose time does not depend on where the strings differ.
+bool ConstantTimeEquals(const std::string& a, const std::string& b) {
+  unsigned char diff = a.size() == b.size() ? 0 : 1;
+  const std::size_t n = std::max(a.size(), b.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const unsigned char x = i < a.size() ? static_cast<unsigned char>(a[i]) : 0;
+    const unsigned char y = i < b.size() ? static_cast<unsigned char>(b[i]) : 0;
+    diff |= static_cast<unsigned char>(x ^ y);
+  }
+  return diff == 0;
+}
+
+HttpResponse Json(int status, const json& body) {
+  HttpResponse r;
+  r.status = status;
+  r.body = body.dump(-1, ' ', false, json::error_handler_t::replace);
+  return r;
+}
+
+json JobDocument(const JobRecord& job) {
+  json doc = {{"id", job.id},
+              {"status", ToString(job.state)},
+              {"created_ms", job.created_ms},
+              {"attempts", job.attempts}};
+  doc["progress"] = json::parse(job.progress.empty() ? "{}" : job.progress, nullptr, false);
+  if (job.started_ms) doc["started_ms"] = job.started_ms;
+  if (job.finished_ms) doc["finished_ms"] = job.finished_ms;
+  if (job.state == JobState::kSucceeded) doc["result"] = json::parse(job.result, nullptr, false);
+  if (job.state == JobState::kFailed) {
+    const json error = json::parse(job.error, nullptr, false);
+    doc["error"] = error.is_object() && error.contains("error") ? error["error"] : error;
+  }
+  return doc;
+}
+
+// "/v1/jobs?limit=5&before=x" -> ("/v1/jobs", {limit: 5, before: x}). No percent-decoding:
+// the parameters here are integers and hex ids.
+std::pair<std::string, std::map<std::string, std::string>> SplitTarget(const std::string& t) {
+  const std::size_t q = t.find('?');
+  std::map<std::string, std::string> query;
+  if (q != std::string::npos) {
+    std::stringstream rest(t.substr(q + 1));
+    std::string pair;
+    while (std::getline(rest, pair, '&')) {
+      const std::size_t eq = pair.find('=');
+      query[pair.substr(0, eq)] = eq == std::string::npos ? "" : pair.substr(eq + 1);
+    }
+  }
+  return {t.substr(0, q), query};
+}
+
+Role RequiredRole(const std::string& method) {
+  return method == "GET" ? Role::kRead : Role::kSubmit;
+}
+
+}  // namespace
+
+std::optional<TokenTable> TokenTable::Parse(const std::string& text, std::string* error) {
+  TokenTable table;
+  std::stringstream in(text);
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    const std::size_t hash = line.find('#');
+    if (hash != std::string::npos) line.erase(hash);
+    std::stringstream fields(line);
+    std::string token, roles, extra;
+    if (!(fields >> token)) continue;  // blank or comment
+    if (!(fields >> roles) || (fields >> extra)) {
+      *error = "line " + std::to_string(number) + ": expected `TOKEN ROLE[,ROLE...]`";
+      return std::nullopt;
+    }
+    std::set<Role> set;
+    std::stringstream list(roles);
+    std::string name;
+    while (std::getline(list, name, ',')) {
+      const auto role = RoleFromString(name);
+      if (!role) {
+        *error = "line " + std::to_string(number) + ": unknown role \"" + name +
+                 "\" (roles: submit, read, driver, admin)";
+        return std::nullopt;
+      }
+      set.insert(*role);
+    }
+    table.entries_.emplace_back(token, set);
+  }
+  return table;
+}
+
+std::set<Role> TokenTable::RolesOf(const std::string& token) const {
+  std::set<Role> roles;
+  for (const auto& [known, granted] : entries_) {
+    if (ConstantTimeEquals(known, token)) roles = granted;  // no early exit
+  }
+  return roles;
+}
+
+HttpResponse ErrorResponse(int status, const std::string& code, const std::string& message,
+                           const std::string& path) {
+  return Json(status, proto::ErrorDocument({code, message, path}));
+}
+
+Router::Router(JobStore& store, RouterConfig config) : store_(store), config_(std::move(config)) {}
+
+HttpResponse Router::Route(const HttpRequest& request) {
+  const auto [path, query] = SplitTarget(request.target);
+  if (path == "/healthz" && request.method == "GET") return Json(200, {{"status", "ok"}});
+
+  const bool jobs = path == "/v1/jobs";
+  const bool job =
+      path.rfind("/v1/jobs/", 0) == 0 && path.size() > 9 && path.find('/', 9) == std::string::npos;
+  if (!jobs && !job) return ErrorResponse(404, "not_found", "no such resource: " + path);
+
+  if (config_.tokens) {
+    const auto auth = request.headers.find("authorization");
+    const std::string prefix = "Bearer ";
+    if (auth == request.headers.end() || auth->second.rfind(prefix, 0) != 0) {
+      HttpResponse r = ErrorResponse(401, "unauthorized", "a bearer token is required");
+      r.headers.emplace_back("WWW-Authenticate", "Bearer");
+      return r;
+    }
+    const std::set<Role> roles = config_.tokens->RolesOf(auth->second.substr(prefix.size()));
+    if (roles.empty()) return ErrorResponse(401, "unauthorized", "unknown token");
+    const Role needed = RequiredRole(request.method);
+    const bool allowed = roles.count(Role::kAdmin) || roles.count(needed) ||
+                         (needed == Role::kRead && roles.count(Role::kSubmit));
+    if (!allowed) {
+      return ErrorResponse(403, "forbidden", "this token may not " + request.method + " " + path);
+    }
+  }
+
+  if (jobs && request.method == "POST") return SubmitJob(request);
+  if (jobs && request.method == "GET") return ListJobs(query);
+  const std::string id = job ? path.substr(9) : "";
+  if (job && request.method == "GET") return GetJob(id);
+  if (job && request.method == "DELETE") return CancelJob(id);
+  HttpResponse r =
+      ErrorResponse(405, "method_not_allowed", request.method + " is not allowed on " + path);
+  r.headers.emplace_back("Allow", jobs ? "GET, POST" : "GET, DELETE");
+  return r;
+}
+
+HttpResponse Router::SubmitJob(const HttpRequest& request) {
+  // Validation first, with the same code and error documents as `springtune solve`: an
+  // invalid task is answered 400 and nothing is stored.
+  const proto::ParsedTask parsed = proto::ParseTask(request.body);
+  if (!parsed.ok()) return Json(400, proto::ErrorDocument(*parsed.error));
+  const auto key = request.headers.find("idempotency-key");
+  const std::string idempotency = key == request.headers.end() ? "" : key->second;
+  if (idempotency.empty() &&
+      static_cast<std::size_t>(store_.Count(JobState::kQueued)) >= config_.max_queued) {
+    HttpResponse r = ErrorResponse(
+        429, "queue_full",
+        "the queue holds " + std::to_string(config_.max_queued) + " jobs; retry later");
+    r.headers.emplace_back("Retry-After", std::to_string(config_.retry_after_s));
+    return r;
+  }
+  const SubmitOutcome out = store_.Submit(request.body, idempotency);
+  HttpResponse r = Json(202,  // a retried submit gets the same answer: the same job
+
+                        {{"id", out.job.id}, {"status", ToString(out.job.state)}});
+  r.headers.emplace_back("Location", "/v1/jobs/" + out.job.id);
+  return r;
+}
+
+HttpResponse Router::GetJob(const std::string& id) {
+  const auto job = store_.Get(id);
+  if (!job) return ErrorResponse(404, "not_found", "no job " + id);
+  return Json(200, JobDocument(*job));
+}
+
+HttpResponse Router::CancelJob(const std::string& id) {
+  const auto job = store_.Get(id);
+  if (!job) return ErrorResponse(404, "not_found", "no job " + id);
+  if (IsFinal(job->state)) {
+    return ErrorResponse(409, "conflict",
+                         "job " + id + " is already " + std::string(ToString(job->state)));
+  }
+  store_.Cancel(id);
+  return Json(200, {{"id", id}, {"status", "cancelled"}});
+}
+
+HttpResponse Router::ListJobs(const std::map<std::string, std::string>& query) {
+  int limit = 50;
+  if (const auto it = query.find("limit"); it != query.end()) {
+    try {
+      std::size_t used = 0;
+      limit = std::stoi(it->second, &used);
+      if (used != it->second.size() || limit < 1 || limit > 1000) throw std::out_of_range("");
+    } catch (const std::exception&) {
+      return ErrorResponse(400, "invalid_value", "limit must be an integer in [1, 1000]", "limit");
+    }
+  }
+  const auto before = query.find("before");
+  const std::vector<JobRecord> list =
+      store_.List(limit, before == query.end() ? "" : before->second);
+  json jobs = json::array();
+  for (const JobRecord& j : list) {
+    jobs.push_back({{"id", j.id}, {"status", ToString(j.state)}, {"created_ms", j.created_ms}});
+  }
+  json body = {{"jobs", jobs}};
+  if (static_cast<int>(list.size()) == limit) body["next"] = list.back().id;
+  return Json(200, body);
+}
+
+}  // namespace springtune::server

@@ -1,0 +1,191 @@
+// The pure router over a real SQLite store: every call without sockets — submit (valid,
+// invalid with its path, idempotent, queue full), get, list with paging, cancel, 404/405,
+// and bearer tokens with roles (401, 403).
+#include "springtune/server/router.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace springtune::server {
+namespace {
+
+using nlohmann::json;
+
+std::string Example(const std::string& name) {
+  std::ifstream in(std::string(SPRINGTUNE_SOURCE_DIR) + "/examples/" + name);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+class RouterTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char tmpl[] = "/tmp/springtune-router-XXXXXX";
+    ASSERT_NE(mkdtemp(tmpl), nullptr);
+    dir_ = tmpl;
+    store_ = OpenSqliteJobStore(dir_ + "/jobs.db");
+  }
+  void TearDown() override {
+    store_.reset();
+    std::filesystem::remove_all(dir_);
+  }
+  static HttpRequest Request(std::string method, std::string target, std::string body = "",
+                             std::map<std::string, std::string> headers = {}) {
+    return HttpRequest{std::move(method), std::move(target), std::move(headers), std::move(body)};
+  }
+
+  std::string dir_;
+  std::unique_ptr<JobStore> store_;
+};
+
+TEST_F(RouterTest, SubmitThenGetThenCancel) {
+  Router router(*store_, {});
+  const HttpResponse submitted =
+      router.Route(Request("POST", "/v1/jobs", Example("table2_sea_j1.json")));
+  ASSERT_EQ(submitted.status, 202) << submitted.body;
+  const json s = json::parse(submitted.body);
+  EXPECT_EQ(s["status"], "queued");
+  const std::string id = s["id"];
+  const HttpResponse got = router.Route(Request("GET", "/v1/jobs/" + id));
+  ASSERT_EQ(got.status, 200);
+  const json g = json::parse(got.body);
+  EXPECT_EQ(g["id"], id);
+  EXPECT_EQ(g["status"], "queued");
+  EXPECT_TRUE(g["progress"].is_object());
+  EXPECT_EQ(router.Route(Request("DELETE", "/v1/jobs/" + id)).status, 200);
+  EXPECT_EQ(json::parse(router.Route(Request("GET", "/v1/jobs/" + id)).body)["status"],
+            "cancelled");
+  EXPECT_EQ(router.Route(Request("DELETE", "/v1/jobs/" + id)).status, 409);
+}
+
+TEST_F(RouterTest, AFinishedJobCarriesItsResultOrError) {
+  Router router(*store_, {});
+  const std::string a = json::parse(
+      router.Route(Request("POST", "/v1/jobs", Example("table2_sea_j2.json"))).body)["id"];
+  const std::string b = json::parse(
+      router.Route(Request("POST", "/v1/jobs", Example("table2_sea_j2.json"))).body)["id"];
+  store_->ClaimNext();
+  store_->Finish(a, JobState::kSucceeded, R"({"stiffness": [0.1, 0.2]})", "");
+  store_->ClaimNext();
+  store_->Finish(b, JobState::kFailed, "",
+                 R"({"error": {"code": "solver_failed", "message": "x"}})");
+  const json ja = json::parse(router.Route(Request("GET", "/v1/jobs/" + a)).body);
+  EXPECT_EQ(ja["status"], "succeeded");
+  EXPECT_EQ(ja["result"]["stiffness"][1], 0.2);
+  const json jb = json::parse(router.Route(Request("GET", "/v1/jobs/" + b)).body);
+  EXPECT_EQ(jb["status"], "failed");
+  EXPECT_EQ(jb["error"]["code"], "solver_failed");
+}
+
+TEST_F(RouterTest, AnInvalidTaskIs400WithItsPathAndNothingIsStored) {
+  Router router(*store_, {});
+  json task = json::parse(Example("table2_sea_j1.json"));
+  task["robot"]["links"][0]["lenght"] = 0.1;
+  const HttpResponse r = router.Route(Request("POST", "/v1/jobs", task.dump()));
+  EXPECT_EQ(r.status, 400);
+  const json e = json::parse(r.body);
+  EXPECT_EQ(e["error"]["code"], "unknown_field");
+  EXPECT_EQ(e["error"]["path"], "/robot/links/0/lenght");
+  EXPECT_EQ(router.Route(Request("POST", "/v1/jobs", "{not json")).status, 400);
+  EXPECT_EQ(store_->Count(JobState::kQueued), 0);
+}
+
+TEST_F(RouterTest, AnIdempotencyKeyReturnsTheSameJob) {
+  Router router(*store_, {});
+  const auto post = [&] {
+    return json::parse(router
+                           .Route(Request("POST", "/v1/jobs", Example("table2_sea_j1.json"),
+                                          {{"idempotency-key", "k1"}}))
+                           .body)["id"];
+  };
+  EXPECT_EQ(post(), post());
+  EXPECT_EQ(store_->Count(JobState::kQueued), 1);
+}
+
+TEST_F(RouterTest, AFullQueueIs429WithRetryAfter) {
+  RouterConfig config;
+  config.max_queued = 2;
+  Router router(*store_, config);
+  const std::string task = Example("table2_sea_j1.json");
+  EXPECT_EQ(router.Route(Request("POST", "/v1/jobs", task)).status, 202);
+  EXPECT_EQ(router.Route(Request("POST", "/v1/jobs", task)).status, 202);
+  const HttpResponse full = router.Route(Request("POST", "/v1/jobs", task));
+  EXPECT_EQ(full.status, 429);
+  EXPECT_EQ(json::parse(full.body)["error"]["code"], "queue_full");
+  bool retry_after = false;
+  for (const auto& [name, value] : full.headers)
+    retry_after |= name == "Retry-After" && value == "5";
+  EXPECT_TRUE(retry_after);
+}
+
+TEST_F(RouterTest, ListIsNewestFirstAndPaged) {
+  Router router(*store_, {});
+  std::vector<std::string> ids;
+  for (int i = 0; i < 5; ++i) {
+    ids.push_back(json::parse(
+        router.Route(Request("POST", "/v1/jobs", Example("table2_sea_j1.json"))).body)["id"]);
+  }
+  const json page = json::parse(router.Route(Request("GET", "/v1/jobs?limit=2")).body);
+  ASSERT_EQ(page["jobs"].size(), 2u);
+  EXPECT_EQ(page["jobs"][0]["id"], ids[4]);
+  const std::string next = page["next"];
+  const json page2 =
+      json::parse(router.Route(Request("GET", "/v1/jobs?limit=2&before=" + next)).body);
+  EXPECT_EQ(page2["jobs"][0]["id"], ids[2]);
+  EXPECT_EQ(router.Route(Request("GET", "/v1/jobs?limit=zero")).status, 400);
+}
+
+TEST_F(RouterTest, UnknownThingsAre404And405) {
+  Router router(*store_, {});
+  EXPECT_EQ(router.Route(Request("GET", "/v1/jobs/0123")).status, 404);
+  EXPECT_EQ(router.Route(Request("GET", "/nothing")).status, 404);
+  EXPECT_EQ(router.Route(Request("PUT", "/v1/jobs")).status, 405);
+  EXPECT_EQ(router.Route(Request("GET", "/healthz")).status, 200);
+}
+
+TEST_F(RouterTest, TokensAndRoles) {
+  std::string error;
+  const auto tokens = TokenTable::Parse(
+      "# lab tokens\nreader-token read\nlab-token submit\nroot-token admin # all\narm driver\n",
+      &error);
+  ASSERT_TRUE(tokens) << error;
+  EXPECT_EQ(tokens->size(), 4u);
+  RouterConfig config;
+  config.tokens = tokens;
+  Router router(*store_, config);
+  const std::string task = Example("table2_sea_j1.json");
+  auto as = [](const std::string& token) {
+    return std::map<std::string, std::string>{{"authorization", "Bearer " + token}};
+  };
+  EXPECT_EQ(router.Route(Request("POST", "/v1/jobs", task)).status, 401);
+  EXPECT_EQ(router.Route(Request("POST", "/v1/jobs", task, as("wrong"))).status, 401);
+  const HttpResponse forbidden =
+      router.Route(Request("POST", "/v1/jobs", task, as("reader-token")));
+  EXPECT_EQ(forbidden.status, 403);
+  EXPECT_EQ(json::parse(forbidden.body)["error"]["code"], "forbidden");
+  EXPECT_EQ(router.Route(Request("POST", "/v1/jobs", task, as("arm"))).status, 403);
+  const HttpResponse ok = router.Route(Request("POST", "/v1/jobs", task, as("lab-token")));
+  ASSERT_EQ(ok.status, 202);
+  const std::string id = json::parse(ok.body)["id"];
+  EXPECT_EQ(router.Route(Request("GET", "/v1/jobs/" + id, "", as("reader-token"))).status, 200);
+  EXPECT_EQ(router.Route(Request("DELETE", "/v1/jobs/" + id, "", as("reader-token"))).status, 403);
+  EXPECT_EQ(router.Route(Request("DELETE", "/v1/jobs/" + id, "", as("root-token"))).status, 200);
+  EXPECT_EQ(router.Route(Request("GET", "/healthz")).status, 200);  // health needs no token
+}
+
+TEST(TokenTable, BadLinesAreNamed) {
+  std::string error;
+  EXPECT_FALSE(TokenTable::Parse("good read\nbad-one\n", &error));
+  EXPECT_NE(error.find("line 2"), std::string::npos);
+  EXPECT_FALSE(TokenTable::Parse("t writer\n", &error));
+  EXPECT_NE(error.find("unknown role"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace springtune::server
