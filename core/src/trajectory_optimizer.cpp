@@ -159,7 +159,12 @@ class CoOptimizationNlp : public NlpProblem {
     if (!motor_rows_.empty()) {
       // |τ_j| and |ω_j| at the optimal springs, which move with the trajectory.
       const int M = obj_.samples();
-      const auto motion = obj_.MotorMotionWithJacobian(x);
+      if (!(motion_valid_ && y == y_motion_)) {  // g and its Jacobian come at the same y
+        motion_ = obj_.MotorMotionWithJacobian(x);
+        y_motion_ = y;
+        motion_valid_ = true;
+      }
+      const auto& motion = motion_;
       Eigen::Index r = rows - static_cast<Eigen::Index>(motor_rows_.size()) * M;
       for (const MotorRow& row : motor_rows_) {
         g->segment(r, M) = row.speed ? motion.omega[row.joint] : motion.tau[row.joint];
@@ -266,6 +271,9 @@ class CoOptimizationNlp : public NlpProblem {
     double limit;
   };
   std::vector<MotorRow> motor_rows_;
+  bool motion_valid_ = false;
+  Eigen::VectorXd y_motion_;
+  CoOptimizationObjective::MotorMotionJacobian motion_;
 
   void Derivatives(const Eigen::VectorXd& y) {
     if (cached_ && y == y_cache_) return;
@@ -381,6 +389,8 @@ class Optimizer {
       epsilon_ = 1e-2 * std::max(obj.PowerScale(x0 + Z * y0), obj.PowerScale(swing));
     }
     obj.SetSmoothing(epsilon_);
+    const Eigen::VectorXd x_start = x0 + Z * y0;
+    const double start_objective = obj.Evaluate(x_start, nullptr);
     CoOptimizationNlp nlp(obj, arm_, task_, wps_, x0, Z);
     Eigen::VectorXd y = y0;
     if (Z.cols() > 0 && nlp.num_constraints() + Z.cols() > 0) {
@@ -397,7 +407,7 @@ class Optimizer {
       settings.derivative_test = derivative_test_;
       // Indices span many decades (J2 of a small arm is ~1e-3): scale by the start's value so
       // that Ipopt's tolerances mean the same for every task.
-      const double start_value = std::fabs(obj.Evaluate(x0 + Z * y0, nullptr));
+      const double start_value = std::fabs(start_objective);
       settings.objective_scale = start_value > 0.0 ? 1.0 / start_value : 1.0;
       settings.on_iteration = [&](int iter, double f, double inf) {
         if (!options_.on_iteration) return true;
@@ -426,14 +436,12 @@ class Optimizer {
     if (start) {
       // Never end worse than the warm start (an iteration or time limit can stop Ipopt on a
       // worse or infeasible point): keep the start where it is feasible and better.
-      const Eigen::VectorXd xs = x0 + Z * y0;
-      const double vs = violation(y0, xs);
-      const double fs = obj.Evaluate(xs, nullptr);
+      const double vs = violation(y0, x_start);
       if (vs <= kFeasibilityTolerance &&
-          (st.violation > kFeasibilityTolerance || !(st.objective <= fs))) {
-        x = xs;
+          (st.violation > kFeasibilityTolerance || !(st.objective <= start_objective))) {
+        x = x_start;
         st.violation = vs;
-        st.objective = fs;
+        st.objective = start_objective;
       }
     }
     st.trajectory = obj.ToTrajectory(x);
