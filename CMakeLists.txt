@@ -26,6 +26,10 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_package(nlohmann_json 3.11 REQUIRED)
+# The daemon and the client: Beast and Asio are header-only in Debian's default Boost 1.74.
+find_package(Boost 1.74 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(Threads REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(proto)

@@ -1,11 +1,15 @@
-# proto: the task parser (valid and invalid documents), the result document, and the real
-# springtune binary run on the examples.
+# proto: the task parser (valid and invalid documents), the result document, the OpenAPI
+# document, and the real springtune binary run on the examples.
 springtune_add_test(proto_task_test
   SOURCES task_valid_test.cpp task_invalid_test.cpp task_robustness_test.cpp
   LIBS springtune::proto)
 
 springtune_add_test(proto_result_test
   SOURCES result_document_test.cpp
+  LIBS springtune::proto)
+
+springtune_add_test(proto_openapi_test
+  SOURCES openapi_test.cpp
   LIBS springtune::proto)
 
 springtune_add_test(cli_solve_test
