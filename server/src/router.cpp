@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "springtune/proto/error.hpp"
+#include "springtune/proto/openapi.hpp"
 #include "springtune/proto/task.hpp"
 
 namespace springtune::server {
@@ -39,20 +40,32 @@ HttpResponse Json(int status, const json& body) {
   return r;
 }
 
-json JobDocument(const JobRecord& job) {
+json ErrorOf(const JobRecord& job) {
+  const json error = json::parse(job.error, nullptr, false);
+  return error.is_object() && error.contains("error") ? error["error"] : error;
+}
+
+// The job document as text. The stored progress and result are JSON text written by the
+// daemon itself, so they are spliced in as they are: a result of a few hundred samples would
+// otherwise be parsed and printed again on every poll.
+std::string JobDocumentText(const JobRecord& job) {
   json doc = {{"id", job.id},
               {"status", ToString(job.state)},
               {"created_ms", job.created_ms},
               {"attempts", job.attempts}};
-  doc["progress"] = json::parse(job.progress.empty() ? "{}" : job.progress, nullptr, false);
   if (job.started_ms) doc["started_ms"] = job.started_ms;
   if (job.finished_ms) doc["finished_ms"] = job.finished_ms;
-  if (job.state == JobState::kSucceeded) doc["result"] = json::parse(job.result, nullptr, false);
-  if (job.state == JobState::kFailed) {
-    const json error = json::parse(job.error, nullptr, false);
-    doc["error"] = error.is_object() && error.contains("error") ? error["error"] : error;
+  if (job.state == JobState::kFailed) doc["error"] = ErrorOf(job);
+  std::string text = doc.dump(-1, ' ', false, json::error_handler_t::replace);
+  text.pop_back();  // the closing brace
+  text += ",\"progress\":";
+  text += job.progress.empty() ? "{}" : job.progress;
+  if (job.state == JobState::kSucceeded) {
+    text += ",\"result\":";
+    text += job.result.empty() ? "null" : job.result;
   }
-  return doc;
+  text += '}';
+  return text;
 }
 
 // "/v1/jobs?limit=5&before=x" -> ("/v1/jobs", {limit: 5, before: x}). No percent-decoding:
@@ -125,47 +138,105 @@ HttpResponse ErrorResponse(int status, const std::string& code, const std::strin
 
 Router::Router(JobStore& store, RouterConfig config) : store_(store), config_(std::move(config)) {}
 
+std::optional<HttpResponse> Router::Authorize(const HttpRequest& request, const std::string& path,
+                                              Role needed) const {
+  if (!config_.tokens) return std::nullopt;
+  const auto auth = request.headers.find("authorization");
+  const std::string prefix = "Bearer ";
+  if (auth == request.headers.end() || auth->second.rfind(prefix, 0) != 0) {
+    HttpResponse r = ErrorResponse(401, "unauthorized", "a bearer token is required");
+    r.headers.emplace_back("WWW-Authenticate", "Bearer");
+    return r;
+  }
+  const std::set<Role> roles = config_.tokens->RolesOf(auth->second.substr(prefix.size()));
+  if (roles.empty()) {
+    HttpResponse r = ErrorResponse(401, "unauthorized", "unknown token");
+    r.headers.emplace_back("WWW-Authenticate", "Bearer error=\"invalid_token\"");
+    return r;
+  }
+  const bool allowed = roles.count(Role::kAdmin) || roles.count(needed) ||
+                       (needed == Role::kRead && roles.count(Role::kSubmit));
+  if (!allowed) {
+    return ErrorResponse(403, "forbidden", "this token may not " + request.method + " " + path);
+  }
+  return std::nullopt;
+}
+
 HttpResponse Router::Route(const HttpRequest& request) {
   const auto [path, query] = SplitTarget(request.target);
-  if (path == "/healthz" && request.method == "GET") return Json(200, {{"status", "ok"}});
-
-  const bool jobs = path == "/v1/jobs";
-  const bool job =
-      path.rfind("/v1/jobs/", 0) == 0 && path.size() > 9 && path.find('/', 9) == std::string::npos;
-  if (!jobs && !job) return ErrorResponse(404, "not_found", "no such resource: " + path);
-
-  if (config_.tokens) {
-    const auto auth = request.headers.find("authorization");
-    const std::string prefix = "Bearer ";
-    if (auth == request.headers.end() || auth->second.rfind(prefix, 0) != 0) {
-      HttpResponse r = ErrorResponse(401, "unauthorized", "a bearer token is required");
-      r.headers.emplace_back("WWW-Authenticate", "Bearer");
-      return r;
-    }
-    const std::set<Role> roles = config_.tokens->RolesOf(auth->second.substr(prefix.size()));
-    if (roles.empty()) return ErrorResponse(401, "unauthorized", "unknown token");
-    const Role needed = RequiredRole(request.method);
-    const bool allowed = roles.count(Role::kAdmin) || roles.count(needed) ||
-                         (needed == Role::kRead && roles.count(Role::kSubmit));
-    if (!allowed) {
-      return ErrorResponse(403, "forbidden", "this token may not " + request.method + " " + path);
-    }
+  auto not_allowed = [&](const char* allow) {
+    HttpResponse r =
+        ErrorResponse(405, "method_not_allowed", request.method + " is not allowed on " + path);
+    r.headers.emplace_back("Allow", allow);
+    return r;
+  };
+  // Open to all: a load balancer's probe and the API description.
+  if (path == "/healthz") return request.method == "GET" ? Health() : not_allowed("GET");
+  if (path == "/v1/openapi.json") {
+    if (request.method != "GET") return not_allowed("GET");
+    HttpResponse r;
+    r.body = proto::OpenApiDocument();
+    return r;
   }
+  if (path == "/metrics") {
+    if (request.method != "GET") return not_allowed("GET");
+    if (auto denied = Authorize(request, path, Role::kRead)) return *denied;
+    HttpResponse r;
+    r.content_type = "text/plain; version=0.0.4";
+    r.body = config_.hooks.metrics ? config_.hooks.metrics() : "";
+    return r;
+  }
+
+  const std::string prefix = "/v1/jobs/";
+  const bool jobs = path == "/v1/jobs";
+  const bool under_job = path.rfind(prefix, 0) == 0 && path.size() > prefix.size();
+  const std::size_t slash = under_job ? path.find('/', prefix.size()) : std::string::npos;
+  const bool job = under_job && slash == std::string::npos;
+  const bool events = under_job && slash != std::string::npos && path.substr(slash) == "/events";
+  if (!jobs && !job && !events) return ErrorResponse(404, "not_found", "no such resource: " + path);
+
+  if (auto denied = Authorize(request, path, RequiredRole(request.method))) return *denied;
 
   if (jobs && request.method == "POST") return SubmitJob(request);
   if (jobs && request.method == "GET") return ListJobs(query);
-  const std::string id = job ? path.substr(9) : "";
-  if (job && request.method == "GET") return GetJob(id);
-  if (job && request.method == "DELETE") return CancelJob(id);
-  HttpResponse r =
-      ErrorResponse(405, "method_not_allowed", request.method + " is not allowed on " + path);
-  r.headers.emplace_back("Allow", jobs ? "GET, POST" : "GET, DELETE");
-  return r;
+  if (jobs) return not_allowed("GET, POST");
+  const std::string id = path.substr(prefix.size(), slash - prefix.size());
+  if (events) {
+    if (request.method != "GET") return not_allowed("GET");
+    if (!store_.Get(id)) return ErrorResponse(404, "not_found", "no job " + id);
+    HttpResponse r;
+    r.stream_job = id;
+    return r;
+  }
+  if (request.method == "GET") return GetJob(id);
+  if (request.method == "DELETE") return CancelJob(id);
+  return not_allowed("GET, DELETE");
+}
+
+std::optional<std::string> Router::StateEventOf(const std::string& id) {
+  const auto job = store_.Get(id);
+  if (!job) return std::nullopt;
+  json data = {{"id", id}, {"status", ToString(job->state)}};
+  if (job->state == JobState::kFailed) data["error"] = ErrorOf(*job);
+  return data.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+HttpResponse Router::Health() {
+  if (draining_) return Json(503, {{"status", "draining"}});
+  return Json(200, {{"status", "ok"},
+                    {"workers", config_.hooks.workers ? config_.hooks.workers() : 0},
+                    {"queued", store_.Count(JobState::kQueued)}});
 }
 
 HttpResponse Router::SubmitJob(const HttpRequest& request) {
   // Validation first, with the same code and error documents as `springtune solve`: an
   // invalid task is answered 400 and nothing is stored.
+  if (draining_) {
+    HttpResponse r =
+        ErrorResponse(503, "unavailable", "the daemon is shutting down and takes no new jobs");
+    r.headers.emplace_back("Retry-After", std::to_string(config_.retry_after_s));
+    return r;
+  }
   const proto::ParsedTask parsed = proto::ParseTask(request.body);
   if (!parsed.ok()) return Json(400, proto::ErrorDocument(*parsed.error));
   const auto key = request.headers.find("idempotency-key");
@@ -179,9 +250,9 @@ HttpResponse Router::SubmitJob(const HttpRequest& request) {
     return r;
   }
   const SubmitOutcome out = store_.Submit(request.body, idempotency);
-  HttpResponse r = Json(202,  // a retried submit gets the same answer: the same job
-
-                        {{"id", out.job.id}, {"status", ToString(out.job.state)}});
+  if (!out.existed && config_.hooks.submitted) config_.hooks.submitted(out.job.id);
+  // A retried submit gets the same answer: the same job, in its current state.
+  HttpResponse r = Json(202, {{"id", out.job.id}, {"status", ToString(out.job.state)}});
   r.headers.emplace_back("Location", "/v1/jobs/" + out.job.id);
   return r;
 }
@@ -189,7 +260,9 @@ HttpResponse Router::SubmitJob(const HttpRequest& request) {
 HttpResponse Router::GetJob(const std::string& id) {
   const auto job = store_.Get(id);
   if (!job) return ErrorResponse(404, "not_found", "no job " + id);
-  return Json(200, JobDocument(*job));
+  HttpResponse r;
+  r.body = JobDocumentText(*job);
+  return r;
 }
 
 HttpResponse Router::CancelJob(const std::string& id) {
@@ -199,7 +272,13 @@ HttpResponse Router::CancelJob(const std::string& id) {
     return ErrorResponse(409, "conflict",
                          "job " + id + " is already " + std::string(ToString(job->state)));
   }
-  store_.Cancel(id);
+  if (!store_.Cancel(id)) {  // it finished a moment ago
+    const auto now = store_.Get(id);
+    return ErrorResponse(409, "conflict",
+                         "job " + id + " is already " +
+                             std::string(ToString(now ? now->state : JobState::kCancelled)));
+  }
+  if (config_.hooks.cancelled) config_.hooks.cancelled(id);
   return Json(200, {{"id", id}, {"status", "cancelled"}});
 }
 

@@ -231,6 +231,15 @@ class SqliteJobStore : public JobStore {
     return sqlite3_changes(db_) > 0;
   }
 
+  bool Requeue(const std::string& id) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Statement s(db_,
+                "UPDATE jobs SET state = 'queued', started_ms = 0, progress = '{}',"
+                " attempts = MAX(attempts - 1, 0) WHERE id = ?1 AND state = 'running'");
+    s.Bind(1, id).Step();
+    return sqlite3_changes(db_) > 0;
+  }
+
   int RecoverInterrupted(int max_attempts) override {
     std::lock_guard<std::mutex> lock(mutex_);
     Exec("BEGIN IMMEDIATE");

@@ -178,6 +178,21 @@ TEST_F(JobStoreTest, ConcurrentSubmitsAndClaimsLoseNothingAndClaimEachJobOnce) {
   EXPECT_EQ(all.size(), total);  // no job claimed twice
 }
 
+TEST_F(JobStoreTest, ARequeuedJobRunsAgainWithoutCountingTheStoppedAttempt) {
+  auto store = OpenSqliteJobStore(path_);
+  const std::string id = store->Submit("{}", "").job.id;
+  EXPECT_FALSE(store->Requeue(id));  // queued, not running
+  ASSERT_TRUE(store->ClaimNext());
+  ASSERT_TRUE(store->UpdateProgress(id, R"({"iteration": 3})"));
+  EXPECT_TRUE(store->Requeue(id));
+  const JobRecord again = *store->Get(id);
+  EXPECT_EQ(again.state, JobState::kQueued);
+  EXPECT_EQ(again.attempts, 0);
+  EXPECT_EQ(again.progress, "{}");
+  EXPECT_EQ(store->ClaimNext()->id, id);
+  EXPECT_EQ(store->Get(id)->attempts, 1);
+}
+
 TEST_F(JobStoreTest, AnUnwritablePathIsAClearError) {
   EXPECT_THROW(OpenSqliteJobStore("/proc/springtune/jobs.db"), std::runtime_error);
 }

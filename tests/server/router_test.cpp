@@ -187,5 +187,85 @@ TEST(TokenTable, BadLinesAreNamed) {
   EXPECT_NE(error.find("unknown role"), std::string::npos);
 }
 
+TEST_F(RouterTest, HooksHearOfSubmitsAndCancelsButNotOfARetriedSubmit) {
+  std::vector<std::string> submitted, cancelled;
+  RouterConfig config;
+  config.hooks.submitted = [&](const std::string& id) { submitted.push_back(id); };
+  config.hooks.cancelled = [&](const std::string& id) { cancelled.push_back(id); };
+  Router router(*store_, config);
+  const auto post =
+      Request("POST", "/v1/jobs", Example("table2_sea_j1.json"), {{"idempotency-key", "k1"}});
+  const std::string id = json::parse(router.Route(post).body)["id"];
+  router.Route(post);
+  EXPECT_EQ(submitted, std::vector<std::string>{id});
+  EXPECT_EQ(router.Route(Request("DELETE", "/v1/jobs/" + id)).status, 200);
+  EXPECT_EQ(cancelled, std::vector<std::string>{id});
+  EXPECT_EQ(router.Route(Request("DELETE", "/v1/jobs/" + id)).status, 409);
+  EXPECT_EQ(cancelled.size(), 1u);
+}
+
+TEST_F(RouterTest, EventsOfAKnownJobBecomeAStreamAndTheSnapshotCarriesItsState) {
+  Router router(*store_, {});
+  const std::string id = json::parse(
+      router.Route(Request("POST", "/v1/jobs", Example("table2_sea_j1.json"))).body)["id"];
+  const HttpResponse stream = router.Route(Request("GET", "/v1/jobs/" + id + "/events"));
+  EXPECT_EQ(stream.stream_job, id);
+  EXPECT_EQ(router.Route(Request("GET", "/v1/jobs/nope/events")).status, 404);
+  EXPECT_EQ(router.Route(Request("POST", "/v1/jobs/" + id + "/events")).status, 405);
+  EXPECT_EQ(router.Route(Request("GET", "/v1/jobs/" + id + "/other")).status, 404);
+  EXPECT_EQ(json::parse(*router.StateEventOf(id))["status"], "queued");
+  ASSERT_TRUE(store_->ClaimNext());
+  store_->Finish(id, JobState::kFailed, "",
+                 R"({"error": {"code": "worker_crashed", "message": "killed"}})");
+  const json failed = json::parse(*router.StateEventOf(id));
+  EXPECT_EQ(failed["status"], "failed");
+  EXPECT_EQ(failed["error"]["code"], "worker_crashed");
+  EXPECT_FALSE(router.StateEventOf("nope"));
+}
+
+TEST_F(RouterTest, HealthMetricsAndOpenApi) {
+  RouterConfig config;
+  config.hooks.metrics = [] { return std::string("springtune_queue_depth 0\n"); };
+  config.hooks.workers = [] { return 3; };
+  Router router(*store_, config);
+  const json health = json::parse(router.Route(Request("GET", "/healthz")).body);
+  EXPECT_EQ(health["workers"], 3);
+  EXPECT_EQ(health["queued"], 0);
+  const HttpResponse metrics = router.Route(Request("GET", "/metrics"));
+  EXPECT_EQ(metrics.content_type, "text/plain; version=0.0.4");
+  EXPECT_EQ(metrics.body, "springtune_queue_depth 0\n");
+  const HttpResponse api = router.Route(Request("GET", "/v1/openapi.json"));
+  ASSERT_EQ(api.status, 200);
+  EXPECT_TRUE(json::parse(api.body)["paths"].contains("/v1/jobs/{id}/events"));
+  EXPECT_EQ(router.Route(Request("POST", "/healthz")).status, 405);
+}
+
+TEST_F(RouterTest, DrainingRefusesNewJobsWith503AndHealthSaysSo) {
+  Router router(*store_, {});
+  router.SetDraining(true);
+  EXPECT_EQ(router.Route(Request("GET", "/healthz")).status, 503);
+  const HttpResponse post =
+      router.Route(Request("POST", "/v1/jobs", Example("table2_sea_j1.json")));
+  EXPECT_EQ(post.status, 503);
+  EXPECT_EQ(json::parse(post.body)["error"]["code"], "unavailable");
+  EXPECT_EQ(store_->Count(JobState::kQueued), 0);
+  EXPECT_EQ(router.Route(Request("GET", "/v1/jobs")).status, 200);  // reads go on
+}
+
+TEST_F(RouterTest, WithTokensHealthAndOpenApiStayOpenButMetricsAndEventsNeedRead) {
+  RouterConfig config;
+  std::string error;
+  config.tokens = TokenTable::Parse("r0 read\nd0 driver\n", &error);
+  Router router(*store_, config);
+  EXPECT_EQ(router.Route(Request("GET", "/healthz")).status, 200);
+  EXPECT_EQ(router.Route(Request("GET", "/v1/openapi.json")).status, 200);
+  EXPECT_EQ(router.Route(Request("GET", "/metrics")).status, 401);
+  EXPECT_EQ(router.Route(Request("GET", "/metrics", "", {{"authorization", "Bearer d0"}})).status,
+            403);
+  EXPECT_EQ(router.Route(Request("GET", "/metrics", "", {{"authorization", "Bearer r0"}})).status,
+            200);
+  EXPECT_EQ(router.Route(Request("GET", "/v1/jobs/x/events")).status, 401);
+}
+
 }  // namespace
 }  // namespace springtune::server

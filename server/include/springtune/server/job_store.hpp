@@ -59,6 +59,9 @@ class JobStore {
                       const std::string& error) = 0;
   // queued or running → cancelled; false when the job is unknown or already final.
   virtual bool Cancel(const std::string& id) = 0;
+  // running → queued, the attempt not counted: for a solve the daemon itself stopped (SIGTERM
+  // past its grace period). False when the job is not running.
+  virtual bool Requeue(const std::string& id) = 0;
   // After a restart: jobs left running go back to the queue, or fail with reason
   // "interrupted" once they have been taken max_attempts times. Returns how many were requeued.
   virtual int RecoverInterrupted(int max_attempts) = 0;

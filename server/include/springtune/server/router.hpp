@@ -6,7 +6,9 @@
 // time; with no token table the daemon runs open (the listener only binds loopback then).
 #pragma once
 
+#include <atomic>
 #include <cstddef>
+#include <functional>
 #include <map>
 #include <optional>
 #include <set>
@@ -30,6 +32,9 @@ struct HttpResponse {
   std::string body;  // JSON, unless content_type says otherwise
   std::string content_type = "application/json";
   std::vector<std::pair<std::string, std::string>> headers;
+  // Set for GET /v1/jobs/{id}/events once authorised and found: the session turns the
+  // connection into that job's Server-Sent Events stream (status, body and type unused).
+  std::string stream_job;
 };
 
 enum class Role { kSubmit, kRead, kDriver, kAdmin };
@@ -46,25 +51,43 @@ class TokenTable {
   std::vector<std::pair<std::string, std::set<Role>>> entries_;
 };
 
+// What the router tells the rest of the daemon, and asks of it. Any may be left empty.
+struct RouterHooks {
+  std::function<void(const std::string& id)> submitted;  // a new job was queued
+  std::function<void(const std::string& id)> cancelled;  // the store cancelled a job
+  std::function<std::string()> metrics;                  // the Prometheus exposition
+  std::function<int()> workers;                          // the worker pool's size
+};
+
 struct RouterConfig {
   std::size_t max_queued = 10000;    // 429 beyond
   int retry_after_s = 5;             // the Retry-After of a 429
   std::optional<TokenTable> tokens;  // none: open (loopback only)
+  RouterHooks hooks;
 };
 
 class Router {
  public:
   Router(JobStore& store, RouterConfig config);
-  HttpResponse Route(const HttpRequest& request);
+  HttpResponse Route(const HttpRequest& request);  // thread-safe
+  // The data of an SSE `state` event with the job's stored state; nothing for an unknown job.
+  std::optional<std::string> StateEventOf(const std::string& id);
+  // While draining (SIGTERM) the daemon takes no new jobs: /healthz and POST answer 503.
+  void SetDraining(bool draining) { draining_ = draining; }
 
  private:
   HttpResponse SubmitJob(const HttpRequest& request);
   HttpResponse GetJob(const std::string& id);
   HttpResponse CancelJob(const std::string& id);
   HttpResponse ListJobs(const std::map<std::string, std::string>& query);
+  HttpResponse Health();
+  // 401/403 as an error response, or nothing when the request may go on.
+  std::optional<HttpResponse> Authorize(const HttpRequest& request, const std::string& path,
+                                        Role needed) const;
 
   JobStore& store_;
   RouterConfig config_;
+  std::atomic<bool> draining_{false};
 };
 
 // The contract's error document with its status.

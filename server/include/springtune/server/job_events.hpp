@@ -1,0 +1,35 @@
+// The daemon's in-memory fan-out of job events to Server-Sent Events streams
+// (GET /v1/jobs/{id}/events): the worker pool publishes each state change and each solver
+// iteration; every open stream of that job receives it, in order. Nothing here is durable —
+// the store is — so a stream that opens late starts from the job's stored state.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+namespace springtune::server {
+
+class JobEvents {
+ public:
+  // Called on the publishing thread with the mutex held: it must only hand the event on
+  // (post it to the session's executor), never block or call back into JobEvents.
+  using Listener = std::function<void(const std::string& event, const std::string& data)>;
+
+  // Keeps the listener registered until the returned handle is destroyed.
+  std::shared_ptr<void> Subscribe(const std::string& job, Listener listener);
+  void Publish(const std::string& job, const std::string& event, const std::string& data);
+  std::size_t Subscribers() const;
+
+ private:
+  void Unsubscribe(const std::string& job, std::uint64_t key);
+
+  mutable std::mutex mutex_;
+  std::uint64_t next_key_ = 0;
+  std::multimap<std::string, std::pair<std::uint64_t, Listener>> listeners_;
+};
+
+}  // namespace springtune::server

@@ -1,0 +1,279 @@
+// springtuned: the daemon (contract.md "Programs", server/API.md). Wires the pieces together:
+// the SQLite job store under --data, the pure router, the Beast HTTP server on a few I/O
+// threads, the pool of springtune-worker processes, the event fan-out for SSE and the metrics.
+// Every flag can also come from the environment (SPRINGTUNED_LISTEN for --listen, ...); a flag
+// wins over its variable. SIGTERM or SIGINT: stop accepting, let running solves finish within
+// --grace seconds, requeue the rest, exit 0.
+#include <signal.h>
+#include <unistd.h>
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <boost/asio/ip/address.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "springtune/server/http_server.hpp"
+#include "springtune/server/job_events.hpp"
+#include "springtune/server/job_store.hpp"
+#include "springtune/server/metrics.hpp"
+#include "springtune/server/router.hpp"
+#include "springtune/server/worker_pool.hpp"
+
+#ifndef SPRINGTUNE_VERSION
+#define SPRINGTUNE_VERSION "unknown"
+#endif
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace springtune::server;
+
+struct Flag {
+  const char* name;
+  const char* metavar;
+  std::string value;  // the default until set
+  const char* help;
+};
+
+std::vector<Flag> Flags() {
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  return {
+      {"listen", "HOST:PORT", "127.0.0.1:8080", "address to serve on; port 0 picks a free port"},
+      {"data", "DIR", ".", "folder of the embedded job store (springtune.db), made if missing"},
+      {"workers", "N", std::to_string(cores), "solver processes (0: store and serve only)"},
+      {"tokens", "FILE", "", "bearer tokens, `TOKEN ROLE[,ROLE...]` a line; none: open, loopback"},
+      {"log-level", "LEVEL", "info", "trace, debug, info, warn, error or off"},
+      {"io-threads", "N", "2", "HTTP I/O threads (they never solve)"},
+      {"max-body", "BYTES", "1048576", "largest request body; 413 beyond"},
+      {"max-connections", "N", "1024", "open connections; 503 beyond"},
+      {"max-queued", "N", "10000", "queued jobs; 429 with Retry-After beyond"},
+      {"read-timeout", "SECONDS", "30", "time a request (or an idle keep-alive) may take"},
+      {"job-timeout", "SECONDS", "600",
+       "wall-time cap of any job (an optimize task's own "
+       "solver.time_limit + 10 s when shorter)"},
+      {"max-attempts", "N", "3",
+       "times a job interrupted by a daemon crash is run before it "
+       "fails with \"interrupted\""},
+      {"grace", "SECONDS", "30", "on SIGTERM, time running solves get to finish"},
+      {"worker", "PATH", "", "the springtune-worker executable (default: beside springtuned)"},
+  };
+}
+
+std::string EnvName(const std::string& flag) {
+  std::string name = "SPRINGTUNED_";
+  for (char c : flag) name += c == '-' ? '_' : static_cast<char>(std::toupper(c));
+  return name;
+}
+
+std::string Usage(const std::vector<Flag>& flags) {
+  std::ostringstream out;
+  out << "usage: springtuned [options]\n\nThe springtune daemon: HTTP/JSON API (server/API.md), "
+         "durable job queue, solver worker processes.\n\noptions (each also from the "
+         "environment variable shown):\n";
+  for (const Flag& f : flags) {
+    out << "  --" << f.name << " " << f.metavar << "\n      " << f.help;
+    if (!f.value.empty()) out << " (default " << f.value << ")";
+    out << "; $" << EnvName(f.name) << "\n";
+  }
+  out << "  --help, --version\n";
+  return out.str();
+}
+
+[[noreturn]] void Die(const std::string& what) {
+  std::cerr << "springtuned: " << what << "\n";
+  std::exit(2);
+}
+
+long Integer(const std::map<std::string, std::string>& v, const std::string& name, long min,
+             long max) {
+  const std::string& text = v.at(name);
+  try {
+    std::size_t used = 0;
+    const long n = std::stol(text, &used);
+    if (used == text.size() && n >= min && n <= max) return n;
+  } catch (const std::exception&) {
+  }
+  Die("--" + name + " must be an integer in [" + std::to_string(min) + ", " + std::to_string(max) +
+      "], not \"" + text + "\"");
+}
+
+double Seconds(const std::map<std::string, std::string>& v, const std::string& name) {
+  const std::string& text = v.at(name);
+  try {
+    std::size_t used = 0;
+    const double s = std::stod(text, &used);
+    if (used == text.size() && s > 0 && s <= 86400 * 7) return s;
+  } catch (const std::exception&) {
+  }
+  Die("--" + name + " must be a number of seconds in (0, 604800], not \"" + text + "\"");
+}
+
+std::string DefaultWorker() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? "springtune-worker" : (self.parent_path() / "springtune-worker").string();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<Flag> flags = Flags();
+  std::map<std::string, std::string> v;
+  for (const Flag& f : flags) {
+    const char* env = std::getenv(EnvName(f.name).c_str());
+    v[f.name] = env ? env : f.value;
+  }
+  for (int i = 1; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      std::cout << Usage(flags);
+      return 0;
+    }
+    if (arg == "--version") {
+      std::cout << "springtuned " << SPRINGTUNE_VERSION << "\n";
+      return 0;
+    }
+    std::string value;
+    bool inline_value = false;
+    if (const auto eq = arg.find('='); arg.rfind("--", 0) == 0 && eq != std::string::npos) {
+      value = arg.substr(eq + 1);
+      arg = arg.substr(0, eq);
+      inline_value = true;
+    }
+    const std::string name = arg.rfind("--", 0) == 0 ? arg.substr(2) : "";
+    if (name.empty() || !v.count(name)) Die("unknown option \"" + arg + "\" (see --help)");
+    if (!inline_value) {
+      if (i + 1 >= argc) Die("--" + name + " needs a value");
+      value = argv[++i];
+    }
+    v[name] = value;
+  }
+
+  // Logs go to stderr: stdout carries the bound address for whoever started the daemon.
+  auto logger = spdlog::stderr_color_mt("springtuned");
+  spdlog::set_default_logger(logger);
+  const auto level = spdlog::level::from_str(v["log-level"]);
+  if (level == spdlog::level::off && v["log-level"] != "off") {
+    Die("--log-level must be trace, debug, info, warn, error or off, not \"" + v["log-level"] +
+        "\"");
+  }
+  spdlog::set_level(level);
+  spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
+
+  const std::string listen = v["listen"];
+  const auto colon = listen.rfind(':');
+  if (colon == std::string::npos) Die("--listen must be HOST:PORT, not \"" + listen + "\"");
+  std::string host = listen.substr(0, colon);
+  if (host.size() > 2 && host.front() == '[' && host.back() == ']') {
+    host = host.substr(1, host.size() - 2);
+  }
+  if (host == "localhost") host = "127.0.0.1";
+  v["port"] = listen.substr(colon + 1);
+  const auto port = static_cast<unsigned short>(Integer(v, "port", 0, 65535));
+  boost::system::error_code bad_host;
+  const auto address = boost::asio::ip::make_address(host, bad_host);
+  if (bad_host) Die("--listen: \"" + host + "\" is not an IP address");
+
+  RouterConfig router_config;
+  if (!v["tokens"].empty()) {
+    std::ifstream in(v["tokens"]);
+    if (!in) Die("--tokens " + v["tokens"] + ": cannot read the file");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string error;
+    router_config.tokens = TokenTable::Parse(text.str(), &error);
+    if (!router_config.tokens) Die("--tokens " + v["tokens"] + ": " + error);
+    if (router_config.tokens->size() == 0) Die("--tokens " + v["tokens"] + ": no tokens in it");
+  } else if (!address.is_loopback()) {
+    Die("refusing to serve " + listen +
+        " without --tokens: an open daemon binds loopback only (127.0.0.1 or ::1)");
+  }
+  router_config.max_queued = static_cast<std::size_t>(Integer(v, "max-queued", 1, 100000000));
+
+  HttpServerOptions http_options;
+  http_options.max_body = static_cast<std::size_t>(Integer(v, "max-body", 1024, 1L << 30));
+  http_options.max_connections =
+      static_cast<std::size_t>(Integer(v, "max-connections", 1, 1000000));
+  http_options.read_timeout =
+      std::chrono::milliseconds(static_cast<long>(Seconds(v, "read-timeout") * 1000));
+
+  WorkerPoolOptions pool_options;
+  pool_options.workers = static_cast<int>(Integer(v, "workers", 0, 256));
+  pool_options.job_timeout_s = Seconds(v, "job-timeout");
+  pool_options.worker_binary = v["worker"].empty() ? DefaultWorker() : v["worker"];
+  const int max_attempts = static_cast<int>(Integer(v, "max-attempts", 1, 100));
+  const int io_threads = static_cast<int>(Integer(v, "io-threads", 1, 64));
+  const double grace = Seconds(v, "grace");
+
+  // Signals are taken by sigwait in this thread only: block them before any thread starts.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  ::signal(SIGPIPE, SIG_IGN);  // a worker or peer gone is an error code, not a death
+
+  std::unique_ptr<JobStore> store;
+  try {
+    fs::create_directories(v["data"]);
+    store = OpenSqliteJobStore((fs::path(v["data"]) / "springtune.db").string());
+  } catch (const std::exception& e) {
+    Die(std::string("--data ") + v["data"] + ": " + e.what());
+  }
+  const int requeued = store->RecoverInterrupted(max_attempts);
+  if (requeued > 0) {
+    spdlog::warn("{} job(s) were running when the daemon last stopped: queued again", requeued);
+  }
+
+  JobEvents events;
+  Metrics metrics;
+  WorkerPool pool(*store, events, metrics, pool_options);
+  router_config.hooks.submitted = [&pool](const std::string&) { pool.Wake(); };
+  router_config.hooks.cancelled = [&pool, &events](const std::string& id) {
+    spdlog::info("job {} cancelled", id);
+    pool.Cancel(id);
+    events.Publish(id, "state", R"({"id": ")" + id + R"(", "status": "cancelled"})");
+  };
+  router_config.hooks.metrics = [&metrics, &store, &pool] {
+    return metrics.Render(*store, pool.size());
+  };
+  router_config.hooks.workers = [&pool] { return pool.size(); };
+  Router router(*store, std::move(router_config));
+  const bool open = !v["tokens"].empty() ? false : true;
+
+  std::string error;
+  if (!pool.Start(&error)) Die("the worker pool cannot start: " + error);
+  HttpServer server(http_options, router, events, metrics);
+  std::string bound;
+  try {
+    bound = server.Listen(host, port);
+  } catch (const std::exception& e) {
+    pool.Stop(std::chrono::milliseconds(0));
+    Die(e.what());
+  }
+  server.Run(io_threads);
+  if (open) spdlog::warn("no --tokens: the daemon runs open (loopback only)");
+  spdlog::info("springtuned {} on http://{} with {} worker(s), data in {}", SPRINGTUNE_VERSION,
+               bound, pool.size(), fs::absolute(v["data"]).string());
+  std::cout << "springtuned listening on http://" << bound << std::endl;
+
+  int sig = 0;
+  sigwait(&stop_signals, &sig);
+  spdlog::info("signal {}: draining; running solves get {} s", sig, grace);
+  router.SetDraining(true);
+  server.StopAccepting();
+  pool.Stop(std::chrono::milliseconds(static_cast<long>(grace * 1000)));
+  server.Stop();
+  spdlog::info("stopped; {} job(s) queued for the next start", store->Count(JobState::kQueued));
+  return 0;
+}

@@ -1,0 +1,407 @@
+// The Beast listener and sessions (http_server.hpp).
+#include "springtune/server/http_server.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <atomic>
+#include <boost/asio.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
+#include <cctype>
+#include <deque>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <random>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+namespace springtune::server {
+
+namespace beast = boost::beast;
+namespace http = beast::http;
+namespace net = boost::asio;
+using tcp = net::ip::tcp;
+using Clock = std::chrono::steady_clock;
+
+// Sessions and handlers point at the Impl by raw pointer: it outlives them, since the
+// io_context, whose destructor destroys the pending handlers, is its last member to go.
+struct HttpServer::Impl {
+  Impl(HttpServerOptions o, Router& r, JobEvents& e, Metrics& m)
+      : options(o), router(r), events(e), metrics(m), acceptor(net::make_strand(ioc)) {
+    std::random_device device;
+    request_prefix = device() & 0xffffff;
+  }
+
+  void Accept();
+  std::string NextRequestId() {
+    char id[24];
+    std::snprintf(id, sizeof id, "%06x-%llx", request_prefix,
+                  static_cast<unsigned long long>(++request_counter));
+    return id;
+  }
+
+  HttpServerOptions options;
+  Router& router;
+  JobEvents& events;
+  Metrics& metrics;
+  std::atomic<std::size_t> connections{0};
+  std::atomic<std::uint64_t> request_counter{0};
+  unsigned request_prefix = 0;
+  net::io_context ioc;
+  tcp::acceptor acceptor;
+  std::vector<std::thread> threads;
+  std::optional<net::executor_work_guard<net::io_context::executor_type>> work;
+};
+
+namespace {
+
+bool IsFinalStateEvent(const std::string& event, const std::string& data) {
+  if (event != "state") return false;
+  const auto doc = nlohmann::json::parse(data, nullptr, false);
+  if (!doc.is_object() || !doc.contains("status") || !doc["status"].is_string()) return false;
+  const auto state = JobStateFromString(doc["status"].get<std::string>());
+  return state && IsFinal(*state);
+}
+
+std::string SseFrame(const std::string& event, const std::string& data) {
+  return "event: " + event + "\ndata: " + data + "\n\n";
+}
+
+class Session : public std::enable_shared_from_this<Session> {
+ public:
+  Session(tcp::socket&& socket, HttpServer::Impl* server, bool over_capacity)
+      : stream_(std::move(socket)),
+        server_(server),
+        over_capacity_(over_capacity),
+        keepalive_(stream_.get_executor()) {
+    ++server_->connections;
+  }
+  ~Session() { --server_->connections; }
+
+  void Start() {
+    net::dispatch(stream_.get_executor(), [self = shared_from_this()] { self->ReadHeader(); });
+  }
+
+ private:
+  // --- plain request / response --------------------------------------------------------------
+  void ReadHeader() {
+    parser_.emplace();
+    parser_->header_limit(static_cast<std::uint32_t>(server_->options.max_header));
+    parser_->body_limit(server_->options.max_body);
+    stream_.expires_after(server_->options.read_timeout);
+    http::async_read_header(
+        stream_, buffer_, *parser_,
+        [self = shared_from_this()](beast::error_code ec, std::size_t) { self->OnHeader(ec); });
+  }
+
+  void OnHeader(beast::error_code ec) {
+    if (ec) return OnReadError(ec);
+    started_ = Clock::now();
+    auto& req = parser_->get();
+    const auto length = parser_->content_length();
+    if (length && *length > server_->options.max_body) return RejectTooLarge();
+    if (beast::iequals(req[http::field::expect], "100-continue")) {
+      auto cont = std::make_shared<http::response<http::empty_body>>(http::status::continue_,
+                                                                     req.version());
+      http::async_write(stream_, *cont,
+                        [self = shared_from_this(), cont](beast::error_code ec2, std::size_t) {
+                          if (ec2) return self->Close();
+                          self->ReadBody();
+                        });
+      return;
+    }
+    ReadBody();
+  }
+
+  void ReadBody() {
+    http::async_read(stream_, buffer_, *parser_,
+                     [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                       if (ec) return self->OnReadError(ec);
+                       self->Handle();
+                     });
+  }
+
+  void OnReadError(beast::error_code ec) {
+    if (ec == http::error::end_of_stream || ec == net::error::eof || ec == beast::error::timeout ||
+        ec == net::error::operation_aborted || ec == net::error::connection_reset) {
+      return Close();
+    }
+    if (ec == http::error::body_limit) return RejectTooLarge();
+    if (ec.category() == http::make_error_code(http::error::bad_target).category() ||
+        ec == http::error::header_limit) {
+      started_ = Clock::now();
+      HttpResponse r = ErrorResponse(ec == http::error::header_limit ? 431 : 400, "bad_request",
+                                     "malformed HTTP request: " + ec.message());
+      return Send(std::move(r), "-", "-", false);
+    }
+    Close();
+  }
+
+  void RejectTooLarge() {
+    started_ = Clock::now();
+    HttpResponse r = ErrorResponse(413, "payload_too_large",
+                                   "the request body is larger than the limit of " +
+                                       std::to_string(server_->options.max_body) +
+                                       " bytes (springtuned --max-body)");
+    const auto& req = parser_->get();
+    Send(std::move(r), std::string(req.method_string()), std::string(req.target()), false);
+  }
+
+  void Handle() {
+    auto req = parser_->release();
+    HttpRequest request;
+    request.method = std::string(req.method_string());
+    request.target = std::string(req.target());
+    for (const auto& field : req) {
+      std::string name(field.name_string());
+      std::transform(name.begin(), name.end(), name.begin(),
+                     [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+      request.headers[name] = std::string(field.value());
+    }
+    request.body = std::move(req.body());
+    HttpResponse response;
+    if (over_capacity_) {
+      response = ErrorResponse(503, "unavailable",
+                               "the daemon has its maximum of " +
+                                   std::to_string(server_->options.max_connections) +
+                                   " connections open; retry later");
+      response.headers.emplace_back("Retry-After", "1");
+      return Send(std::move(response), request.method, request.target, false);
+    }
+    try {
+      response = server_->router.Route(request);
+    } catch (const std::exception& e) {
+      spdlog::error("request {} {}: {}", request.method, request.target, e.what());
+      response = ErrorResponse(500, "internal", std::string("the daemon failed: ") + e.what());
+    }
+    if (!response.stream_job.empty()) return StartStream(request, response);
+    Send(std::move(response), request.method, request.target, req.keep_alive());
+  }
+
+  void Send(HttpResponse r, const std::string& method, const std::string& target, bool keep_alive) {
+    const std::string id = server_->NextRequestId();
+    Log(id, method, target, r.status);
+    auto res = std::make_shared<http::response<http::string_body>>();
+    res->result(static_cast<unsigned>(r.status));
+    res->version(11);
+    res->set(http::field::server, "springtuned");
+    res->set(http::field::content_type, r.content_type);
+    res->set("X-Request-Id", id);
+    for (const auto& [name, value] : r.headers) res->set(name, value);
+    res->body() = std::move(r.body);
+    res->keep_alive(keep_alive);
+    res->prepare_payload();
+    http::async_write(stream_, *res,
+                      [self = shared_from_this(), res](beast::error_code ec, std::size_t) {
+                        if (ec) return self->Close();
+                        if (!res->keep_alive()) return self->Drain();
+                        self->ReadHeader();
+                      });
+  }
+
+  void Log(const std::string& id, const std::string& method, const std::string& target,
+           int status) {
+    server_->metrics.CountRequest(status);
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - started_).count();
+    spdlog::info("{} {} {} {} {:.2f} ms", id, method, target, status, ms);
+  }
+
+  // After an answer that ends the connection: stop sending, and read (and drop) what the peer
+  // still sends for a moment, so that it reads the answer instead of a reset.
+  void Drain() {
+    beast::error_code ignored;
+    stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+    stream_.expires_after(std::chrono::seconds(2));
+    drain_.resize(16384);
+    stream_.async_read_some(net::buffer(drain_),
+                            [self = shared_from_this()](beast::error_code ec, std::size_t n) {
+                              self->drained_ += n;
+                              if (ec || self->drained_ > (16u << 20)) return self->Close();
+                              self->Drain();
+                            });
+  }
+
+  void Close() {
+    beast::error_code ignored;
+    keepalive_.cancel();
+    subscription_.reset();
+    stream_.socket().shutdown(tcp::socket::shutdown_both, ignored);
+    stream_.socket().close(ignored);
+  }
+
+  // --- Server-Sent Events --------------------------------------------------------------------
+  void StartStream(const HttpRequest& request, const HttpResponse& response) {
+    const std::string job = response.stream_job;
+    auto executor = stream_.get_executor();
+    std::weak_ptr<Session> weak = shared_from_this();
+    // Subscribe before the snapshot, so that no change between the two is lost.
+    subscription_ = server_->events.Subscribe(
+        job, [weak, executor](const std::string& event, const std::string& data) {
+          net::post(executor, [weak, event, data] {
+            if (auto self = weak.lock()) self->Push(event, data);
+          });
+        });
+    const auto snapshot = server_->router.StateEventOf(job);
+    const std::string id = server_->NextRequestId();
+    Log(id, request.method, request.target, snapshot ? 200 : 404);
+    if (!snapshot) {
+      subscription_.reset();
+      HttpResponse gone = ErrorResponse(404, "not_found", "no job " + job);
+      return Send(std::move(gone), request.method, request.target, false);
+    }
+    sse_response_.emplace(http::status::ok, 11);
+    sse_response_->set(http::field::server, "springtuned");
+    sse_response_->set(http::field::content_type, "text/event-stream");
+    sse_response_->set(http::field::cache_control, "no-cache");
+    sse_response_->set("X-Request-Id", id);
+    sse_response_->keep_alive(false);
+    sse_response_->chunked(true);
+    sse_serializer_.emplace(*sse_response_);
+    stream_.expires_never();
+    writing_ = true;
+    http::async_write_header(stream_, *sse_serializer_,
+                             [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                               self->writing_ = false;
+                               if (ec) return self->Close();
+                               self->ScheduleKeepAlive();
+                               self->WriteNext();
+                             });
+    Push("state", *snapshot);
+  }
+
+  void Push(const std::string& event, const std::string& data) {
+    if (ending_) return;  // the final state went out: later duplicates are dropped
+    outbox_.push_back(SseFrame(event, data));
+    if (IsFinalStateEvent(event, data)) ending_ = true;
+    WriteNext();
+  }
+
+  void WriteNext() {
+    if (writing_ || closed_) return;
+    if (outbox_.empty()) {
+      if (!ending_) return;
+      closed_ = true;
+      keepalive_.cancel();
+      subscription_.reset();
+      writing_ = true;
+      net::async_write(stream_, http::make_chunk_last(),
+                       [self = shared_from_this()](beast::error_code, std::size_t) {
+                         self->writing_ = false;
+                         self->Drain();
+                       });
+      return;
+    }
+    writing_ = true;
+    net::async_write(stream_, http::make_chunk(net::buffer(outbox_.front())),
+                     [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                       self->writing_ = false;
+                       self->outbox_.pop_front();
+                       if (ec) {
+                         self->closed_ = true;
+                         return self->Close();
+                       }
+                       self->WriteNext();
+                     });
+  }
+
+  void ScheduleKeepAlive() {
+    keepalive_.expires_after(server_->options.stream_keepalive);
+    // The pending wait holds the session: while a stream idles, nothing else does.
+    keepalive_.async_wait([self = shared_from_this()](beast::error_code ec) {
+      if (ec || self->ending_ || self->closed_) return;
+      // A comment line: readers ignore it, and a peer that went away is noticed here.
+      self->outbox_.push_back(": keep-alive\n\n");
+      self->WriteNext();
+      self->ScheduleKeepAlive();
+    });
+  }
+
+  beast::tcp_stream stream_;
+  beast::flat_buffer buffer_;
+  HttpServer::Impl* server_;
+  bool over_capacity_;
+  std::optional<http::request_parser<http::string_body>> parser_;
+  Clock::time_point started_ = Clock::now();
+  std::vector<char> drain_;
+  std::size_t drained_ = 0;
+
+  net::steady_timer keepalive_;
+  std::shared_ptr<void> subscription_;
+  std::optional<http::response<http::empty_body>> sse_response_;
+  std::optional<http::response_serializer<http::empty_body>> sse_serializer_;
+  std::deque<std::string> outbox_;
+  bool writing_ = false;
+  bool ending_ = false;
+  bool closed_ = false;
+};
+
+}  // namespace
+
+void HttpServer::Impl::Accept() {
+  acceptor.async_accept(
+      net::make_strand(ioc), [self = this](beast::error_code ec, tcp::socket socket) {
+        if (ec == net::error::operation_aborted || !self->acceptor.is_open()) return;
+        if (ec) {
+          // EMFILE and the like: say so and keep accepting after a pause-free retry.
+          spdlog::warn("accept: {}", ec.message());
+        } else {
+          const bool over = self->connections.load() >= self->options.max_connections;
+          std::make_shared<Session>(std::move(socket), self, over)->Start();
+        }
+        self->Accept();
+      });
+}
+
+HttpServer::HttpServer(HttpServerOptions options, Router& router, JobEvents& events,
+                       Metrics& metrics)
+    : impl_(std::make_unique<Impl>(options, router, events, metrics)) {}
+
+HttpServer::~HttpServer() { Stop(); }
+
+std::string HttpServer::Listen(const std::string& host, unsigned short port) {
+  const std::string where = host + ":" + std::to_string(port);
+  beast::error_code ec;
+  const auto address = net::ip::make_address(host, ec);
+  if (ec) throw std::runtime_error("--listen " + where + ": not an IP address");
+  const tcp::endpoint endpoint(address, port);
+  auto& acceptor = impl_->acceptor;
+  acceptor.open(endpoint.protocol(), ec);
+  if (!ec) acceptor.set_option(net::socket_base::reuse_address(true), ec);
+  if (!ec) acceptor.bind(endpoint, ec);
+  if (!ec) acceptor.listen(net::socket_base::max_listen_connections, ec);
+  if (ec) throw std::runtime_error("cannot listen on " + where + ": " + ec.message());
+  const tcp::endpoint bound = acceptor.local_endpoint();
+  impl_->Accept();
+  const std::string ip = bound.address().to_string();
+  return (bound.address().is_v6() ? "[" + ip + "]" : ip) + ":" + std::to_string(bound.port());
+}
+
+void HttpServer::Run(int threads) {
+  impl_->work.emplace(impl_->ioc.get_executor());
+  for (int i = 0; i < std::max(1, threads); ++i) {
+    impl_->threads.emplace_back([impl = impl_.get()] { impl->ioc.run(); });
+  }
+}
+
+void HttpServer::StopAccepting() {
+  net::post(impl_->acceptor.get_executor(), [impl = impl_.get()] {
+    beast::error_code ignored;
+    impl->acceptor.close(ignored);
+  });
+}
+
+void HttpServer::Stop() {
+  if (!impl_) return;
+  impl_->work.reset();
+  impl_->ioc.stop();
+  for (auto& t : impl_->threads) {
+    if (t.joinable()) t.join();
+  }
+  impl_->threads.clear();
+}
+
+std::size_t HttpServer::connections() const { return impl_->connections.load(); }
+
+}  // namespace springtune::server
