@@ -15,5 +15,6 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(proto)
+add_subdirectory(client)
 add_subdirectory(server)
 add_subdirectory(install)

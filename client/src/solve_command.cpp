@@ -44,25 +44,33 @@ std::optional<std::string> ReadAll(std::FILE* file, std::string* why) {
 
 }  // namespace
 
-int RunSolve(const std::string& source, std::FILE* input, std::ostream& out, std::ostream& err,
-             const SolveFlags& flags) {
-  std::string why;
+std::optional<std::string> ReadTaskText(const std::string& source, std::FILE* input,
+                                        std::string* why) {
+  std::string reason;
   std::optional<std::string> text;
   if (source == "-") {
-    text = ReadAll(input, &why);
+    text = ReadAll(input, &reason);
   } else {
     std::FILE* file = std::fopen(source.c_str(), "rb");
     if (file == nullptr) {
-      why = std::strerror(errno);
+      reason = std::strerror(errno);
     } else {
-      text = ReadAll(file, &why);
+      text = ReadAll(file, &reason);
       std::fclose(file);
     }
   }
   if (!text) {
     const std::string name = source == "-" ? std::string("standard input") : source;
-    return Report(err, kExitInvalid, {"io_error", "cannot read " + name + ": " + why, ""});
+    *why = "cannot read " + name + ": " + reason;
   }
+  return text;
+}
+
+int RunSolve(const std::string& source, std::FILE* input, std::ostream& out, std::ostream& err,
+             const SolveFlags& flags) {
+  std::string why;
+  const std::optional<std::string> text = ReadTaskText(source, input, &why);
+  if (!text) return Report(err, kExitInvalid, {"io_error", why, ""});
 
   proto::ParsedTask parsed = proto::ParseTask(*text);
   if (!parsed.ok()) return Report(err, kExitInvalid, *parsed.error);

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdio>
+#include <optional>
 #include <ostream>
 #include <string>
 
@@ -23,5 +24,10 @@ struct SolveFlags {
 // `source` is a file name, or "-" for `input` (stdin in the CLI).
 int RunSolve(const std::string& source, std::FILE* input, std::ostream& out, std::ostream& err,
              const SolveFlags& flags = {});
+
+// The text of the task file `source`, or of `input` for "-" (`springtune submit` reads its
+// task the same way); nullopt with *why ("cannot read NAME: REASON") when it cannot be read.
+std::optional<std::string> ReadTaskText(const std::string& source, std::FILE* input,
+                                        std::string* why);
 
 }  // namespace springtune::client

@@ -1,0 +1,294 @@
+// The daemon commands (remote_commands.hpp): parse the arguments, make one call, print.
+#include "remote_commands.hpp"
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <thread>
+#include <utility>
+
+#include "progress_display.hpp"
+#include "springtune/client/client.hpp"
+#include "springtune/proto/error.hpp"
+
+namespace springtune::client {
+namespace {
+
+using nlohmann::json;
+
+// A watch that breaks (the daemon restarted, a proxy cut an idle stream) is taken up again:
+// the stream starts over with the job's current state, so nothing is lost but time.
+constexpr int kMaxRewatch = 3;
+constexpr std::chrono::seconds kRewatchPause{1};
+
+void Print(std::ostream& os, const json& doc) {
+  // replace: a document must always print, even around text that is not UTF-8.
+  os << doc.dump(2, ' ', false, json::error_handler_t::replace) << '\n';
+  os.flush();
+}
+
+int ReportError(std::ostream& err, int exit_code, const std::string& code,
+                const std::string& message, const std::string& path = "") {
+  Print(err, proto::ErrorDocument({code, message, path}));
+  return exit_code;
+}
+
+// The task's fault or the usage's (2), else the daemon's or the connection's (1). 413: the
+// task is too large, as much the task's fault as an invalid one.
+int ExitFor(const ClientError& error) {
+  if (error.http_status == 400 || error.http_status == 413) return kExitInvalid;
+  if (error.http_status == 0 && (error.code == kBadUrl || error.code == kInvalidArgument)) {
+    return kExitInvalid;
+  }
+  return kExitFailed;
+}
+
+int Report(std::ostream& err, const ClientError& error) {
+  json doc = proto::ErrorDocument({error.code, error.message, error.path});
+  // The contract's three fields, and the id that finds the request in the daemon's log.
+  if (!error.request_id.empty()) doc["error"]["request_id"] = error.request_id;
+  Print(err, doc);
+  return ExitFor(error);
+}
+
+std::string StringMember(const json& object, const char* name) {
+  if (!object.is_object()) return "";
+  const auto it = object.find(name);
+  return it != object.end() && it->is_string() ? it->get<std::string>() : std::string();
+}
+
+// A failed job's error ({"code", "message", "path"}) as the error document. `infeasible` is
+// the task's fault, as in `springtune solve` (proto/README.md), so that `submit --wait` can
+// stand in for solve; every other failure is the job's.
+int ReportFailedJob(std::ostream& err, const json& error, const std::string& id) {
+  std::string code = StringMember(error, "code");
+  std::string message = StringMember(error, "message");
+  if (code.empty()) code = kBadResponse;
+  if (message.empty()) message = "job " + id + " failed (" + code + ")";
+  return ReportError(err, code == "infeasible" ? kExitInvalid : kExitFailed, code, message,
+                     StringMember(error, "path"));
+}
+
+int ReportCancelled(std::ostream& err, const std::string& id) {
+  return ReportError(err, kExitFailed, "cancelled", "job " + id + " was cancelled");
+}
+
+// What `result` and `submit --wait` print for a job.
+int ReportResult(const JobResult& job, const std::string& id, const RemoteIo& io) {
+  if (job.status == "succeeded") {
+    Print(io.out, job.result);
+    return kExitOk;
+  }
+  if (job.status == "failed") return ReportFailedJob(io.err, job.error, id);
+  if (job.status == "cancelled") return ReportCancelled(io.err, id);
+  return ReportError(io.err, kExitNotFinished, "not_finished",
+                     "job " + id + " is " + job.status + ", not finished yet; `springtune watch " +
+                         id + "` follows it to the end");
+}
+
+bool IsTransient(const ClientError& error) {
+  return error.http_status == 0 &&
+         (error.code == kTimeout || error.code == kTransportError || error.code == kUnreachable);
+}
+
+// Follows the job's events on `display` until it is final; the data of the last state event.
+Outcome<json> Follow(Client& client, const std::string& id, ProgressDisplay& display) {
+  json last_state;
+  for (int broken = 0;; ++broken) {
+    const Outcome<WatchSummary> watch =
+        client.Watch(id, [&](const std::string& event, const json& data) {
+          if (event == "state") last_state = data;
+          display.OnEvent(event, data);
+          return true;
+        });
+    if (watch && watch->finished()) return last_state;
+    if (!watch && !IsTransient(watch.error())) return watch.error();
+    const std::string why = watch ? "the event stream of job " + id + " ended before the job did"
+                                  : watch.error().message;
+    if (broken == kMaxRewatch) {
+      return ClientError{0, watch ? kTransportError : watch.error().code,
+                         why + " (" + std::to_string(kMaxRewatch + 1) + " times)", ""};
+    }
+    display.Note(why + "; watching again");
+    std::this_thread::sleep_for(kRewatchPause);
+  }
+}
+
+int Submit(Client& client, const RemoteArgs& args, const RemoteIo& io) {
+  std::string why;
+  const std::optional<std::string> task = ReadTaskText(args.operand, io.input, &why);
+  if (!task) return ReportError(io.err, kExitInvalid, "io_error", why);
+  const Outcome<JobRef> job = client.Submit(*task, args.idempotency_key);
+  if (!job) return Report(io.err, job.error());
+  if (!args.wait) {
+    Print(io.out, job->document);
+    return kExitOk;
+  }
+  ProgressDisplay display(io.err, io.err_is_terminal, io.columns);
+  display.Note("submitted job " + job->id + " to " + client.server().ToString());
+  const Outcome<json> last = Follow(client, job->id, display);
+  display.Finish();
+  if (!last) return Report(io.err, last.error());
+  const Outcome<JobResult> result = client.Result(job->id);
+  if (!result) return Report(io.err, result.error());
+  return ReportResult(*result, job->id, io);
+}
+
+int Watch(Client& client, const RemoteArgs& args, const RemoteIo& io) {
+  ProgressDisplay display(io.err, io.err_is_terminal, io.columns);
+  const Outcome<json> last = Follow(client, args.operand, display);
+  display.Finish();
+  if (!last) return Report(io.err, last.error());
+  Print(io.out, *last);
+  const std::string status = StringMember(*last, "status");
+  if (status == "failed")
+    return ReportFailedJob(io.err, last->value("error", json()), args.operand);
+  if (status == "cancelled") return ReportCancelled(io.err, args.operand);
+  return kExitOk;
+}
+
+// A call whose answer is printed as it is.
+template <typename T, typename Document>
+int PrintOrReport(const Outcome<T>& outcome, const RemoteIo& io, Document document) {
+  if (!outcome) return Report(io.err, outcome.error());
+  Print(io.out, document(*outcome));
+  return kExitOk;
+}
+
+std::optional<RemoteArgs> Fail(std::string* why, std::string message) {
+  *why = std::move(message);
+  return std::nullopt;
+}
+
+}  // namespace
+
+bool IsRemoteCommand(std::string_view command) {
+  return command == "submit" || command == "status" || command == "result" || command == "cancel" ||
+         command == "list" || command == "watch" || command == "health";
+}
+
+std::optional<RemoteArgs> ParseRemoteArgs(const std::vector<std::string>& args,
+                                          const std::string& default_server,
+                                          const std::string& default_token, std::string* why) {
+  RemoteArgs parsed;
+  parsed.command = args.empty() ? std::string() : args[0];
+  parsed.server = default_server.empty() ? kDefaultServer : default_server;
+  parsed.token = default_token;
+  const std::string& command = parsed.command;
+  std::vector<std::string> operands;
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    if (arg == "-h" || arg == "--help") {
+      parsed.help = true;
+      continue;
+    }
+    if (arg.size() < 2 || arg[0] != '-') {  // "-" is standard input, an operand
+      operands.push_back(arg);
+      continue;
+    }
+    std::string name = arg;
+    std::optional<std::string> value;
+    if (const std::size_t eq = arg.find('='); eq != std::string::npos) {
+      name = arg.substr(0, eq);
+      value = arg.substr(eq + 1);
+    }
+    const auto take = [&]() -> bool {
+      if (value) return true;
+      if (i + 1 >= args.size()) return false;
+      value = args[++i];
+      return true;
+    };
+    const bool flag = name == "--wait" && command == "submit";
+    const bool valued = name == "--server" || name == "--token" ||
+                        (name == "--idempotency-key" && command == "submit") ||
+                        ((name == "--limit" || name == "--before") && command == "list");
+    if (flag) {
+      if (value) return Fail(why, "--wait takes no value");
+      parsed.wait = true;
+      continue;
+    }
+    if (!valued) {
+      std::string message = "unknown option \"";
+      message += arg;
+      message += "\" of ";
+      message += command;
+      return Fail(why, std::move(message));
+    }
+    if (!take()) return Fail(why, name + " needs a value");
+    if (name == "--server") {
+      parsed.server = *value;
+    } else if (name == "--token") {
+      parsed.token = *value;
+    } else if (name == "--idempotency-key") {
+      if (value->empty()) return Fail(why, "--idempotency-key needs a non-empty key");
+      parsed.idempotency_key = *value;
+    } else if (name == "--before") {
+      if (value->empty()) return Fail(why, "--before needs a job id");
+      parsed.before = *value;
+    } else {  // --limit
+      std::size_t used = 0;
+      int limit = 0;
+      try {
+        limit = std::stoi(*value, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != value->size() || limit < 1) {
+        return Fail(why, "--limit needs a positive integer, got \"" + *value + "\"");
+      }
+      parsed.limit = limit;
+    }
+  }
+  if (parsed.help) return parsed;
+
+  const bool takes_id =
+      command == "status" || command == "result" || command == "cancel" || command == "watch";
+  if (command == "submit" && operands.size() != 1) {
+    return Fail(why, "submit takes exactly one task file (or - for standard input)");
+  }
+  if (takes_id && operands.size() != 1) return Fail(why, command + " takes exactly one job id");
+  if ((command == "list" || command == "health") && !operands.empty()) {
+    return Fail(why, command + " takes no arguments, got \"" + operands[0] + "\"");
+  }
+  if (!operands.empty()) parsed.operand = operands[0];
+  return parsed;
+}
+
+int RunRemote(const RemoteArgs& args, const RemoteIo& io) {
+  ClientOptions options;
+  options.server = args.server;
+  options.token = args.token;
+  Outcome<Client> created = Client::Create(std::move(options));
+  if (!created) return Report(io.err, created.error());
+  Client& client = *created;
+  const std::string& command = args.command;
+
+  if (command == "submit") return Submit(client, args, io);
+  if (command == "watch") return Watch(client, args, io);
+  if (command == "status") {
+    return PrintOrReport(client.GetJob(args.operand), io, [](const json& doc) { return doc; });
+  }
+  if (command == "result") {
+    const Outcome<JobResult> job = client.Result(args.operand);
+    if (!job) return Report(io.err, job.error());
+    return ReportResult(*job, args.operand, io);
+  }
+  if (command == "cancel") {
+    return PrintOrReport(client.Cancel(args.operand), io,
+                         [](const JobRef& ref) { return ref.document; });
+  }
+  if (command == "list") {
+    return PrintOrReport(client.List(args.limit, args.before), io,
+                         [](const JobPage& page) { return page.document; });
+  }
+  if (command == "health") {
+    const Outcome<HealthReport> health = client.Health();
+    if (!health) return Report(io.err, health.error());
+    Print(io.out, health->document);
+    // Draining is an answer, but not "can take work": scripts waiting for a ready daemon
+    // must not go on.
+    return health->ok() ? kExitOk : kExitFailed;
+  }
+  return ReportError(io.err, kExitInvalid, "usage", "unknown command \"" + command + "\"");
+}
+
+}  // namespace springtune::client
