@@ -1,15 +1,31 @@
 #!/usr/bin/env bash
-# The main job: set up, build, and solve the paper's examples with `springtune solve`,
-# printing each result's springs and indices (the full result documents go to out/).
+# The main job: set up, build, start the daemon springtuned on 127.0.0.1:8080 with its embedded
+# store (out/daemon/), submit the paper's examples through the client (`springtune submit
+# --wait`), and print each result's springs and indices (the full result documents go to out/).
+# The daemon is stopped (SIGTERM) at the end. SPRINGTUNE_LISTEN picks another address.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-mkdir -p out
+mkdir -p out/daemon
+listen="${SPRINGTUNE_LISTEN:-127.0.0.1:8080}"
+server="http://$listen"
+
+./build/server/springtuned --listen "$listen" --data out/daemon > out/daemon/address 2> out/daemon/springtuned.log &
+daemon=$!
+trap 'kill -TERM $daemon 2>/dev/null; wait $daemon 2>/dev/null || true' EXIT
+for _ in $(seq 100); do
+  grep -q listening out/daemon/address 2>/dev/null && break
+  kill -0 $daemon 2>/dev/null || { cat out/daemon/springtuned.log; exit 1; }
+  sleep 0.1
+done
+cat out/daemon/address
+./build/client/springtune health --server "$server"
+
 for task in examples/*.json; do
   name=$(basename "$task" .json)
-  ./build/client/springtune solve "$task" > "out/$name.result.json"
+  ./build/client/springtune submit "$task" --wait --server "$server" > "out/$name.result.json"
   echo "== $task -> out/$name.result.json"
-  python3 - "out/$name.result.json" <<'PY'
+  /usr/bin/python3 - "out/$name.result.json" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
 fmt = lambda v: "rigid" if v is None else f"{v:.4g}"
@@ -27,3 +43,5 @@ if "sinusoid_objective" in s:
           f" less {d['index']} than the best sinusoid")
 PY
 done
+echo "== the daemon's jobs (newest first)"
+./build/client/springtune list --server "$server" --limit 20

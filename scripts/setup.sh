@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 packages=(
   build-essential cmake pkg-config ca-certificates
   libeigen3-dev coinor-libipopt-dev libboost-dev nlohmann-json3-dev libspdlog-dev
-  libsqlite3-dev libgtest-dev clang-tidy clang-format git python3 python3-scipy
+  libsqlite3-dev libgtest-dev clang-tidy clang-format git python3 python3-scipy curl wrk
 )
 missing=()
 for p in "${packages[@]}"; do
