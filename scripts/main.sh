@@ -23,8 +23,10 @@ cat out/daemon/address
 
 for task in examples/*.json; do
   name=$(basename "$task" .json)
-  ./build/client/springtune submit "$task" --wait --server "$server" > "out/$name.result.json"
-  echo "== $task -> out/$name.result.json"
+  # The job's progress lines (one per state change and solver iteration) go to a log.
+  ./build/client/springtune submit "$task" --wait --server "$server" \
+    > "out/$name.result.json" 2> "out/$name.progress.log"
+  echo "== $task -> out/$name.result.json ($(grep -c iteration "out/$name.progress.log" || true) progress events)"
   /usr/bin/python3 - "out/$name.result.json" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
@@ -37,11 +39,20 @@ for e in d["comparison"]:
     print(f"   {e['label']:<14} {cells}")
 print(f"   savings vs rigid: {100 * d['savings_vs_rigid']:.1f} %")
 s = d["solver"]
-if "sinusoid_objective" in s:
+if s.get("sinusoid_objective") is not None:
     print(f"   optimised: {s['status']}, {s['harmonics']} harmonics, {s['iterations']} iterations,"
           f" {s['time_ms']:.0f} ms; {100 * (1 - s['objective'] / s['sinusoid_objective']):.1f} %"
           f" less {d['index']} than the best sinusoid")
+elif "sinusoid_objective" in s:
+    print(f"   optimised: {s['status']}, {s['harmonics']} harmonics, {s['iterations']} iterations,"
+          f" {s['time_ms']:.0f} ms; no sinusoid meets this task")
 PY
 done
-echo "== the daemon's jobs (newest first)"
-./build/client/springtune list --server "$server" --limit 20
+echo "== the daemon's last jobs (springtune list, newest first)"
+./build/client/springtune list --server "$server" --limit 12 > out/jobs.json
+/usr/bin/python3 - out/jobs.json <<'PY'
+import datetime, json, sys
+for j in json.load(open(sys.argv[1]))["jobs"]:
+    t = datetime.datetime.fromtimestamp(j["created_ms"] / 1000).strftime("%H:%M:%S")
+    print(f"   {j['id']}  {j['status']:<10} submitted {t}")
+PY
