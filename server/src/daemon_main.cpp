@@ -36,7 +36,18 @@
 namespace {
 
 namespace fs = std::filesystem;
-using namespace springtune::server;
+using springtune::server::HttpServer;
+using springtune::server::HttpServerOptions;
+using springtune::server::JobEvents;
+using springtune::server::JobState;
+using springtune::server::JobStore;
+using springtune::server::Metrics;
+using springtune::server::OpenSqliteJobStore;
+using springtune::server::Router;
+using springtune::server::RouterConfig;
+using springtune::server::TokenTable;
+using springtune::server::WorkerPool;
+using springtune::server::WorkerPoolOptions;
 
 struct Flag {
   const char* name;

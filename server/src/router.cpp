@@ -163,7 +163,9 @@ std::optional<HttpResponse> Router::Authorize(const HttpRequest& request, const 
 }
 
 HttpResponse Router::Route(const HttpRequest& request) {
-  const auto [path, query] = SplitTarget(request.target);
+  const auto split = SplitTarget(request.target);
+  const std::string& path = split.first;
+  const std::map<std::string, std::string>& query = split.second;
   auto not_allowed = [&](const char* allow) {
     HttpResponse r =
         ErrorResponse(405, "method_not_allowed", request.method + " is not allowed on " + path);

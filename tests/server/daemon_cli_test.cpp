@@ -36,7 +36,8 @@ class DaemonCliTest : public ::testing::Test {
     daemon_.reset();
     std::filesystem::remove_all(data_);
   }
-  // Runs `springtune ARGS --server URL` (solve: no server) with stdout and stderr captured in files.
+  // Runs `springtune ARGS --server URL` (solve: no server) with stdout and stderr captured in
+  // files.
   CliRun Cli(const std::string& args) const {
     const std::string out = data_ + "/out", err = data_ + "/err";
     const bool local = args.rfind("solve ", 0) == 0;

@@ -59,8 +59,8 @@ json SolveInProcess(const std::string& task) {
 }
 
 json SolveWithCli(const std::string& example) {
-  const std::string command = std::string(SPRINGTUNE_CLI) + " solve " + SPRINGTUNE_SOURCE_DIR +
-                              "/examples/" + example;
+  const std::string command =
+      std::string(SPRINGTUNE_CLI) + " solve " + SPRINGTUNE_SOURCE_DIR + "/examples/" + example;
   FILE* pipe = popen(command.c_str(), "r");
   std::string out;
   char buffer[65536];
@@ -76,8 +76,8 @@ std::string SlowTask(double time_limit_s) {
   json& optimize = task["trajectory"]["optimize"];
   optimize.erase("max_harmonics");
   optimize["harmonics"] = 12;
-  optimize["solver"] = {{"tolerance", 1e-12}, {"max_iterations", 100000},
-                        {"time_limit", time_limit_s}};
+  optimize["solver"] = {
+      {"tolerance", 1e-12}, {"max_iterations", 100000}, {"time_limit", time_limit_s}};
   task["index"] = "J1";
   return task.dump();
 }
@@ -170,10 +170,9 @@ TEST_F(DaemonTest, UnknownJobsAre404) {
   EXPECT_EQ(missing.error().http_status, 404);
   EXPECT_EQ(missing.error().code, "not_found");
   EXPECT_EQ(c.Cancel("nope").error().http_status, 404);
-  EXPECT_EQ(c.Watch("nope", [](const std::string&, const json&) { return true; })
-                .error()
-                .http_status,
-            404);
+  EXPECT_EQ(
+      c.Watch("nope", [](const std::string&, const json&) { return true; }).error().http_status,
+      404);
 }
 
 TEST_F(DaemonTest, ABodyOverTheLimitIs413AndTheConnectionServesOn) {
@@ -212,8 +211,8 @@ TEST_F(DaemonTest, TokensAndRolesGive401And403) {
 }
 
 TEST_F(DaemonTest, AnOpenDaemonRefusesToBindBeyondLoopback) {
-  const std::string command = std::string(SPRINGTUNED) + " --listen 0.0.0.0:0 --data " + data_ +
-                              " 2>&1";
+  const std::string command =
+      std::string(SPRINGTUNED) + " --listen 0.0.0.0:0 --data " + data_ + " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   char buffer[4096] = {};
   const std::size_t n = std::fread(buffer, 1, sizeof buffer - 1, pipe);

@@ -114,7 +114,8 @@ TEST_F(HttpLimitsTest, AnIdleConnectionIsClosedAfterTheReadTimeout) {
   auto s = Open();
   const auto t0 = std::chrono::steady_clock::now();
   const std::string answer = ReadAll(s, std::chrono::seconds(5));
-  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_TRUE(answer.empty());
   EXPECT_GT(waited, 0.25);
   EXPECT_LT(waited, 3.0);  // closed by the daemon, not by ReadAll's own limit
