@@ -1,6 +1,6 @@
 # proto: the wire format. JSON documents (task, result, error) parsed and validated into core
-# types and back, and the OpenAPI document of the daemon's API. Depends on springtune::core
-# (types only) and nlohmann_json.
+# types and back, the arm-driver protocol's messages (DRIVERS.md), and the OpenAPI document of
+# the daemon's API. Depends on springtune::core (types only) and nlohmann_json.
 
 # openapi.json, the OpenAPI document of the daemon's API (openapi.hpp), compiled in as a raw
 # string literal. Generated at configure time; editing openapi.json re-runs cmake, and the .cpp
@@ -33,6 +33,7 @@ add_library(springtune_proto
   src/json_reader.cpp
   src/json_text.cpp
   src/task.cpp
+  src/driver_protocol.cpp
   src/result.cpp
   src/solve.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/openapi.cpp

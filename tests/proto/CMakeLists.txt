@@ -1,5 +1,5 @@
 # proto: the task parser (valid and invalid documents), the result document, the OpenAPI
-# document, and the real springtune binary run on the examples.
+# document, the arm-driver protocol, and the real springtune binary run on the examples.
 springtune_add_test(proto_task_test
   SOURCES task_valid_test.cpp task_invalid_test.cpp task_robustness_test.cpp
   LIBS springtune::proto)
@@ -17,3 +17,7 @@ springtune_add_test(cli_solve_test
   LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_solve_test PRIVATE SPRINGTUNE_CLI="$<TARGET_FILE:springtune>")
 add_dependencies(cli_solve_test springtune)
+
+springtune_add_test(proto_driver_protocol_test
+  SOURCES driver_protocol_test.cpp
+  LIBS springtune::proto)

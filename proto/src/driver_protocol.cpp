@@ -1,0 +1,1001 @@
+// The arm-driver protocol (driver_protocol.hpp): one reader per message, each checking its
+// members in the order of proto/DRIVERS.md and failing at the first problem with the member's
+// JSON pointer; the writers that invert them; and the dispatch of a job built from its task and
+// result documents. The readers are what stands between a socket and the daemon (or an arm), so
+// nothing escapes them: the entry points catch everything.
+#include "springtune/proto/driver_protocol.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <exception>
+#include <new>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "json_reader.hpp"
+#include "json_text.hpp"
+#include "springtune/core/dynamics.hpp"
+#include "springtune/core/model.hpp"
+
+namespace springtune::proto::driver {
+namespace {
+
+using detail::Child;
+using detail::CodePoints;
+using detail::Describe;
+using detail::Expect;
+using detail::Fail;
+using detail::Failure;
+using detail::FormatNumber;
+using detail::ObjectReader;
+using detail::ReadArray;
+using detail::ReadBoolean;
+using detail::ReadChoice;
+using detail::ReadNumber;
+using detail::ReadString;
+using nlohmann::json;
+
+std::string Plural(std::size_t n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+[[noreturn]] void FailTooLarge(const std::string& path, std::size_t limit, const char* what,
+                               std::size_t got) {
+  Fail("too_large", path,
+       path + ": expected at most " + std::to_string(limit) + " " + what + ", got " +
+           std::to_string(got));
+}
+
+// ---- values --------------------------------------------------------------------------------
+
+bool IsIdCharacter(char c) {
+  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+         c == '.' || c == '-';
+}
+
+// A driver's name or an execution or job id: [A-Za-z0-9_.-]{1,64}. Ids go into URLs, logs and
+// file names, so nothing that needs escaping anywhere.
+std::string ReadId(const json& value, const std::string& path, const char* what) {
+  std::string id = ReadString(value, path);
+  const std::size_t length = CodePoints(id);
+  if (length > static_cast<std::size_t>(kMaxIdLength)) {
+    Fail("too_large", path,
+         path + ": expected " + what + " of at most " + std::to_string(kMaxIdLength) +
+             " characters, got " + std::to_string(length));
+  }
+  Expect(!id.empty() && std::all_of(id.begin(), id.end(), IsIdCharacter), path,
+         std::string(what) + " of 1 to " + std::to_string(kMaxIdLength) +
+             " characters from A-Z a-z 0-9 _ . -",
+         Describe(value));
+  return id;
+}
+
+// Free text (a reason, the software's name): any string of at most kMaxTextLength code points.
+std::string ReadText(const json& value, const std::string& path) {
+  std::string text = ReadString(value, path);
+  const std::size_t length = CodePoints(text);
+  if (length > static_cast<std::size_t>(kMaxTextLength)) {
+    FailTooLarge(path, kMaxTextLength, "characters", length);
+  }
+  return text;
+}
+
+int RequireIntegerIn(const ObjectReader& r, const char* key, std::int64_t lo, std::int64_t hi,
+                     const std::string& expected) {
+  const std::int64_t v = detail::ReadInteger(r.Require(key), r.PathOf(key));
+  Expect(v >= lo && v <= hi, r.PathOf(key), expected, std::to_string(v));
+  return static_cast<int>(v);
+}
+
+double RequirePositive(const ObjectReader& r, const char* key, const char* unit,
+                       const std::string& expected) {
+  const double x = r.RequireNumber(key, unit);
+  Expect(x > 0.0, r.PathOf(key), expected, FormatNumber(x));
+  return x;
+}
+
+// An array of finite numbers, each >= 0 when `non_negative`.
+std::vector<double> ReadNumbers(const json& value, const std::string& path, std::string_view unit,
+                                bool non_negative) {
+  ReadArray(value, path);
+  std::vector<double> out;
+  out.reserve(value.size());
+  for (std::size_t k = 0; k < value.size(); ++k) {
+    const json& v = value[k];
+    // Inline fast path: sample arrays hold up to a hundred thousand values.
+    const bool plain = v.is_number_float() || v.is_number_integer();
+    const double x = plain && std::isfinite(v.get<double>()) ? v.get<double>()
+                                                             : ReadNumber(v, Child(path, k), unit);
+    if (non_negative && x < 0.0) {
+      Fail("invalid_value", Child(path, k),
+           Child(path, k) + ": expected a number >= 0" +
+               (unit.empty() ? std::string() : " " + std::string(unit)) + ", got " +
+               FormatNumber(x));
+    }
+    out.push_back(x);
+  }
+  return out;
+}
+
+// The joint count a per-joint array sets: 1..kMaxJoints.
+int JointCount(const json& array, const std::string& path) {
+  Expect(!array.empty(), path, "at least 1 joint", "an empty array");
+  if (array.size() > static_cast<std::size_t>(kMaxJoints)) {
+    FailTooLarge(path, kMaxJoints, "joints", array.size());
+  }
+  return static_cast<int>(array.size());
+}
+
+// A per-joint array must have one entry per joint of `from` (the field that set the count).
+void CheckJoints(const json& array, const std::string& path, int joints, const std::string& from) {
+  if (array.size() != static_cast<std::size_t>(joints)) {
+    Fail("mismatch", path,
+         path + ": expected " + Plural(joints, "entry", "entries") + " (one per joint of " + from +
+             "), got " + std::to_string(array.size()));
+  }
+}
+
+// Per-joint numbers: the count is set by this array when `*joints` is 0, else checked.
+std::vector<double> ReadPerJoint(const json& value, const std::string& path, std::string_view unit,
+                                 int* joints, std::string* from) {
+  ReadArray(value, path);
+  if (*joints == 0) {
+    *joints = JointCount(value, path);
+    *from = path;
+  } else {
+    CheckJoints(value, path, *joints, *from);
+  }
+  return ReadNumbers(value, path, unit, true);
+}
+
+// The shape of joint-major sample arrays [joint][sample] that must agree: set by the first
+// array read (or given), checked on the others.
+struct Shape {
+  int joints = 0;  // 0: set by the next array
+  std::string joints_from;
+  std::size_t samples = 0;  // 0: set by the next array's first row, within the bounds below
+  std::string samples_from;
+  std::size_t min_samples = 1;
+  std::size_t max_samples = 1;
+  std::string min_hint;  // why min_samples, for the message
+};
+
+std::vector<std::vector<double>> ReadSampleRows(const json& value, const std::string& path,
+                                                std::string_view unit, Shape* shape) {
+  ReadArray(value, path);
+  if (shape->joints == 0) {
+    shape->joints = JointCount(value, path);
+    shape->joints_from = path;
+  } else if (value.size() != static_cast<std::size_t>(shape->joints)) {
+    Fail("mismatch", path,
+         path + ": expected " + Plural(shape->joints, "sample array", "sample arrays") +
+             " (one per joint, as " + shape->joints_from + "), got " +
+             std::to_string(value.size()));
+  }
+  // Sizes first: a wrong count is reported before a million numbers are read.
+  for (std::size_t j = 0; j < value.size(); ++j) {
+    const std::string p = Child(path, j);
+    const json& row = ReadArray(value[j], p);
+    if (shape->samples == 0) {
+      Expect(row.size() >= shape->min_samples, p,
+             "at least " + Plural(shape->min_samples, "sample", "samples") + shape->min_hint,
+             row.empty() ? "an empty array" : Plural(row.size(), "sample", "samples"));
+      if (row.size() > shape->max_samples) {
+        FailTooLarge(p, shape->max_samples, "samples", row.size());
+      }
+      shape->samples = row.size();
+      shape->samples_from = p;
+    } else if (row.size() != shape->samples) {
+      Fail("mismatch", p,
+           p + ": expected " + Plural(shape->samples, "sample", "samples") + " (as many as " +
+               shape->samples_from + "), got " + std::to_string(row.size()));
+    }
+  }
+  std::vector<std::vector<double>> rows;
+  rows.reserve(value.size());
+  for (std::size_t j = 0; j < value.size(); ++j) {
+    rows.push_back(ReadNumbers(value[j], Child(path, j), unit, false));
+  }
+  return rows;
+}
+
+// {"J1", "J2", "JT"}, each a number or null (not computed).
+json ReadIndices(const json& value, const std::string& path) {
+  const ObjectReader r(value, path, {"J1", "J2", "JT"});
+  json out = json::object();
+  const std::array<std::pair<const char*, const char*>, 3> units{
+      {{"J1", "W²·s"}, {"J2", "N²·m²·s"}, {"JT", "J"}}};
+  for (const auto& [key, unit] : units) {
+    const json& v = r.Require(key);
+    out[key] = v.is_null() ? json(nullptr) : json(ReadNumber(v, r.PathOf(key), unit));
+  }
+  return out;
+}
+
+// ---- springs, limits, model ----------------------------------------------------------------
+
+// {"rigid", "stiffness", "preload"}: a rigid joint has neither spring nor preload; a SEA spring
+// is > 0 N·m/rad; a PEA spring >= 0 with an optional preload.
+InstalledSpring ReadSpring(const json& value, const std::string& path, bool pea) {
+  const ObjectReader r(value, path, {"rigid", "stiffness", "preload"});
+  InstalledSpring s;
+  if (const json* rigid = r.Find("rigid")) s.rigid = ReadBoolean(*rigid, r.PathOf("rigid"));
+  const json* preload = r.Find("preload");
+  const bool has_preload = preload != nullptr && !preload->is_null();
+  if (s.rigid) {
+    if (const json* k = r.Find("stiffness")) {
+      const double x = ReadNumber(*k, r.PathOf("stiffness"), "N·m/rad");
+      Expect(x == 0.0, r.PathOf("stiffness"), "0 or no stiffness on a rigid joint (rigid: true)",
+             FormatNumber(x));
+    }
+    if (has_preload) {
+      Fail("invalid_value", r.PathOf("preload"),
+           r.PathOf("preload") + ": a rigid joint (rigid: true) has no spring, so no preload");
+    }
+    return s;
+  }
+  s.stiffness = r.RequireNumber("stiffness", "N·m/rad");
+  if (pea) {
+    Expect(s.stiffness >= 0.0, r.PathOf("stiffness"), "a stiffness >= 0 N·m/rad",
+           FormatNumber(s.stiffness));
+  } else {
+    Expect(s.stiffness > 0.0, r.PathOf("stiffness"),
+           "a stiffness > 0 N·m/rad for a SEA (a joint without spring is rigid: true)",
+           FormatNumber(s.stiffness));
+  }
+  if (has_preload) {
+    if (!pea) {
+      Fail("invalid_value", r.PathOf("preload"),
+           r.PathOf("preload") +
+               ": preload applies to \"pea\" actuators only (the spring of a SEA sits between "
+               "motor and link and has no preload)");
+    }
+    s.preload = ReadNumber(*preload, r.PathOf("preload"), "rad");
+  }
+  return s;
+}
+
+std::vector<InstalledSpring> ReadSprings(const json& value, const std::string& path, int joints,
+                                         const std::string& from, bool pea) {
+  ReadArray(value, path);
+  CheckJoints(value, path, joints, from);
+  std::vector<InstalledSpring> springs;
+  springs.reserve(value.size());
+  for (std::size_t j = 0; j < value.size(); ++j) {
+    springs.push_back(ReadSpring(value[j], Child(path, j), pea));
+  }
+  return springs;
+}
+
+JointLimits ReadJointLimits(const json& value, const std::string& path) {
+  const ObjectReader r(value, path, {"torque", "speed", "position_min", "position_max"});
+  JointLimits l;
+  l.torque = r.OptionalNumber("torque", "N·m");
+  if (l.torque) {
+    Expect(*l.torque > 0.0, r.PathOf("torque"), "a torque bound > 0 N·m (leave it out for none)",
+           FormatNumber(*l.torque));
+  }
+  l.speed = r.OptionalNumber("speed", "rad/s");
+  if (l.speed) {
+    Expect(*l.speed > 0.0, r.PathOf("speed"), "a speed bound > 0 rad/s (leave it out for none)",
+           FormatNumber(*l.speed));
+  }
+  l.position_min = r.OptionalNumber("position_min", "rad");
+  l.position_max = r.OptionalNumber("position_max", "rad");
+  if (l.position_min && l.position_max) {
+    Expect(*l.position_max > *l.position_min, r.PathOf("position_max"),
+           "position_max > position_min (" + FormatNumber(*l.position_min) + " rad)",
+           FormatNumber(*l.position_max));
+  }
+  return l;
+}
+
+// The task's robot block (proto/README.md), with as many links as the reference has joints.
+void CheckRobot(const json& value, const std::string& path, int joints, const std::string& from) {
+  const ObjectReader robot(value, path, {"plane", "links"});
+  ReadChoice(robot.Require("plane"), robot.PathOf("plane"), {"horizontal", "vertical"});
+  const std::string links_path = robot.PathOf("links");
+  const json& links = ReadArray(robot.Require("links"), links_path);
+  CheckJoints(links, links_path, joints, from);
+  for (std::size_t j = 0; j < links.size(); ++j) {
+    const ObjectReader r(links[j], Child(links_path, j),
+                         {"length", "mass", "com", "inertia", "damping"});
+    const double length = r.RequireNumber("length", "m");
+    Expect(length > 0.0, r.PathOf("length"), "a length > 0 m", FormatNumber(length));
+    const double mass = r.RequireNumber("mass", "kg");
+    Expect(mass >= 0.0, r.PathOf("mass"), "a mass >= 0 kg", FormatNumber(mass));
+    r.RequireNumber("com", "m");
+    const double inertia = r.RequireNumber("inertia", "kg·m²");
+    Expect(inertia >= 0.0, r.PathOf("inertia"), "an inertia >= 0 kg·m²", FormatNumber(inertia));
+    const double damping = r.RequireNumber("damping", "N·m·s/rad");
+    Expect(damping >= 0.0, r.PathOf("damping"), "a damping >= 0 N·m·s/rad", FormatNumber(damping));
+  }
+}
+
+// Per joint the task's motor block or null.
+void CheckMotors(const json& value, const std::string& path, int joints, const std::string& from) {
+  ReadArray(value, path);
+  CheckJoints(value, path, joints, from);
+  for (std::size_t j = 0; j < value.size(); ++j) {
+    if (value[j].is_null()) continue;
+    const ObjectReader r(value[j], Child(path, j),
+                         {"resistance", "torque_constant", "gear_ratio", "recovery"});
+    const double resistance = r.RequireNumber("resistance", "Ω");
+    Expect(resistance >= 0.0, r.PathOf("resistance"), "a resistance >= 0 Ω",
+           FormatNumber(resistance));
+    RequirePositive(r, "torque_constant", "N·m/A", "a torque constant > 0 N·m/A");
+    RequirePositive(r, "gear_ratio", "", "a gear ratio > 0");
+    const double recovery = r.RequireNumber("recovery", "");
+    Expect(recovery >= 0.0 && recovery <= 1.0, r.PathOf("recovery"),
+           "a recovered share of braking power in [0, 1]", FormatNumber(recovery));
+  }
+}
+
+std::vector<Waypoint> ReadWaypoints(const json& value, const std::string& path, double period) {
+  ReadArray(value, path);
+  if (value.size() > static_cast<std::size_t>(kMaxWaypoints)) {
+    FailTooLarge(path, kMaxWaypoints, "waypoints", value.size());
+  }
+  std::vector<Waypoint> waypoints;
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    const ObjectReader r(value[i], Child(path, i), {"time", "point"});
+    Waypoint w;
+    w.time = r.RequireNumber("time", "s");
+    Expect(w.time >= 0.0 && w.time < period, r.PathOf("time"),
+           "a time in [0, period) = [0, " + FormatNumber(period) + ") s", FormatNumber(w.time));
+    const std::string pp = r.PathOf("point");
+    const json& point = ReadArray(r.Require("point"), pp);
+    Expect(point.size() == 2, pp, "an end-effector point [x, y] of 2 numbers (m)", Describe(point));
+    w.x = ReadNumber(point[0], Child(pp, 0), "m");
+    w.y = ReadNumber(point[1], Child(pp, 1), "m");
+    waypoints.push_back(w);
+  }
+  return waypoints;
+}
+
+// ---- driver -> daemon ----------------------------------------------------------------------
+
+// The version is read before the unknown-field check: a driver of another version may well
+// send fields this one does not know, and must hear that its version is the problem.
+int ReadProtocol(const json& document) {
+  const auto it = document.find("protocol");
+  if (it == document.end()) {
+    Fail("missing_field", "/protocol",
+         "/protocol: required field \"protocol\" is missing (this daemon speaks version " +
+             std::to_string(kProtocolVersion) + ")");
+  }
+  const std::int64_t version = detail::ReadInteger(*it, "/protocol");
+  if (version != kProtocolVersion) {
+    Fail("protocol_version", "/protocol",
+         "/protocol: expected protocol version " + std::to_string(kProtocolVersion) + ", got " +
+             std::to_string(version));
+  }
+  return kProtocolVersion;
+}
+
+Hello ReadHello(const json& document) {
+  Hello h;
+  h.protocol = ReadProtocol(document);
+  const ObjectReader r(document, "",
+                       {"type", "protocol", "name", "joints", "actuator", "springs", "limits",
+                        "adjustable_springs", "spring_tolerance", "software"});
+  h.name = ReadId(r.Require("name"), "/name", "a name");
+  const std::int64_t joints = detail::ReadInteger(r.Require("joints"), "/joints");
+  Expect(joints >= 1, "/joints", "at least 1 joint", std::to_string(joints));
+  if (joints > kMaxJoints) {
+    FailTooLarge("/joints", kMaxJoints, "joints", static_cast<std::size_t>(joints));
+  }
+  h.joints = static_cast<int>(joints);
+  const bool pea = ReadChoice(r.Require("actuator"), "/actuator", {"sea", "pea"}) == 1;
+  h.actuator = pea ? "pea" : "sea";
+  h.springs = ReadSprings(r.Require("springs"), "/springs", h.joints, "/joints", pea);
+  if (const json* limits = r.Find("limits")) {
+    ReadArray(*limits, "/limits");
+    if (!limits->empty() && limits->size() != static_cast<std::size_t>(h.joints)) {
+      Fail("mismatch", "/limits",
+           "/limits: expected " + Plural(h.joints, "entry", "entries") +
+               " (one per joint of /joints) or none, got " + std::to_string(limits->size()));
+    }
+    for (std::size_t j = 0; j < limits->size(); ++j) {
+      h.limits.push_back(ReadJointLimits((*limits)[j], Child("/limits", j)));
+    }
+  }
+  if (const json* adjustable = r.Find("adjustable_springs")) {
+    h.adjustable_springs = ReadBoolean(*adjustable, "/adjustable_springs");
+  }
+  if (const auto tolerance = r.OptionalNumber("spring_tolerance", "")) {
+    Expect(*tolerance > 0.0 && *tolerance <= 1.0, "/spring_tolerance",
+           "a relative stiffness tolerance in (0, 1]", FormatNumber(*tolerance));
+    h.spring_tolerance = *tolerance;
+  }
+  if (const json* software = r.Find("software")) h.software = ReadText(*software, "/software");
+  return h;
+}
+
+Heartbeat ReadHeartbeat(const json& document) {
+  const ObjectReader r(document, "", {"type", "state", "execution"});
+  Heartbeat b;
+  const bool running = ReadChoice(r.Require("state"), "/state", {"idle", "running"}) == 1;
+  b.state = running ? "running" : "idle";
+  if (running) {
+    b.execution = ReadId(r.Require("execution"), "/execution", "an execution id");
+  } else if (r.Find("execution") != nullptr) {
+    Fail("invalid_value", "/execution",
+         "/execution: an idle driver runs no execution; leave \"execution\" out");
+  }
+  return b;
+}
+
+Accepted ReadAccepted(const json& document) {
+  const ObjectReader r(document, "", {"type", "execution", "stiffness_mismatch"});
+  Accepted a;
+  a.execution = ReadId(r.Require("execution"), "/execution", "an execution id");
+  int joints = 0;
+  std::string from;
+  a.stiffness_mismatch =
+      ReadPerJoint(r.Require("stiffness_mismatch"), "/stiffness_mismatch", "", &joints, &from);
+  return a;
+}
+
+Refused ReadRefused(const json& document) {
+  const ObjectReader r(document, "", {"type", "execution", "code", "reason"});
+  Refused f;
+  f.execution = ReadId(r.Require("execution"), "/execution", "an execution id");
+  const json& code = r.Require("code");
+  ReadChoice(code, "/code", {"joint_count", "springs", "limits", "busy", "invalid"});
+  f.code = code.get<std::string>();
+  f.reason = ReadText(r.Require("reason"), "/reason");
+  return f;
+}
+
+Telemetry ReadTelemetry(const json& document) {
+  const ObjectReader r(document, "", {"type", "execution", "t", "q", "theta", "current"});
+  Telemetry m;
+  m.execution = ReadId(r.Require("execution"), "/execution", "an execution id");
+  const json& t = ReadArray(r.Require("t"), "/t");
+  Expect(!t.empty(), "/t", "at least 1 sample", "an empty array");
+  if (t.size() > static_cast<std::size_t>(kMaxTelemetrySamples)) {
+    FailTooLarge("/t", kMaxTelemetrySamples, "samples per batch", t.size());
+  }
+  m.t = ReadNumbers(t, "/t", "s", true);
+  for (std::size_t k = 1; k < m.t.size(); ++k) {
+    Expect(m.t[k] > m.t[k - 1], Child("/t", k),
+           "a time after the previous sample's (" + FormatNumber(m.t[k - 1]) + " s)",
+           FormatNumber(m.t[k]));
+  }
+  Shape shape;
+  shape.samples = m.t.size();
+  shape.samples_from = "/t";
+  m.q = ReadSampleRows(r.Require("q"), "/q", "rad", &shape);
+  m.theta = ReadSampleRows(r.Require("theta"), "/theta", "rad", &shape);
+  m.current = ReadSampleRows(r.Require("current"), "/current", "A", &shape);
+  return m;
+}
+
+Report ReadReport(const json& document) {
+  const ObjectReader r(
+      document, "",
+      {"type", "execution", "cycles", "measured", "i_rms", "tracking_error", "waypoint_distance"});
+  Report m;
+  m.execution = ReadId(r.Require("execution"), "/execution", "an execution id");
+  m.cycles = RequireIntegerIn(r, "cycles", 0, kMaxCycles,
+                              "a number of cycles in [0, " + std::to_string(kMaxCycles) + "]");
+  m.measured = ReadIndices(r.Require("measured"), "/measured");
+  int joints = 0;
+  std::string from;
+  m.i_rms = ReadPerJoint(r.Require("i_rms"), "/i_rms", "A", &joints, &from);
+  m.tracking_error =
+      ReadPerJoint(r.Require("tracking_error"), "/tracking_error", "rad", &joints, &from);
+  if (const json* distance = r.Find("waypoint_distance")) {
+    ReadArray(*distance, "/waypoint_distance");
+    if (distance->size() > static_cast<std::size_t>(kMaxWaypoints)) {
+      FailTooLarge("/waypoint_distance", kMaxWaypoints, "waypoints", distance->size());
+    }
+    m.waypoint_distance = ReadNumbers(*distance, "/waypoint_distance", "m", true);
+  }
+  return m;
+}
+
+template <typename T>
+T ReadEnd(const json& document) {
+  const ObjectReader r(document, "", {"type", "execution", "reason"});
+  T m;
+  m.execution = ReadId(r.Require("execution"), "/execution", "an execution id");
+  m.reason = ReadText(r.Require("reason"), "/reason");
+  return m;
+}
+
+// ---- daemon -> driver ----------------------------------------------------------------------
+
+Welcome ReadWelcome(const json& document) {
+  Welcome w;
+  w.protocol = ReadProtocol(document);
+  const ObjectReader r(document, "", {"type", "protocol", "heartbeat_s"});
+  w.heartbeat_s = r.RequireNumber("heartbeat_s", "s");
+  Expect(w.heartbeat_s >= kMinHeartbeat && w.heartbeat_s <= kMaxHeartbeat, "/heartbeat_s",
+         "a heartbeat interval in [" + FormatNumber(kMinHeartbeat) + ", " +
+             FormatNumber(kMaxHeartbeat) + "] s",
+         FormatNumber(w.heartbeat_s));
+  return w;
+}
+
+Rejected ReadRejected(const json& document) {
+  const ObjectReader r(document, "", {"type", "code", "reason"});
+  Rejected m;
+  const json& code = r.Require("code");
+  ReadChoice(code, "/code", {"duplicate_name", "invalid_hello", "protocol_version"});
+  m.code = code.get<std::string>();
+  m.reason = ReadText(r.Require("reason"), "/reason");
+  return m;
+}
+
+Dispatch ReadDispatch(const json& document) {
+  const ObjectReader r(
+      document, "",
+      {"type", "execution", "job", "cycles", "period", "rate_hz", "actuator", "theta", "q", "tau",
+       "springs", "waypoints", "predicted", "robot", "motors", "motor_inertia"});
+  Dispatch d;
+  d.execution = ReadId(r.Require("execution"), "/execution", "an execution id");
+  d.job = ReadId(r.Require("job"), "/job", "a job id");
+  d.cycles = RequireIntegerIn(r, "cycles", 1, kMaxCycles,
+                              "a number of cycles in [1, " + std::to_string(kMaxCycles) + "]");
+  d.period = RequirePositive(r, "period", "s", "a period > 0 s");
+  d.rate_hz = RequirePositive(r, "rate_hz", "Hz", "a rate > 0 Hz");
+  const bool pea = ReadChoice(r.Require("actuator"), "/actuator", {"sea", "pea"}) == 1;
+  d.actuator = pea ? "pea" : "sea";
+
+  Shape shape;
+  shape.min_samples = kMinReferenceSamples;
+  shape.max_samples = kMaxReferenceSamples;
+  shape.min_hint = " of one period";
+  d.theta = ReadSampleRows(r.Require("theta"), "/theta", "rad", &shape);
+  const double rate = static_cast<double>(shape.samples) / d.period;
+  Expect(std::fabs(d.rate_hz - rate) <= kRateTolerance * rate, "/rate_hz",
+         "the rate of the samples, N / period = " + std::to_string(shape.samples) + " / " +
+             FormatNumber(d.period) + " s = " + FormatNumber(rate) + " Hz (to a relative " +
+             FormatNumber(kRateTolerance) + ")",
+         FormatNumber(d.rate_hz));
+  d.q = ReadSampleRows(r.Require("q"), "/q", "rad", &shape);
+  d.tau = ReadSampleRows(r.Require("tau"), "/tau", "N·m", &shape);
+  const int joints = shape.joints;
+  d.springs = ReadSprings(r.Require("springs"), "/springs", joints, "/theta", pea);
+  if (const json* waypoints = r.Find("waypoints")) {
+    d.waypoints = ReadWaypoints(*waypoints, "/waypoints", d.period);
+  }
+  d.predicted = ReadIndices(r.Require("predicted"), "/predicted");
+  CheckRobot(r.Require("robot"), "/robot", joints, "/theta");
+  d.robot = r.Require("robot");
+  CheckMotors(r.Require("motors"), "/motors", joints, "/theta");
+  d.motors = r.Require("motors");
+  int inertia_joints = joints;
+  std::string from = "/theta";
+  d.motor_inertia =
+      ReadPerJoint(r.Require("motor_inertia"), "/motor_inertia", "kg·m²", &inertia_joints, &from);
+  return d;
+}
+
+Abort ReadAbort(const json& document) { return ReadEnd<Abort>(document); }
+
+// ---- framing -------------------------------------------------------------------------------
+
+// The text of one frame as a JSON object, checked for size and depth, and its "type".
+json ReadFrame(const std::string& text) {
+  if (text.size() > kMaxFrameBytes) {
+    Fail("too_large", "",
+         "the message: expected at most " + std::to_string(kMaxFrameBytes) + " bytes, got " +
+             std::to_string(text.size()));
+  }
+  json document;
+  if (auto error = detail::ParseJsonText(text, &document)) throw Failure{std::move(*error)};
+  if (!document.is_object()) {
+    Fail("type_error", "", "the message: expected an object, got " + Describe(document));
+  }
+  if (detail::DeeperThan(document, kMaxMessageDepth)) {
+    Fail("too_large", "",
+         "the message: objects and arrays nest deeper than " + std::to_string(kMaxMessageDepth) +
+             " levels");
+  }
+  return document;
+}
+
+int ReadType(const json& document, std::initializer_list<const char*> types) {
+  const auto it = document.find("type");
+  if (it == document.end()) {
+    Fail("missing_field", "/type", "/type: required field \"type\" is missing");
+  }
+  return ReadChoice(*it, "/type", types);
+}
+
+template <typename Message, typename Read>
+Parsed<Message> Guard(Read&& read) {
+  Parsed<Message> parsed;
+  try {
+    parsed.message = read();
+  } catch (const Failure& failure) {
+    parsed.error = failure.error;
+  } catch (const std::bad_alloc&) {
+    parsed.error = Error{"too_large", "the message does not fit in memory", ""};
+  } catch (const std::exception& e) {
+    parsed.error =
+        Error{"invalid_value", std::string("the message could not be read: ") + e.what(), ""};
+  } catch (...) {
+    parsed.error = Error{"invalid_value", "the message could not be read", ""};
+  }
+  return parsed;
+}
+
+// ---- writers -------------------------------------------------------------------------------
+
+json SpringJson(const InstalledSpring& s) {
+  json out = json::object();
+  if (s.rigid) out["rigid"] = true;
+  if (!s.rigid || s.stiffness != 0.0) out["stiffness"] = s.stiffness;
+  if (s.preload) out["preload"] = *s.preload;
+  return out;
+}
+
+json SpringsJson(const std::vector<InstalledSpring>& springs) {
+  json out = json::array();
+  for (const InstalledSpring& s : springs) out.push_back(SpringJson(s));
+  return out;
+}
+
+json LimitsJson(const JointLimits& l) {
+  json out = json::object();
+  if (l.torque) out["torque"] = *l.torque;
+  if (l.speed) out["speed"] = *l.speed;
+  if (l.position_min) out["position_min"] = *l.position_min;
+  if (l.position_max) out["position_max"] = *l.position_max;
+  return out;
+}
+
+json ToJson(const Hello& m) {
+  json out = {{"type", "hello"},
+              {"protocol", m.protocol},
+              {"name", m.name},
+              {"joints", m.joints},
+              {"actuator", m.actuator},
+              {"springs", SpringsJson(m.springs)},
+              {"spring_tolerance", m.spring_tolerance}};
+  if (!m.limits.empty()) {
+    json limits = json::array();
+    for (const JointLimits& l : m.limits) limits.push_back(LimitsJson(l));
+    out["limits"] = std::move(limits);
+  }
+  if (m.adjustable_springs) out["adjustable_springs"] = true;
+  if (!m.software.empty()) out["software"] = m.software;
+  return out;
+}
+
+json ToJson(const Heartbeat& m) {
+  json out = {{"type", "heartbeat"}, {"state", m.state}};
+  if (!m.execution.empty()) out["execution"] = m.execution;
+  return out;
+}
+
+json ToJson(const Accepted& m) {
+  return {{"type", "accepted"},
+          {"execution", m.execution},
+          {"stiffness_mismatch", m.stiffness_mismatch}};
+}
+
+json ToJson(const Refused& m) {
+  return {{"type", "refused"}, {"execution", m.execution}, {"code", m.code}, {"reason", m.reason}};
+}
+
+json ToJson(const Telemetry& m) {
+  return {{"type", "telemetry"}, {"execution", m.execution}, {"t", m.t}, {"q", m.q},
+          {"theta", m.theta},    {"current", m.current}};
+}
+
+json ToJson(const Report& m) {
+  json out = {{"type", "report"},   {"execution", m.execution},
+              {"cycles", m.cycles}, {"measured", m.measured},
+              {"i_rms", m.i_rms},   {"tracking_error", m.tracking_error}};
+  if (!m.waypoint_distance.empty()) out["waypoint_distance"] = m.waypoint_distance;
+  return out;
+}
+
+json ToJson(const Failed& m) {
+  return {{"type", "failed"}, {"execution", m.execution}, {"reason", m.reason}};
+}
+
+json ToJson(const Welcome& m) {
+  return {{"type", "welcome"}, {"protocol", m.protocol}, {"heartbeat_s", m.heartbeat_s}};
+}
+
+json ToJson(const Rejected& m) {
+  return {{"type", "rejected"}, {"code", m.code}, {"reason", m.reason}};
+}
+
+json ToJson(const Dispatch& m) {
+  json out = {{"type", "dispatch"},
+              {"execution", m.execution},
+              {"job", m.job},
+              {"cycles", m.cycles},
+              {"period", m.period},
+              {"rate_hz", m.rate_hz},
+              {"actuator", m.actuator},
+              {"theta", m.theta},
+              {"q", m.q},
+              {"tau", m.tau},
+              {"springs", SpringsJson(m.springs)},
+              {"predicted", m.predicted},
+              {"robot", m.robot},
+              {"motors", m.motors},
+              {"motor_inertia", m.motor_inertia}};
+  if (!m.waypoints.empty()) {
+    json waypoints = json::array();
+    for (const Waypoint& w : m.waypoints) {
+      waypoints.push_back({{"time", w.time}, {"point", {w.x, w.y}}});
+    }
+    out["waypoints"] = std::move(waypoints);
+  }
+  return out;
+}
+
+json ToJson(const Abort& m) {
+  return {{"type", "abort"}, {"execution", m.execution}, {"reason", m.reason}};
+}
+
+// Ill-formed UTF-8 in a hand-built string is replaced rather than thrown about.
+std::string Dump(const json& document) {
+  return document.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+const char* Name(const Hello& /*m*/) { return "hello"; }
+const char* Name(const Heartbeat& /*m*/) { return "heartbeat"; }
+const char* Name(const Accepted& /*m*/) { return "accepted"; }
+const char* Name(const Refused& /*m*/) { return "refused"; }
+const char* Name(const Telemetry& /*m*/) { return "telemetry"; }
+const char* Name(const Report& /*m*/) { return "report"; }
+const char* Name(const Failed& /*m*/) { return "failed"; }
+const char* Name(const Welcome& /*m*/) { return "welcome"; }
+const char* Name(const Rejected& /*m*/) { return "rejected"; }
+const char* Name(const Dispatch& /*m*/) { return "dispatch"; }
+const char* Name(const Abort& /*m*/) { return "abort"; }
+
+// ---- the dispatch of a job -----------------------------------------------------------------
+
+// Member of a stored document. The task and result were checked when they were made, so only
+// what the dispatch needs is read, without the unknown-field check.
+const json& Member(const json& object, const std::string& path, std::string_view key) {
+  if (!object.is_object()) {
+    Fail("type_error", path, path + ": expected an object, got " + Describe(object));
+  }
+  const auto it = object.find(std::string(key));
+  if (it == object.end()) {
+    const std::string where = Child(path, key);
+    Fail("missing_field", where,
+         where + ": required field \"" + std::string(key) + "\" is missing");
+  }
+  return *it;
+}
+
+const json* OptionalMember(const json& object, std::string_view key) {
+  const auto it = object.find(std::string(key));
+  return it == object.end() ? nullptr : &*it;
+}
+
+// The task's waypoints as end-effector points: a `point` as it is, a `q` through the forward
+// kinematics of the task's links (physics.md §1).
+std::vector<Waypoint> TaskWaypoints(const json& trajectory, const ArmModel& arm) {
+  const json* optimize = OptionalMember(trajectory, "optimize");
+  if (optimize == nullptr) return {};
+  const std::string path = "/task/trajectory/optimize/waypoints";
+  const json& list = ReadArray(Member(*optimize, "/task/trajectory/optimize", "waypoints"), path);
+  std::vector<Waypoint> waypoints;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string wp = Child(path, i);
+    Waypoint w;
+    w.time = ReadNumber(Member(list[i], wp, "time"), Child(wp, "time"), "s");
+    if (const json* point = OptionalMember(list[i], "point")) {
+      const std::string pp = Child(wp, "point");
+      ReadArray(*point, pp);
+      Expect(point->size() == 2, pp, "an end-effector point [x, y] of 2 numbers (m)",
+             Describe(*point));
+      w.x = ReadNumber((*point)[0], Child(pp, 0), "m");
+      w.y = ReadNumber((*point)[1], Child(pp, 1), "m");
+    } else {
+      const std::string qp = Child(wp, "q");
+      const json& q = ReadArray(Member(list[i], wp, "q"), qp);
+      CheckJoints(q, qp, arm.dof(), "/task/robot/links");
+      std::vector<double> angles;
+      for (std::size_t j = 0; j < q.size(); ++j) {
+        angles.push_back(ReadNumber(q[j], Child(qp, j), "rad"));
+      }
+      const std::array<double, 2> p = ForwardKinematics(arm, angles.data());
+      w.x = p[0];
+      w.y = p[1];
+    }
+    waypoints.push_back(w);
+  }
+  return waypoints;
+}
+
+Dispatch BuildDispatch(const json& task, const json& result, const std::string& execution,
+                       const std::string& job, int cycles) {
+  Expect(cycles >= 1 && cycles <= kMaxCycles, "/cycles",
+         "a number of cycles in [1, " + std::to_string(kMaxCycles) + "]", std::to_string(cycles));
+  Dispatch d;
+  d.execution = execution;
+  d.job = job;
+  d.cycles = cycles;
+
+  // The task: the arm, the actuators, the waypoints.
+  const json& robot = Member(task, "/task", "robot");
+  const std::string links_path = "/task/robot/links";
+  const json& links = ReadArray(Member(robot, "/task/robot", "links"), links_path);
+  Expect(!links.empty(), links_path, "at least 1 link", "an empty array");
+  if (links.size() > static_cast<std::size_t>(kMaxJoints)) {
+    FailTooLarge(links_path, kMaxJoints, "links (the most joints a driver may have)", links.size());
+  }
+  const int joints = static_cast<int>(links.size());
+  ArmModel arm;
+  for (std::size_t j = 0; j < links.size(); ++j) {
+    const std::string lp = Child(links_path, j);
+    Link link;
+    link.length = ReadNumber(Member(links[j], lp, "length"), Child(lp, "length"), "m");
+    arm.links.push_back(link);
+  }
+  d.robot = robot;
+  const json& actuator = Member(task, "/task", "actuator");
+  const bool pea = ReadChoice(Member(actuator, "/task/actuator", "type"), "/task/actuator/type",
+                              {"sea", "pea"}) == 1;
+  d.actuator = pea ? "pea" : "sea";
+  const std::string joints_path = "/task/actuator/joints";
+  const json& actuators = ReadArray(Member(actuator, "/task/actuator", "joints"), joints_path);
+  CheckJoints(actuators, joints_path, joints, links_path);
+  d.motors = json::array();
+  for (std::size_t j = 0; j < actuators.size(); ++j) {
+    const std::string jp = Child(joints_path, j);
+    d.motor_inertia.push_back(
+        ReadNumber(Member(actuators[j], jp, "motor_inertia"), Child(jp, "motor_inertia"), "kg·m²"));
+    const json* motor = OptionalMember(actuators[j], "motor");
+    d.motors.push_back(motor != nullptr ? *motor : json(nullptr));
+  }
+  d.waypoints = TaskWaypoints(Member(task, "/task", "trajectory"), arm);
+
+  // The result: the reference, the springs, the predictions.
+  if (const json* type = OptionalMember(result, "actuator")) {
+    if (!type->is_string() || *type != d.actuator) {
+      Fail("mismatch", "/result/actuator",
+           "/result/actuator: expected \"" + d.actuator + "\" (as /task/actuator/type), got " +
+               Describe(*type));
+    }
+  }
+  const std::string tp = "/result/trajectory";
+  if (!result.is_object() || OptionalMember(result, "trajectory") == nullptr) {
+    Fail("missing_field", tp,
+         tp + ": the result has no trajectory samples (only a succeeded job's result does)");
+  }
+  const json& trajectory = Member(result, "/result", "trajectory");
+  d.period = ReadNumber(Member(trajectory, tp, "period"), Child(tp, "period"), "s");
+  Expect(d.period > 0.0, Child(tp, "period"), "a period > 0 s", FormatNumber(d.period));
+  Shape shape;
+  shape.joints = joints;
+  shape.joints_from = links_path;
+  shape.min_samples = kMinReferenceSamples;
+  shape.max_samples = kMaxReferenceSamples;
+  shape.min_hint = " of one period to dispatch (the task's output.samples)";
+  d.theta = ReadSampleRows(Member(trajectory, tp, "theta"), Child(tp, "theta"), "rad", &shape);
+  d.q = ReadSampleRows(Member(trajectory, tp, "q"), Child(tp, "q"), "rad", &shape);
+  d.tau = ReadSampleRows(Member(trajectory, tp, "tau"), Child(tp, "tau"), "N·m", &shape);
+  d.rate_hz = static_cast<double>(shape.samples) / d.period;
+
+  const std::string sp = "/result/stiffness";
+  const json& stiffness = ReadArray(Member(result, "/result", "stiffness"), sp);
+  CheckJoints(stiffness, sp, joints, links_path);
+  const json* preload =
+      pea ? &ReadArray(Member(result, "/result", "preload"), "/result/preload") : nullptr;
+  if (preload != nullptr) CheckJoints(*preload, "/result/preload", joints, links_path);
+  for (std::size_t j = 0; j < stiffness.size(); ++j) {
+    InstalledSpring s;
+    const json& k = stiffness[j];
+    if (k.is_null()) {
+      s.rigid = true;  // a SEA's optimum at K -> infinity
+    } else {
+      s.stiffness = ReadNumber(k, Child(sp, j), "N·m/rad");
+      if (preload != nullptr && !(*preload)[j].is_null()) {
+        s.preload = ReadNumber((*preload)[j], Child("/result/preload", j), "rad");
+      }
+    }
+    d.springs.push_back(s);
+  }
+  d.predicted = ReadIndices(Member(result, "/result", "indices"), "/result/indices");
+
+  // The last line: the dispatch must pass the check the driver makes of it. The execution may
+  // be left for the caller to fill in (it is created once the job is known to be dispatchable);
+  // a placeholder of the longest id stands in for it meanwhile.
+  Dispatch checked = d;
+  if (checked.execution.empty()) checked.execution = std::string(kMaxIdLength, '0');
+  const std::string text = Serialize(DaemonMessage{std::move(checked)});
+  if (text.size() > kMaxFrameBytes) {
+    Fail("too_large", tp,
+         tp + ": the dispatch would take " + std::to_string(text.size()) +
+             " bytes, more than a frame's " + std::to_string(kMaxFrameBytes) +
+             " (fewer output.samples)");
+  }
+  const Parsed<DaemonMessage> check = ParseDaemonMessage(text);
+  if (!check.ok()) {
+    Error e = *check.error;
+    const std::string message = e.message.compare(0, e.path.size(), e.path) == 0
+                                    ? e.message.substr(e.path.size())
+                                    : ": " + e.message;
+    e.path = "/dispatch" + e.path;
+    e.message = e.path + message;
+    throw Failure{std::move(e)};
+  }
+  return d;
+}
+
+}  // namespace
+
+Parsed<DriverMessage> ParseDriverMessage(const std::string& text) {
+  return Guard<DriverMessage>([&]() -> DriverMessage {
+    const json document = ReadFrame(text);
+    switch (ReadType(
+        document, {"hello", "heartbeat", "accepted", "refused", "telemetry", "report", "failed"})) {
+      case 0:
+        return ReadHello(document);
+      case 1:
+        return ReadHeartbeat(document);
+      case 2:
+        return ReadAccepted(document);
+      case 3:
+        return ReadRefused(document);
+      case 4:
+        return ReadTelemetry(document);
+      case 5:
+        return ReadReport(document);
+      default:
+        return ReadEnd<Failed>(document);
+    }
+  });
+}
+
+Parsed<DaemonMessage> ParseDaemonMessage(const std::string& text) {
+  return Guard<DaemonMessage>([&]() -> DaemonMessage {
+    const json document = ReadFrame(text);
+    switch (ReadType(document, {"welcome", "rejected", "dispatch", "abort"})) {
+      case 0:
+        return ReadWelcome(document);
+      case 1:
+        return ReadRejected(document);
+      case 2:
+        return ReadDispatch(document);
+      default:
+        return ReadAbort(document);
+    }
+  });
+}
+
+std::string Serialize(const DriverMessage& message) {
+  return Dump(std::visit([](const auto& m) { return ToJson(m); }, message));
+}
+
+std::string Serialize(const DaemonMessage& message) {
+  return Dump(std::visit([](const auto& m) { return ToJson(m); }, message));
+}
+
+const char* TypeOf(const DriverMessage& message) {
+  return std::visit([](const auto& m) { return Name(m); }, message);
+}
+
+const char* TypeOf(const DaemonMessage& message) {
+  return std::visit([](const auto& m) { return Name(m); }, message);
+}
+
+Parsed<Dispatch> DispatchFromJob(const nlohmann::json& task, const nlohmann::json& result,
+                                 const std::string& execution, const std::string& job, int cycles) {
+  return Guard<Dispatch>([&] { return BuildDispatch(task, result, execution, job, cycles); });
+}
+
+}  // namespace springtune::proto::driver
