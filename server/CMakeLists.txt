@@ -7,13 +7,16 @@ target_include_directories(springtune_server_store PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(springtune_server_store PUBLIC SQLite::SQLite3)
 
-# The pure router: HTTP request -> response over the store, no sockets (router.hpp).
-add_library(springtune_server_router src/router.cpp)
+# The pure router: HTTP request -> response over the store, no sockets (router.hpp), and the
+# driver registry it dispatches through (driver_hub.hpp: no sockets either).
+add_library(springtune_server_router src/router.cpp src/driver_hub.cpp)
 add_library(springtune::server_router ALIAS springtune_server_router)
-target_link_libraries(springtune_server_router PUBLIC springtune::server_store springtune::proto)
+target_link_libraries(springtune_server_router PUBLIC springtune::server_store springtune::proto
+  PRIVATE spdlog::spdlog Threads::Threads)
 
 # Everything with threads, sockets and processes: sessions, worker pool, events, metrics.
 add_library(springtune_server
+  src/driver_session.cpp
   src/http_server.cpp
   src/job_events.cpp
   src/metrics.cpp

@@ -285,6 +285,49 @@ Outcome<json> Client::OpenApi() {
   return impl_->Call(impl_->MakeRequest(http::verb::get, "/v1/openapi.json"), true);
 }
 
+Outcome<json> Client::Dispatch(std::string_view job, std::string_view driver, int cycles) {
+  if (job.empty()) return Invalid("the job id is empty");
+  if (driver.empty()) return Invalid("the driver name is empty");
+  if (cycles < 1) return Invalid("cycles must be at least 1");
+  detail::Request request =
+      impl_->MakeRequest(http::verb::post, "/v1/jobs/" + PercentEncode(job) + "/dispatch");
+  request.set(http::field::content_type, "application/json");
+  request.body() = json{{"driver", std::string(driver)}, {"cycles", cycles}}.dump();
+  request.prepare_payload();
+  // Not resent: a second dispatch would run the arm twice.
+  Outcome<json> doc = impl_->Call(request, false);
+  if (doc && (!doc->is_object() || StringMember(*doc, "execution").empty())) {
+    return impl_->BadResponse(request, "no \"execution\" in the answer");
+  }
+  return doc;
+}
+
+Outcome<json> Client::GetExecution(std::string_view id) {
+  if (id.empty()) return Invalid("the execution id is empty");
+  const detail::Request request =
+      impl_->MakeRequest(http::verb::get, "/v1/executions/" + PercentEncode(id));
+  Outcome<json> doc = impl_->Call(request, true);
+  if (doc && (!doc->is_object() || StringMember(*doc, "status").empty())) {
+    return impl_->BadResponse(request, "an execution document without \"status\"");
+  }
+  return doc;
+}
+
+Outcome<json> Client::Telemetry(std::string_view execution) {
+  if (execution.empty()) return Invalid("the execution id is empty");
+  return impl_->Call(
+      impl_->MakeRequest(http::verb::get,
+                         "/v1/executions/" + PercentEncode(execution) + "/telemetry"),
+      true);
+}
+
+Outcome<json> Client::Drivers() {
+  const detail::Request request = impl_->MakeRequest(http::verb::get, "/v1/drivers");
+  Outcome<json> doc = impl_->Call(request, true);
+  if (doc && !doc->is_array()) return impl_->BadResponse(request, "not an array of drivers");
+  return doc;
+}
+
 Outcome<WatchSummary> Client::Watch(std::string_view id, const WatchHandler& on_event) {
   if (id.empty()) return Invalid("the job id is empty");
   const detail::Request request = impl_->MakeRequest(

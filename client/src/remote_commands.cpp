@@ -163,7 +163,8 @@ std::optional<RemoteArgs> Fail(std::string* why, std::string message) {
 
 bool IsRemoteCommand(std::string_view command) {
   return command == "submit" || command == "status" || command == "result" || command == "cancel" ||
-         command == "list" || command == "watch" || command == "health";
+         command == "list" || command == "watch" || command == "health" || command == "dispatch" ||
+         command == "execution" || command == "drivers";
 }
 
 std::optional<RemoteArgs> ParseRemoteArgs(const std::vector<std::string>& args,
@@ -197,8 +198,9 @@ std::optional<RemoteArgs> ParseRemoteArgs(const std::vector<std::string>& args,
       value = args[++i];
       return true;
     };
-    const bool flag = name == "--wait" && command == "submit";
+    const bool flag = name == "--wait" && (command == "submit" || command == "dispatch");
     const bool valued = name == "--server" || name == "--token" ||
+                        ((name == "--driver" || name == "--cycles") && command == "dispatch") ||
                         (name == "--idempotency-key" && command == "submit") ||
                         ((name == "--limit" || name == "--before") && command == "list");
     if (flag) {
@@ -221,6 +223,21 @@ std::optional<RemoteArgs> ParseRemoteArgs(const std::vector<std::string>& args,
     } else if (name == "--idempotency-key") {
       if (value->empty()) return Fail(why, "--idempotency-key needs a non-empty key");
       parsed.idempotency_key = *value;
+    } else if (name == "--driver") {
+      if (value->empty()) return Fail(why, "--driver needs a driver name");
+      parsed.driver = *value;
+    } else if (name == "--cycles") {
+      std::size_t used = 0;
+      int cycles = 0;
+      try {
+        cycles = std::stoi(*value, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != value->size() || cycles < 1 || cycles > 100000) {
+        return Fail(why, "--cycles needs an integer in [1, 100000], got \"" + *value + "\"");
+      }
+      parsed.cycles = cycles;
     } else if (name == "--before") {
       if (value->empty()) return Fail(why, "--before needs a job id");
       parsed.before = *value;
@@ -240,13 +257,16 @@ std::optional<RemoteArgs> ParseRemoteArgs(const std::vector<std::string>& args,
   }
   if (parsed.help) return parsed;
 
-  const bool takes_id =
-      command == "status" || command == "result" || command == "cancel" || command == "watch";
+  const bool takes_id = command == "status" || command == "result" || command == "cancel" ||
+                        command == "watch" || command == "dispatch" || command == "execution";
+  if (command == "dispatch" && parsed.driver.empty()) {
+    return Fail(why, "dispatch needs --driver NAME (see springtune drivers)");
+  }
   if (command == "submit" && operands.size() != 1) {
     return Fail(why, "submit takes exactly one task file (or - for standard input)");
   }
   if (takes_id && operands.size() != 1) return Fail(why, command + " takes exactly one job id");
-  if ((command == "list" || command == "health") && !operands.empty()) {
+  if ((command == "list" || command == "health" || command == "drivers") && !operands.empty()) {
     return Fail(why, command + " takes no arguments, got \"" + operands[0] + "\"");
   }
   if (!operands.empty()) parsed.operand = operands[0];
@@ -279,6 +299,34 @@ int RunRemote(const RemoteArgs& args, const RemoteIo& io) {
   if (command == "list") {
     return PrintOrReport(client.List(args.limit, args.before), io,
                          [](const JobPage& page) { return page.document; });
+  }
+  if (command == "drivers") {
+    return PrintOrReport(client.Drivers(), io, [](const json& doc) { return doc; });
+  }
+  if (command == "execution") {
+    return PrintOrReport(client.GetExecution(args.operand), io,
+                         [](const json& doc) { return doc; });
+  }
+  if (command == "dispatch") {
+    const Outcome<json> sent = client.Dispatch(args.operand, args.driver, args.cycles);
+    if (!sent) return Report(io.err, sent.error());
+    if (!args.wait) {
+      Print(io.out, *sent);
+      return kExitOk;
+    }
+    // Poll the execution until the driver has run it (or refused it, or gone away).
+    const std::string execution = sent->value("execution", "");
+    while (true) {
+      const Outcome<json> doc = client.GetExecution(execution);
+      if (!doc) return Report(io.err, doc.error());
+      const std::string status = doc->value("status", "");
+      if (status == "completed" || status == "refused" || status == "aborted") {
+        Print(io.out, *doc);
+        if (status == "completed") return kExitOk;
+        return ReportError(io.err, kExitFailed, status, doc->value("reason", status));
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
   }
   if (command == "health") {
     const Outcome<HealthReport> health = client.Health();

@@ -25,14 +25,17 @@ inline constexpr int kExitNotFinished = 3;
 inline constexpr const char* kDefaultServer = "http://127.0.0.1:8080";
 
 struct RemoteArgs {
-  std::string command;  // submit, status, result, cancel, list, watch, health
+  std::string command;  // submit, status, result, cancel, list, watch, health, dispatch,
+                        // execution, drivers
   std::string operand;  // submit: TASK.json or "-"; status, result, cancel, watch: the job id
   std::string server;
   std::string token;
-  bool wait = false;            // submit --wait
+  bool wait = false;            // submit --wait, dispatch --wait
   std::string idempotency_key;  // submit --idempotency-key
   int limit = 0;                // list --limit; 0: the server's default
   std::string before;           // list --before
+  std::string driver;           // dispatch --driver
+  int cycles = 1;               // dispatch --cycles
   bool help = false;            // -h or --help anywhere
 };
 

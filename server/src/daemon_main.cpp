@@ -36,6 +36,8 @@
 namespace {
 
 namespace fs = std::filesystem;
+using springtune::server::DriverHub;
+using springtune::server::DriverHubOptions;
 using springtune::server::HttpServer;
 using springtune::server::HttpServerOptions;
 using springtune::server::JobEvents;
@@ -77,6 +79,7 @@ std::vector<Flag> Flags() {
        "fails with \"interrupted\""},
       {"grace", "SECONDS", "30", "on SIGTERM, time running solves get to finish"},
       {"worker", "PATH", "", "the springtune-worker executable (default: beside springtuned)"},
+      {"heartbeat", "SECONDS", "2", "interval asked of arm drivers; 3 missed drop a driver"},
   };
 }
 
@@ -246,8 +249,16 @@ int main(int argc, char** argv) {
     spdlog::warn("{} job(s) were running when the daemon last stopped: queued again", requeued);
   }
 
+  // A restart loses every driver connection: runs that were going on cannot report any more.
+  const int aborted = store->AbortUnfinishedExecutions("the daemon restarted during the run");
+  if (aborted > 0) spdlog::warn("{} execution(s) aborted: the daemon restarted", aborted);
+
   JobEvents events;
   Metrics metrics;
+  DriverHubOptions hub_options;
+  hub_options.heartbeat_s = Seconds(v, "heartbeat");
+  DriverHub drivers(*store, hub_options);
+  router_config.drivers = &drivers;
   WorkerPool pool(*store, events, metrics, pool_options);
   router_config.hooks.submitted = [&pool](const std::string&) { pool.Wake(); };
   router_config.hooks.cancelled = [&pool, &events](const std::string& id) {
@@ -264,7 +275,7 @@ int main(int argc, char** argv) {
 
   std::string error;
   if (!pool.Start(&error)) Die("the worker pool cannot start: " + error);
-  HttpServer server(http_options, router, events, metrics);
+  HttpServer server(http_options, router, events, metrics, &drivers);
   std::string bound;
   try {
     bound = server.Listen(host, port);

@@ -8,6 +8,7 @@
 #include <boost/asio.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
+#include <boost/beast/websocket.hpp>
 #include <cctype>
 #include <deque>
 #include <nlohmann/json.hpp>
@@ -16,6 +17,8 @@
 #include <stdexcept>
 #include <thread>
 #include <vector>
+
+#include "driver_session.hpp"
 
 namespace springtune::server {
 
@@ -28,8 +31,8 @@ using Clock = std::chrono::steady_clock;
 // Sessions and handlers point at the Impl by raw pointer: it outlives them, since the
 // io_context, whose destructor destroys the pending handlers, is its last member to go.
 struct HttpServer::Impl {
-  Impl(HttpServerOptions o, Router& r, JobEvents& e, Metrics& m)
-      : options(o), router(r), events(e), metrics(m), acceptor(net::make_strand(ioc)) {
+  Impl(HttpServerOptions o, Router& r, JobEvents& e, Metrics& m, DriverHub* d)
+      : options(o), router(r), events(e), metrics(m), drivers(d), acceptor(net::make_strand(ioc)) {
     std::random_device device;
     request_prefix = device() & 0xffffff;
   }
@@ -46,6 +49,7 @@ struct HttpServer::Impl {
   Router& router;
   JobEvents& events;
   Metrics& metrics;
+  DriverHub* drivers;
   std::atomic<std::size_t> connections{0};
   std::atomic<std::uint64_t> request_counter{0};
   unsigned request_prefix = 0;
@@ -177,6 +181,13 @@ class Session : public std::enable_shared_from_this<Session> {
       response = ErrorResponse(500, "internal", std::string("the daemon failed: ") + e.what());
     }
     if (!response.stream_job.empty()) return StartStream(request, response);
+    if (response.upgrade_driver && server_->drivers != nullptr &&
+        beast::websocket::is_upgrade(req)) {
+      Log(server_->NextRequestId(), request.method, request.target, 101);
+      std::make_shared<DriverSession>(stream_.release_socket(), *server_->drivers)
+          ->Start(std::move(req));
+      return;
+    }
     Send(std::move(response), request.method, request.target, req.keep_alive());
   }
 
@@ -355,8 +366,8 @@ void HttpServer::Impl::Accept() {
 }
 
 HttpServer::HttpServer(HttpServerOptions options, Router& router, JobEvents& events,
-                       Metrics& metrics)
-    : impl_(std::make_unique<Impl>(options, router, events, metrics)) {}
+                       Metrics& metrics, DriverHub* drivers)
+    : impl_(std::make_unique<Impl>(options, router, events, metrics, drivers)) {}
 
 HttpServer::~HttpServer() { Stop(); }
 

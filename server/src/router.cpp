@@ -189,13 +189,51 @@ HttpResponse Router::Route(const HttpRequest& request) {
     return r;
   }
 
+  // Arm drivers and their executions (issue 5).
+  if (path == "/v1/drivers" || path == "/v1/drivers/connect" ||
+      path.rfind("/v1/executions/", 0) == 0) {
+    const bool connect = path == "/v1/drivers/connect";
+    if (request.method != "GET") return not_allowed("GET");
+    if (auto denied = Authorize(request, path, connect ? Role::kDriver : Role::kRead)) {
+      return *denied;
+    }
+    if (config_.drivers == nullptr) {
+      return ErrorResponse(503, "unavailable", "this daemon takes no arm drivers");
+    }
+    if (connect) {
+      const auto upgrade = request.headers.find("upgrade");
+      if (upgrade == request.headers.end() ||
+          upgrade->second.find("ebsocket") == std::string::npos) {
+        HttpResponse r = ErrorResponse(
+            426, "upgrade_required", "arm drivers connect here over WebSocket (proto/DRIVERS.md)");
+        r.headers.emplace_back("Upgrade", "websocket");
+        return r;
+      }
+      HttpResponse r;
+      r.upgrade_driver = true;
+      return r;
+    }
+    if (path == "/v1/drivers") return Json(200, config_.drivers->List());
+    const std::string rest = path.substr(std::string("/v1/executions/").size());
+    const std::size_t cut = rest.find('/');
+    if (cut == std::string::npos && !rest.empty()) return GetExecution(rest, false);
+    if (cut != std::string::npos && rest.substr(cut) == "/telemetry") {
+      return GetExecution(rest.substr(0, cut), true);
+    }
+    return ErrorResponse(404, "not_found", "no such resource: " + path);
+  }
+
   const std::string prefix = "/v1/jobs/";
   const bool jobs = path == "/v1/jobs";
   const bool under_job = path.rfind(prefix, 0) == 0 && path.size() > prefix.size();
   const std::size_t slash = under_job ? path.find('/', prefix.size()) : std::string::npos;
   const bool job = under_job && slash == std::string::npos;
   const bool events = under_job && slash != std::string::npos && path.substr(slash) == "/events";
-  if (!jobs && !job && !events) return ErrorResponse(404, "not_found", "no such resource: " + path);
+  const bool dispatch =
+      under_job && slash != std::string::npos && path.substr(slash) == "/dispatch";
+  if (!jobs && !job && !events && !dispatch) {
+    return ErrorResponse(404, "not_found", "no such resource: " + path);
+  }
 
   if (auto denied = Authorize(request, path, RequiredRole(request.method))) return *denied;
 
@@ -203,6 +241,10 @@ HttpResponse Router::Route(const HttpRequest& request) {
   if (jobs && request.method == "GET") return ListJobs(query);
   if (jobs) return not_allowed("GET, POST");
   const std::string id = path.substr(prefix.size(), slash - prefix.size());
+  if (dispatch) {
+    if (request.method != "POST") return not_allowed("POST");
+    return DispatchJob(id, request);
+  }
   if (events) {
     if (request.method != "GET") return not_allowed("GET");
     if (!store_.Get(id)) return ErrorResponse(404, "not_found", "no job " + id);
@@ -213,6 +255,88 @@ HttpResponse Router::Route(const HttpRequest& request) {
   if (request.method == "GET") return GetJob(id);
   if (request.method == "DELETE") return CancelJob(id);
   return not_allowed("GET, DELETE");
+}
+
+HttpResponse Router::DispatchJob(const std::string& id, const HttpRequest& request) {
+  if (config_.drivers == nullptr) {
+    return ErrorResponse(503, "unavailable", "this daemon takes no arm drivers");
+  }
+  const json body = json::parse(request.body, nullptr, false);
+  if (body.is_discarded() || !body.is_object()) {
+    return ErrorResponse(400, "parse_error",
+                         "the body must be a JSON object {\"driver\": NAME, \"cycles\": N}");
+  }
+  for (const auto& [key, value] : body.items()) {
+    if (key != "driver" && key != "cycles") {
+      return ErrorResponse(400, "unknown_field",
+                           "/" + key + ": unknown field (allowed: driver, cycles)", "/" + key);
+    }
+  }
+  if (!body.contains("driver")) {
+    return ErrorResponse(400, "missing_field", "/driver: the driver's name is required", "/driver");
+  }
+  if (!body["driver"].is_string() || body["driver"].get<std::string>().empty()) {
+    return ErrorResponse(400, "type_error", "/driver: expected a driver name", "/driver");
+  }
+  int cycles = 1;
+  if (body.contains("cycles")) {
+    const json& c = body["cycles"];
+    if (!c.is_number_integer() || c.get<std::int64_t>() < 1 || c.get<std::int64_t>() > 100000) {
+      return ErrorResponse(400, "invalid_value", "/cycles: expected an integer in [1, 100000]",
+                           "/cycles");
+    }
+    cycles = c.get<int>();
+  }
+  const auto job = store_.Get(id);
+  if (!job) return ErrorResponse(404, "not_found", "no job " + id);
+  if (job->state != JobState::kSucceeded) {
+    return ErrorResponse(409, "conflict",
+                         "job " + id + " is " + ToString(job->state) +
+                             ": only a succeeded job has a motor reference to run");
+  }
+  const DispatchOutcome out = config_.drivers->Dispatch(*job, body["driver"], cycles);
+  if (out.status != 202) return ErrorResponse(out.status, out.code, out.message);
+  HttpResponse r = Json(202, {{"execution", out.execution}, {"status", "dispatched"}});
+  r.headers.emplace_back("Location", "/v1/executions/" + out.execution);
+  return r;
+}
+
+HttpResponse Router::GetExecution(const std::string& id, bool telemetry) {
+  const auto e = store_.GetExecution(id);
+  if (!e) return ErrorResponse(404, "not_found", "no execution " + id);
+  if (telemetry) {
+    // The stored batches joined into one series per signal.
+    json merged = {{"execution", id},
+                   {"t", json::array()},
+                   {"q", json::array()},
+                   {"theta", json::array()},
+                   {"current", json::array()}};
+    for (const std::string& text : store_.Telemetry(id)) {
+      const json batch = json::parse(text, nullptr, false);
+      if (!batch.is_object()) continue;
+      for (const auto& v : batch.value("t", json::array())) merged["t"].push_back(v);
+      for (const char* key : {"q", "theta", "current"}) {
+        json& series = merged[key];
+        const json joints = batch.value(key, json::array());
+        for (std::size_t j = 0; j < joints.size(); ++j) {
+          if (series.size() <= j) series.push_back(json::array());
+          for (const auto& v : joints[j]) series[j].push_back(v);
+        }
+      }
+    }
+    return Json(200, merged);
+  }
+  json doc = {{"id", e->id},
+              {"job", e->job},
+              {"driver", e->driver},
+              {"status", ToString(e->state)},
+              {"cycles", e->cycles},
+              {"reason", e->reason},
+              {"created_ms", e->created_ms},
+              {"telemetry_samples", e->telemetry_samples}};
+  if (e->finished_ms) doc["finished_ms"] = e->finished_ms;
+  doc["report"] = e->report.empty() ? json() : json::parse(e->report, nullptr, false);
+  return Json(200, doc);
 }
 
 std::optional<std::string> Router::StateEventOf(const std::string& id) {
@@ -264,6 +388,14 @@ HttpResponse Router::GetJob(const std::string& id) {
   if (!job) return ErrorResponse(404, "not_found", "no job " + id);
   HttpResponse r;
   r.body = JobDocumentText(*job);
+  if (job->state == JobState::kSucceeded) {
+    json executions = json::array();
+    for (const ExecutionRecord& e : store_.ExecutionsOf(id)) {
+      executions.push_back({{"id", e.id}, {"driver", e.driver}, {"status", ToString(e.state)}});
+    }
+    r.body.pop_back();
+    r.body += ",\"executions\":" + executions.dump() + "}";
+  }
   return r;
 }
 

@@ -91,6 +91,33 @@ JobRecord ReadRecord(const Statement& s) {
   return r;
 }
 
+constexpr const char* kExecutionColumns =
+    "id, job, driver, state, cycles, reason, report, telemetry_samples, created_ms, finished_ms";
+
+std::optional<ExecutionState> ExecutionStateFromString(const std::string& text) {
+  for (ExecutionState s :
+       {ExecutionState::kDispatched, ExecutionState::kRunning, ExecutionState::kCompleted,
+        ExecutionState::kRefused, ExecutionState::kAborted}) {
+    if (text == ToString(s)) return s;
+  }
+  return std::nullopt;
+}
+
+ExecutionRecord ReadExecution(const Statement& s) {
+  ExecutionRecord e;
+  e.id = s.Text(0);
+  e.job = s.Text(1);
+  e.driver = s.Text(2);
+  e.state = ExecutionStateFromString(s.Text(3)).value_or(ExecutionState::kAborted);
+  e.cycles = static_cast<int>(s.Int(4));
+  e.reason = s.Text(5);
+  e.report = s.Text(6);
+  e.telemetry_samples = s.Int(7);
+  e.created_ms = s.Int(8);
+  e.finished_ms = s.Int(9);
+  return e;
+}
+
 class SqliteJobStore : public JobStore {
  public:
   explicit SqliteJobStore(const std::string& path) {
@@ -121,6 +148,26 @@ class SqliteJobStore : public JobStore {
         "CREATE UNIQUE INDEX IF NOT EXISTS jobs_idempotency ON jobs(idempotency_key)"
         " WHERE idempotency_key != ''");
     Exec("CREATE INDEX IF NOT EXISTS jobs_state ON jobs(state, seq)");
+    Exec(
+        "CREATE TABLE IF NOT EXISTS executions ("
+        " seq INTEGER PRIMARY KEY AUTOINCREMENT,"
+        " id TEXT NOT NULL UNIQUE,"
+        " job TEXT NOT NULL,"
+        " driver TEXT NOT NULL,"
+        " state TEXT NOT NULL,"
+        " cycles INTEGER NOT NULL,"
+        " reason TEXT NOT NULL DEFAULT '',"
+        " report TEXT NOT NULL DEFAULT '',"
+        " telemetry_samples INTEGER NOT NULL DEFAULT 0,"
+        " created_ms INTEGER NOT NULL,"
+        " finished_ms INTEGER NOT NULL DEFAULT 0)");
+    Exec("CREATE INDEX IF NOT EXISTS executions_job ON executions(job, seq)");
+    Exec(
+        "CREATE TABLE IF NOT EXISTS telemetry ("
+        " seq INTEGER PRIMARY KEY AUTOINCREMENT,"
+        " execution TEXT NOT NULL,"
+        " batch TEXT NOT NULL)");
+    Exec("CREATE INDEX IF NOT EXISTS telemetry_execution ON telemetry(execution, seq)");
   }
 
   ~SqliteJobStore() override { sqlite3_close(db_); }
@@ -262,6 +309,95 @@ class SqliteJobStore : public JobStore {
     }
   }
 
+  ExecutionRecord CreateExecution(const std::string& job, const std::string& driver,
+                                  int cycles) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ExecutionRecord e;
+    e.id = NewId();
+    e.job = job;
+    e.driver = driver;
+    e.cycles = cycles;
+    e.created_ms = NowMs();
+    Statement s(db_,
+                "INSERT INTO executions (id, job, driver, state, cycles, created_ms)"
+                " VALUES (?1, ?2, ?3, 'dispatched', ?4, ?5)");
+    s.Bind(1, e.id).Bind(2, job).Bind(3, driver).Bind(4, static_cast<std::int64_t>(cycles));
+    s.Bind(5, e.created_ms).Step();
+    return e;
+  }
+
+  std::optional<ExecutionRecord> GetExecution(const std::string& id) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Statement s(
+        db_,
+        (std::string("SELECT ") + kExecutionColumns + " FROM executions WHERE id = ?1").c_str());
+    s.Bind(1, id);
+    if (!s.Step()) return std::nullopt;
+    return ReadExecution(s);
+  }
+
+  std::vector<ExecutionRecord> ExecutionsOf(const std::string& job) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Statement s(db_, (std::string("SELECT ") + kExecutionColumns +
+                      " FROM executions WHERE job = ?1 ORDER BY seq")
+                         .c_str());
+    s.Bind(1, job);
+    std::vector<ExecutionRecord> out;
+    while (s.Step()) out.push_back(ReadExecution(s));
+    return out;
+  }
+
+  bool UpdateExecution(const std::string& id, ExecutionState state, const std::string& reason,
+                       const std::string& report) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Statement s(db_,
+                "UPDATE executions SET state = ?2, reason = ?3, report = ?4, finished_ms = ?5"
+                " WHERE id = ?1 AND state IN ('dispatched', 'running')");
+    s.Bind(1, id).Bind(2, std::string(ToString(state))).Bind(3, reason).Bind(4, report);
+    s.Bind(5, IsFinal(state) ? NowMs() : std::int64_t{0}).Step();
+    return sqlite3_changes(db_) > 0;
+  }
+
+  bool AppendTelemetry(const std::string& id, const std::string& batch, std::int64_t samples,
+                       std::int64_t max_samples) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Exec("BEGIN IMMEDIATE");
+    try {
+      Statement grow(db_,
+                     "UPDATE executions SET telemetry_samples = telemetry_samples + ?2"
+                     " WHERE id = ?1 AND telemetry_samples + ?2 <= ?3");
+      grow.Bind(1, id).Bind(2, samples).Bind(3, max_samples).Step();
+      const bool room = sqlite3_changes(db_) > 0;
+      if (room) {
+        Statement add(db_, "INSERT INTO telemetry (execution, batch) VALUES (?1, ?2)");
+        add.Bind(1, id).Bind(2, batch).Step();
+      }
+      Exec("COMMIT");
+      return room;
+    } catch (...) {
+      Exec("ROLLBACK");
+      throw;
+    }
+  }
+
+  std::vector<std::string> Telemetry(const std::string& id) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Statement s(db_, "SELECT batch FROM telemetry WHERE execution = ?1 ORDER BY seq");
+    s.Bind(1, id);
+    std::vector<std::string> out;
+    while (s.Step()) out.push_back(s.Text(0));
+    return out;
+  }
+
+  int AbortUnfinishedExecutions(const std::string& reason) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Statement s(db_,
+                "UPDATE executions SET state = 'aborted', reason = ?1, finished_ms = ?2"
+                " WHERE state IN ('dispatched', 'running')");
+    s.Bind(1, reason).Bind(2, NowMs()).Step();
+    return sqlite3_changes(db_);
+  }
+
   int Count(JobState state) override {
     std::lock_guard<std::mutex> lock(mutex_);
     Statement s(db_, "SELECT COUNT(*) FROM jobs WHERE state = ?1");
@@ -285,6 +421,26 @@ class SqliteJobStore : public JobStore {
 };
 
 }  // namespace
+
+const char* ToString(ExecutionState state) {
+  switch (state) {
+    case ExecutionState::kDispatched:
+      return "dispatched";
+    case ExecutionState::kRunning:
+      return "running";
+    case ExecutionState::kCompleted:
+      return "completed";
+    case ExecutionState::kRefused:
+      return "refused";
+    case ExecutionState::kAborted:
+      return "aborted";
+  }
+  return "aborted";
+}
+
+bool IsFinal(ExecutionState state) {
+  return state != ExecutionState::kDispatched && state != ExecutionState::kRunning;
+}
 
 const char* ToString(JobState state) {
   switch (state) {

@@ -19,3 +19,4 @@ springtune_add_test(server_daemon_cli_test SOURCES daemon_cli_test.cpp LIBS nloh
 target_compile_definitions(server_daemon_cli_test PRIVATE
   SPRINGTUNED="$<TARGET_FILE:springtuned>" SPRINGTUNE_CLI="$<TARGET_FILE:springtune>")
 add_dependencies(server_daemon_cli_test springtuned springtune-worker springtune)
+springtune_add_test(server_driver_hub_test SOURCES driver_hub_test.cpp LIBS springtune::server)

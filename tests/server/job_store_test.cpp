@@ -193,6 +193,37 @@ TEST_F(JobStoreTest, ARequeuedJobRunsAgainWithoutCountingTheStoppedAttempt) {
   EXPECT_EQ(store->Get(id)->attempts, 1);
 }
 
+TEST_F(JobStoreTest, ExecutionsGoFromDispatchedToAFinalStateAndSurviveAReopen) {
+  std::string done, running;
+  {
+    auto store = OpenSqliteJobStore(path_);
+    const std::string job = store->Submit("{}", "").job.id;
+    const ExecutionRecord e = store->CreateExecution(job, "arm-1", 5);
+    EXPECT_EQ(e.state, ExecutionState::kDispatched);
+    EXPECT_EQ(e.id.size(), 32u);
+    EXPECT_TRUE(store->UpdateExecution(e.id, ExecutionState::kRunning, "", ""));
+    EXPECT_TRUE(store->AppendTelemetry(e.id, R"({"t": [0]})", 1, 10));
+    EXPECT_TRUE(store->UpdateExecution(e.id, ExecutionState::kCompleted, "", R"({"cycles": 5})"));
+    EXPECT_FALSE(store->UpdateExecution(e.id, ExecutionState::kAborted, "late", ""));  // final
+    done = e.id;
+    running = store->CreateExecution(job, "arm-2", 1).id;
+    EXPECT_EQ(store->ExecutionsOf(job).size(), 2u);
+    EXPECT_FALSE(store->GetExecution("nope"));
+  }
+  auto store = OpenSqliteJobStore(path_);
+  EXPECT_EQ(store->AbortUnfinishedExecutions("restarted"), 1);
+  const ExecutionRecord a = *store->GetExecution(running);
+  EXPECT_EQ(a.state, ExecutionState::kAborted);
+  EXPECT_EQ(a.reason, "restarted");
+  EXPECT_GT(a.finished_ms, 0);
+  const ExecutionRecord c = *store->GetExecution(done);
+  EXPECT_EQ(c.state, ExecutionState::kCompleted);
+  EXPECT_EQ(c.report, R"({"cycles": 5})");
+  EXPECT_EQ(c.telemetry_samples, 1);
+  EXPECT_EQ(store->Telemetry(done), std::vector<std::string>{R"({"t": [0]})"});
+  EXPECT_FALSE(store->AppendTelemetry(done, "{}", 10, 10));  // over the cap
+}
+
 TEST_F(JobStoreTest, AnUnwritablePathIsAClearError) {
   EXPECT_THROW(OpenSqliteJobStore("/proc/springtune/jobs.db"), std::runtime_error);
 }

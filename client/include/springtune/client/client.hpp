@@ -119,6 +119,15 @@ class Client {
   Outcome<std::string> Metrics();
   // GET /v1/openapi.json.
   Outcome<nlohmann::json> OpenApi();
+  // Arm drivers (issue 5). POST /v1/jobs/{id}/dispatch: {"execution", "status": "dispatched"};
+  // 409 when the job has not succeeded or the driver is busy, 404 for an unknown driver.
+  Outcome<nlohmann::json> Dispatch(std::string_view job, std::string_view driver, int cycles);
+  // GET /v1/executions/{id}: the execution document (status, reason, report).
+  Outcome<nlohmann::json> GetExecution(std::string_view id);
+  // GET /v1/executions/{id}/telemetry: {"t", "q", "theta", "current"}.
+  Outcome<nlohmann::json> Telemetry(std::string_view execution);
+  // GET /v1/drivers: the connected drivers.
+  Outcome<nlohmann::json> Drivers();
   // GET /v1/jobs/{id}/events: calls `on_event` per event as the events arrive, until the
   // stream ends or `on_event` returns false. A 404 and the like are errors; so is silence
   // beyond watch_idle_timeout (kTimeout).

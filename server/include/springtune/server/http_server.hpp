@@ -13,6 +13,7 @@
 #include <memory>
 #include <string>
 
+#include "springtune/server/driver_hub.hpp"
 #include "springtune/server/job_events.hpp"
 #include "springtune/server/metrics.hpp"
 #include "springtune/server/router.hpp"
@@ -29,7 +30,9 @@ struct HttpServerOptions {
 
 class HttpServer {
  public:
-  HttpServer(HttpServerOptions options, Router& router, JobEvents& events, Metrics& metrics);
+  // `drivers` (may be null) takes the arm drivers' WebSocket connections.
+  HttpServer(HttpServerOptions options, Router& router, JobEvents& events, Metrics& metrics,
+             DriverHub* drivers = nullptr);
   ~HttpServer();
   HttpServer(const HttpServer&) = delete;
   HttpServer& operator=(const HttpServer&) = delete;

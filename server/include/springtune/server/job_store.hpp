@@ -35,6 +35,25 @@ struct JobRecord {
   std::int64_t finished_ms = 0;  // 0 until final
 };
 
+// A succeeded job's run on an arm (issue 5): dispatched → running → completed, or refused by
+// the driver, or aborted (the driver went away, or the daemon restarted during the run).
+enum class ExecutionState { kDispatched, kRunning, kCompleted, kRefused, kAborted };
+const char* ToString(ExecutionState state);
+bool IsFinal(ExecutionState state);
+
+struct ExecutionRecord {
+  std::string id;
+  std::string job;
+  std::string driver;
+  ExecutionState state = ExecutionState::kDispatched;
+  int cycles = 0;
+  std::string reason;  // why it was refused or aborted
+  std::string report;  // JSON text once completed, else empty
+  std::int64_t telemetry_samples = 0;
+  std::int64_t created_ms = 0;
+  std::int64_t finished_ms = 0;
+};
+
 struct SubmitOutcome {
   JobRecord job;
   bool existed = false;  // the idempotency key named a job submitted before: that one came back
@@ -66,6 +85,24 @@ class JobStore {
   // "interrupted" once they have been taken max_attempts times. Returns how many were requeued.
   virtual int RecoverInterrupted(int max_attempts) = 0;
   virtual int Count(JobState state) = 0;
+
+  // Executions (issue 5).
+  virtual ExecutionRecord CreateExecution(const std::string& job, const std::string& driver,
+                                          int cycles) = 0;
+  virtual std::optional<ExecutionRecord> GetExecution(const std::string& id) = 0;
+  // The executions of a job, oldest first.
+  virtual std::vector<ExecutionRecord> ExecutionsOf(const std::string& job) = 0;
+  // Moves a non-final execution to `state`; false when it is unknown or final already.
+  virtual bool UpdateExecution(const std::string& id, ExecutionState state,
+                               const std::string& reason, const std::string& report) = 0;
+  // Stores one telemetry batch (JSON text) of `samples` samples, unless the execution holds
+  // max_samples already; false then (or when it is unknown).
+  virtual bool AppendTelemetry(const std::string& id, const std::string& batch,
+                               std::int64_t samples, std::int64_t max_samples) = 0;
+  // The stored batches, in order.
+  virtual std::vector<std::string> Telemetry(const std::string& id) = 0;
+  // After a restart no driver is connected: every unfinished execution is aborted.
+  virtual int AbortUnfinishedExecutions(const std::string& reason) = 0;
 };
 
 // The embedded store: one SQLite file in WAL mode with synchronous=FULL, so a commit survives

@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "springtune/server/driver_hub.hpp"
 #include "springtune/server/job_store.hpp"
 
 namespace springtune::server {
@@ -35,6 +36,9 @@ struct HttpResponse {
   // Set for GET /v1/jobs/{id}/events once authorised and found: the session turns the
   // connection into that job's Server-Sent Events stream (status, body and type unused).
   std::string stream_job;
+  // Set for an authorised GET /v1/drivers/connect upgrade: the session hands the connection
+  // to a driver WebSocket session (DriverHub).
+  bool upgrade_driver = false;
 };
 
 enum class Role { kSubmit, kRead, kDriver, kAdmin };
@@ -64,6 +68,7 @@ struct RouterConfig {
   int retry_after_s = 5;             // the Retry-After of a 429
   std::optional<TokenTable> tokens;  // none: open (loopback only)
   RouterHooks hooks;
+  DriverHub* drivers = nullptr;  // none: the driver calls answer 503
 };
 
 class Router {
@@ -81,6 +86,8 @@ class Router {
   HttpResponse CancelJob(const std::string& id);
   HttpResponse ListJobs(const std::map<std::string, std::string>& query);
   HttpResponse Health();
+  HttpResponse DispatchJob(const std::string& id, const HttpRequest& request);
+  HttpResponse GetExecution(const std::string& id, bool telemetry);
   // 401/403 as an error response, or nothing when the request may go on.
   std::optional<HttpResponse> Authorize(const HttpRequest& request, const std::string& path,
                                         Role needed) const;

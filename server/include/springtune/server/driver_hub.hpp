@@ -1,0 +1,97 @@
+// The registry of connected arm drivers (issue 5, proto/DRIVERS.md). A driver's WebSocket
+// session registers it with its hello; the hub then owns what the daemon knows of it — its
+// description, state, last heartbeat and running execution — and turns its messages into
+// execution records in the store. A dispatch of a succeeded job becomes an execution and a
+// `dispatch` message; a driver that disconnects or misses three heartbeats mid-run leaves its
+// execution `aborted`. No sockets here: the session is behind DriverLink, so the hub is tested
+// with a fake link.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "springtune/proto/driver_protocol.hpp"
+#include "springtune/server/job_store.hpp"
+
+namespace springtune::server {
+
+// One driver's connection, implemented by the WebSocket session. Both calls are thread-safe and
+// return at once (the session does the I/O on its own strand).
+class DriverLink {
+ public:
+  virtual ~DriverLink() = default;
+  virtual void Send(std::string text) = 0;
+  virtual void Close(const std::string& reason) = 0;
+};
+
+struct DriverHubOptions {
+  double heartbeat_s = 2.0;                     // asked of every driver in the welcome
+  int missed_heartbeats = 3;                    // silence of this many intervals drops a driver
+  std::int64_t max_telemetry_samples = 200000;  // stored per execution; later batches dropped
+};
+
+// The answer to a dispatch request: 202 with the execution, or an error status and code.
+struct DispatchOutcome {
+  int status = 202;
+  std::string execution;
+  std::string code, message;
+};
+
+class DriverHub {
+ public:
+  DriverHub(JobStore& store, DriverHubOptions options);
+  ~DriverHub();
+  DriverHub(const DriverHub&) = delete;
+  DriverHub& operator=(const DriverHub&) = delete;
+
+  // A hello arrived. Nothing: registered, send Welcome(). Else the rejection to send before
+  // closing (a driver of that name is connected already).
+  std::optional<proto::driver::Rejected> Register(const proto::driver::Hello& hello,
+                                                  std::shared_ptr<DriverLink> link);
+  proto::driver::Welcome Welcome() const;
+  // A message of a registered driver.
+  void OnMessage(const std::string& name, const proto::driver::DriverMessage& message);
+  // The connection of `name` ended (only if `link` is still its connection).
+  void Unregister(const std::string& name, const DriverLink* link, const std::string& why);
+
+  DispatchOutcome Dispatch(const JobRecord& job, const std::string& driver, int cycles);
+  // Asks the driver running `execution` to stop; false when no driver is running it.
+  bool Abort(const std::string& execution, const std::string& reason);
+
+  // GET /v1/drivers: [{"name", "joints", "actuator", "state", ...}].
+  nlohmann::json List() const;
+  std::size_t size() const;
+
+ private:
+  struct Driver {
+    proto::driver::Hello hello;
+    std::shared_ptr<DriverLink> link;
+    std::string state = "idle";  // idle | running
+    std::string execution;       // dispatched or running
+    std::chrono::steady_clock::time_point last_seen;
+    std::int64_t connected_ms = 0;
+    int executions = 0;
+  };
+  void Watchdog();
+  void EndExecution(Driver& driver, ExecutionState state, const std::string& reason,
+                    const std::string& report);
+
+  JobStore& store_;
+  DriverHubOptions options_;
+  mutable std::mutex mutex_;
+  std::map<std::string, Driver> drivers_;
+  std::map<std::string, nlohmann::json> predicted_;  // execution -> predicted indices
+  bool stopping_ = false;
+  std::condition_variable stop_;
+  std::thread watchdog_;
+};
+
+}  // namespace springtune::server

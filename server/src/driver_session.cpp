@@ -1,0 +1,119 @@
+// One arm driver's WebSocket connection (driver_session.hpp).
+#include "driver_session.hpp"
+
+#include <spdlog/spdlog.h>
+
+namespace springtune::server {
+
+namespace beast = boost::beast;
+namespace websocket = beast::websocket;
+namespace net = boost::asio;
+namespace driver = proto::driver;
+
+DriverSession::DriverSession(net::ip::tcp::socket&& socket, DriverHub& hub)
+    : ws_(std::move(socket)), hub_(hub) {
+  beast::error_code ec;
+  const auto remote = ws_.next_layer().socket().remote_endpoint(ec);
+  peer_ = ec ? "?" : remote.address().to_string() + ":" + std::to_string(remote.port());
+}
+
+void DriverSession::Start(Request request) {
+  beast::get_lowest_layer(ws_).expires_never();
+  // Pings keep NATs open and find dead peers; the hub's heartbeats are the protocol's own check.
+  ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+  ws_.read_message_max(64u << 20);
+  ws_.async_accept(request, [self = shared_from_this()](beast::error_code ec) {
+    if (ec) return self->Ended("upgrade failed: " + ec.message());
+    self->Read();
+  });
+}
+
+void DriverSession::Read() {
+  ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
+    if (ec) return self->Ended(ec == websocket::error::closed ? "closed" : ec.message());
+    const std::string text = beast::buffers_to_string(self->buffer_.data());
+    self->buffer_.consume(self->buffer_.size());
+    self->OnFrame(text);
+    if (!self->closing_) self->Read();
+  });
+}
+
+void DriverSession::OnFrame(const std::string& text) {
+  const auto parsed = driver::ParseDriverMessage(text);
+  if (!parsed.ok()) {
+    spdlog::warn("driver {} ({}): malformed message dropped: {} at {}", name_.empty() ? "?" : name_,
+                 peer_, parsed.error->message, parsed.error->path);
+    if (name_.empty()) {  // not even a valid hello: say why, then close
+      Send(driver::Serialize(driver::DaemonMessage(driver::Rejected{
+          parsed.error->code == "protocol_version" ? "protocol_version" : "invalid_hello",
+          parsed.error->message})));
+      Close("invalid hello");
+    }
+    return;
+  }
+  if (name_.empty()) {
+    const auto* hello = std::get_if<driver::Hello>(&*parsed.message);
+    if (hello == nullptr) {
+      Send(driver::Serialize(driver::DaemonMessage(
+          driver::Rejected{"invalid_hello", "the first message must be a hello"})));
+      return Close("no hello");
+    }
+    if (const auto rejected = hub_.Register(*hello, shared_from_this())) {
+      Send(driver::Serialize(driver::DaemonMessage(*rejected)));
+      return Close(rejected->reason);
+    }
+    name_ = hello->name;
+    Send(driver::Serialize(driver::DaemonMessage(hub_.Welcome())));
+    return;
+  }
+  hub_.OnMessage(name_, *parsed.message);
+}
+
+void DriverSession::Send(std::string text) {
+  net::post(ws_.get_executor(), [self = shared_from_this(), text = std::move(text)]() mutable {
+    if (self->ended_) return;
+    self->outbox_.push_back(std::move(text));
+    self->WriteNext();
+  });
+}
+
+void DriverSession::Close(const std::string& reason) {
+  net::post(ws_.get_executor(), [self = shared_from_this(), reason] {
+    self->closing_ = true;
+    self->WriteNext();  // what is queued (a rejection, say) goes out first
+    (void)reason;
+  });
+}
+
+void DriverSession::WriteNext() {
+  if (writing_ || ended_) return;
+  if (outbox_.empty()) {
+    if (!closing_) return;
+    writing_ = true;
+    ws_.async_close(websocket::close_code::normal, [self = shared_from_this()](beast::error_code) {
+      self->writing_ = false;
+      self->Ended("closed by the daemon");
+    });
+    return;
+  }
+  writing_ = true;
+  ws_.text(true);
+  ws_.async_write(net::buffer(outbox_.front()),
+                  [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                    self->writing_ = false;
+                    self->outbox_.pop_front();
+                    if (ec) return self->Ended(ec.message());
+                    self->WriteNext();
+                  });
+}
+
+void DriverSession::Ended(const std::string& why) {
+  if (ended_) return;
+  ended_ = true;
+  outbox_.clear();
+  if (!name_.empty()) hub_.Unregister(name_, this, why);
+  beast::error_code ignored;
+  beast::get_lowest_layer(ws_).socket().close(ignored);
+}
+
+}  // namespace springtune::server
