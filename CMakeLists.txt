@@ -35,6 +35,7 @@ add_subdirectory(core)
 add_subdirectory(proto)
 add_subdirectory(client)
 add_subdirectory(server)
+add_subdirectory(drivers)
 
 if(SPRINGTUNE_BUILD_BENCH)
   add_subdirectory(bench)

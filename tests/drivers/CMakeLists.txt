@@ -1,0 +1,21 @@
+# drivers: the simulated arm against the predictions of the solver (the examples solved
+# in-process), the step halving, the paper's Table IV ordering, the imperfections, the
+# options' checks, and the plant against the core's inverse dynamics.
+springtune_add_test(drivers_sim_arm_test
+  SOURCES arm_plant_test.cpp sim_arm_prediction_test.cpp sim_arm_table4_test.cpp
+          sim_arm_imperfections_test.cpp sim_arm_options_test.cpp
+  LIBS springtune::sim_arm)
+
+# drivers/sdk: the driver SDK against a fake daemon over loopback (sdk_fake_daemon.hpp, a Beast
+# WebSocket server on 127.0.0.1:0), and its checks, options, back-off and batching without one.
+springtune_add_test(drivers_sdk_test
+  SOURCES sdk_client_test.cpp sdk_fake_daemon.cpp sdk_dispatch_check_test.cpp
+          sdk_options_test.cpp
+  LIBS springtune::driver_sdk Boost::headers Threads::Threads)
+
+# The loop end to end: the real springtuned, springtune-sim-arm and the client over loopback.
+springtune_add_test(drivers_e2e_test SOURCES driver_e2e_test.cpp LIBS springtune::client)
+target_include_directories(drivers_e2e_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
+target_compile_definitions(drivers_e2e_test PRIVATE
+  SPRINGTUNED="$<TARGET_FILE:springtuned>" SPRINGTUNE_SIM_ARM="$<TARGET_FILE:springtune-sim-arm>")
+add_dependencies(drivers_e2e_test springtuned springtune-worker springtune-sim-arm)

@@ -1,0 +1,272 @@
+// The lab's loop end to end (issue 5): the real daemon, the real springtune-sim-arm connected
+// over WebSocket, and the client library. A dispatched job is run by the simulated arm and
+// its measured indices are within 2 % of the predicted ones; refusals (joint count, springs out
+// of tolerance), an unauthorised driver, a duplicate name, a driver killed mid-run (aborted),
+// and a driver that reconnects after the daemon restarts.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "daemon_process.hpp"
+#include "springtune/client/client.hpp"
+
+namespace springtune {
+namespace {
+
+using nlohmann::json;
+using springtune::testing::DaemonProcess;
+using springtune::testing::MakeTempDir;
+using Clock = std::chrono::steady_clock;
+
+std::string Example(const std::string& name) {
+  return std::string(SPRINGTUNE_SOURCE_DIR) + "/examples/" + name;
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// springtune-sim-arm as a child process; its stderr goes to a file.
+class SimArmProcess {
+ public:
+  SimArmProcess(const std::string& log, std::vector<std::string> args) : log_(log) {
+    args.insert(args.begin(), SPRINGTUNE_SIM_ARM);
+    pid_ = fork();
+    if (pid_ == 0) {
+      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+      dup2(fd, 2);
+      dup2(fd, 1);
+      std::vector<char*> raw;
+      for (auto& a : args) raw.push_back(a.data());
+      raw.push_back(nullptr);
+      execv(raw[0], raw.data());
+      _exit(127);
+    }
+  }
+  ~SimArmProcess() { Kill(SIGKILL); }
+  int Kill(int sig) {
+    if (pid_ <= 0) return -1;
+    kill(pid_, sig);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    pid_ = -1;
+    return status;
+  }
+  // The exit status once it has ended by itself, or -1 after `timeout`.
+  int WaitExit(std::chrono::milliseconds timeout) {
+    const auto deadline = Clock::now() + timeout;
+    while (Clock::now() < deadline) {
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return -1;
+  }
+  std::string Log() const { return ReadFile(log_); }
+
+ private:
+  std::string log_;
+  pid_t pid_ = -1;
+};
+
+class DriverE2eTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    data_ = MakeTempDir("drivers");
+    daemon_ = std::make_unique<DaemonProcess>(data_);
+  }
+  void TearDown() override {
+    if (HasFailure()) {
+      std::cerr << "--- springtuned ---\n" << daemon_->Log();
+      for (const auto& arm : arms_) std::cerr << "--- sim arm ---\n" << arm->Log();
+    }
+    arms_.clear();
+    daemon_.reset();
+    std::filesystem::remove_all(data_);
+  }
+  client::Client Connect(const std::string& token = "") {
+    client::ClientOptions o;
+    o.server = url_;
+    o.token = token;
+    return std::move(client::Client::Create(o).value());
+  }
+  SimArmProcess& StartArm(const std::string& name, const std::string& arm_file,
+                          std::vector<std::string> extra = {}) {
+    std::vector<std::string> args = {"--server", url_, "--name", name, "--arm", arm_file};
+    if (std::find(extra.begin(), extra.end(), "--token") == extra.end()) {
+      args.insert(args.end(), {"--token", "open"});
+    }
+    args.insert(args.end(), extra.begin(), extra.end());
+    arms_.push_back(std::make_unique<SimArmProcess>(
+        data_ + "/arm-" + std::to_string(arms_.size()) + ".log", args));
+    return *arms_.back();
+  }
+  // Waits until `name` is listed by GET /v1/drivers (or not, with present = false).
+  bool WaitDriver(client::Client& c, const std::string& name, bool present = true,
+                  std::chrono::seconds timeout = std::chrono::seconds(20)) {
+    const auto deadline = Clock::now() + timeout;
+    while (Clock::now() < deadline) {
+      const auto list = c.Drivers();
+      bool found = false;
+      if (list) {
+        for (const auto& d : *list) found = found || d["name"] == name;
+      }
+      if (found == present) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return false;
+  }
+  std::string SucceededJob(client::Client& c, const std::string& example) {
+    const std::string id = c.Submit(ReadFile(Example(example)))->id;
+    for (int i = 0; i < 1000; ++i) {
+      const auto r = c.Result(id);
+      if (r && r->status == "succeeded") return id;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    ADD_FAILURE() << "job " << id << " did not succeed";
+    return id;
+  }
+  json WaitExecution(client::Client& c, const std::string& id,
+                     std::chrono::seconds timeout = std::chrono::seconds(60)) {
+    const auto deadline = Clock::now() + timeout;
+    json doc;
+    while (Clock::now() < deadline) {
+      doc = *c.GetExecution(id);
+      const std::string s = doc["status"];
+      if (s == "completed" || s == "refused" || s == "aborted") return doc;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return doc;
+  }
+
+  std::string data_, url_;
+  std::unique_ptr<DaemonProcess> daemon_;
+  std::vector<std::unique_ptr<SimArmProcess>> arms_;
+};
+
+TEST_F(DriverE2eTest, ADispatchedJobIsMeasuredWithinTwoPercentOfItsPrediction) {
+  url_ = daemon_->Start({"--workers", "1"});
+  auto c = Connect();
+  for (const char* example : {"table2_sea_j1.json", "pea_vertical.json"}) {
+    const std::string name = std::string("arm-") + example[0];
+    StartArm(name, Example(example));
+    ASSERT_TRUE(WaitDriver(c, name));
+    const std::string job = SucceededJob(c, example);
+    const auto sent = c.Dispatch(job, name, 4);
+    ASSERT_TRUE(sent) << sent.error().message;
+    EXPECT_EQ((*sent)["status"], "dispatched");
+    const std::string execution = (*sent)["execution"];
+    const json e = WaitExecution(c, execution);
+    ASSERT_EQ(e["status"], "completed") << e.dump();
+    EXPECT_EQ(e["job"], job);
+    const json& report = e["report"];
+    for (const char* index : {"J1", "J2", "JT"}) {
+      const double measured = report["measured"][index];
+      const double predicted = report["predicted"][index];
+      EXPECT_NEAR(measured, predicted, 0.02 * std::abs(predicted)) << example << " " << index;
+    }
+    EXPECT_EQ(report["i_rms"].size(), 2u);
+    EXPECT_GT(e["telemetry_samples"].get<int>(), 100);
+    const json telemetry = *c.Telemetry(execution);
+    EXPECT_EQ(telemetry["t"].size(), e["telemetry_samples"].get<std::size_t>());
+    EXPECT_EQ(telemetry["current"].size(), 2u);
+    // Stored with the job.
+    EXPECT_EQ((*c.GetJob(job))["executions"][0]["id"], execution);
+  }
+}
+
+TEST_F(DriverE2eTest, TheDriverRefusesAJointCountMismatchAndSpringsOutOfTolerance) {
+  url_ = daemon_->Start({"--workers", "1"});
+  auto c = Connect();
+  StartArm("one-link", Example("fig3_single_joint.json"));
+  StartArm("fixed", Example("table2_sea_j1.json"), {"--springs", "0.5,0.5"});
+  ASSERT_TRUE(WaitDriver(c, "one-link"));
+  ASSERT_TRUE(WaitDriver(c, "fixed"));
+  const std::string job = SucceededJob(c, "table2_sea_j1.json");
+  const json count =
+      WaitExecution(c, (*c.Dispatch(job, "one-link", 1))["execution"].get<std::string>());
+  EXPECT_EQ(count["status"], "refused");
+  EXPECT_EQ(count["reason"].get<std::string>().rfind("joint_count", 0), 0u) << count.dump();
+  const json springs =
+      WaitExecution(c, (*c.Dispatch(job, "fixed", 1))["execution"].get<std::string>());
+  EXPECT_EQ(springs["status"], "refused");
+  EXPECT_EQ(springs["reason"].get<std::string>().rfind("springs", 0), 0u) << springs.dump();
+  // The daemon's own refusals: an unknown driver, a job that has not succeeded.
+  EXPECT_EQ(c.Dispatch(job, "nobody", 1).error().http_status, 404);
+  const std::string queued = c.Submit(ReadFile(Example("table2_sea_j1.json"))).value().id;
+  c.Cancel(queued);
+  EXPECT_EQ(c.Dispatch(queued, "fixed", 1).error().http_status, 409);
+}
+
+TEST_F(DriverE2eTest, AnUnauthorisedDriverAndADuplicateNameAreRefused) {
+  const std::string tokens = data_ + "/tokens";
+  std::ofstream(tokens) << "arm-token driver\nlab-token submit\n";
+  url_ = daemon_->Start({"--workers", "1", "--tokens", tokens});
+  auto c = Connect("lab-token");
+  auto& wrong = StartArm("arm-1", Example("table2_sea_j1.json"), {"--token", "lab-token"});
+  EXPECT_NE(wrong.WaitExit(std::chrono::seconds(10)), 0);
+  EXPECT_NE(wrong.Log().find("403"), std::string::npos) << wrong.Log();
+  StartArm("arm-1", Example("table2_sea_j1.json"), {"--token", "arm-token"});
+  ASSERT_TRUE(WaitDriver(c, "arm-1"));
+  auto& twin = StartArm("arm-1", Example("table2_sea_j1.json"), {"--token", "arm-token"});
+  EXPECT_EQ(twin.WaitExit(std::chrono::seconds(10)), 1);
+  EXPECT_NE(twin.Log().find("duplicate_name"), std::string::npos) << twin.Log();
+  EXPECT_EQ(c.Drivers()->size(), 1u);
+}
+
+TEST_F(DriverE2eTest, ADriverKilledMidRunLeavesItsExecutionAborted) {
+  url_ = daemon_->Start({"--workers", "1"});
+  auto c = Connect();
+  auto& arm = StartArm("arm-1", Example("table2_sea_j1.json"), {"--pace", "1"});
+  ASSERT_TRUE(WaitDriver(c, "arm-1"));
+  const std::string job = SucceededJob(c, "table2_sea_j1.json");
+  const std::string id = (*c.Dispatch(job, "arm-1", 1000))["execution"];
+  for (int i = 0; i < 250 && (*c.GetExecution(id))["status"] != "running"; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  arm.Kill(SIGKILL);
+  const json e = WaitExecution(c, id, std::chrono::seconds(20));
+  EXPECT_EQ(e["status"], "aborted");
+  EXPECT_NE(e["reason"].get<std::string>().find("disconnected"), std::string::npos) << e.dump();
+  EXPECT_TRUE(WaitDriver(c, "arm-1", false));
+}
+
+TEST_F(DriverE2eTest, ADriverReconnectsAfterTheDaemonRestarts) {
+  url_ = daemon_->Start({"--workers", "1"});
+  auto& arm = StartArm("arm-1", Example("table2_sea_j1.json"));
+  {
+    auto c = Connect();
+    ASSERT_TRUE(WaitDriver(c, "arm-1"));
+  }
+  const std::string address = url_.substr(std::string("http://").size());
+  daemon_->Kill(SIGKILL);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the arm backs off meanwhile
+  DaemonProcess again(data_);
+  // The same port: the arm reconnects to the address it knows.
+  std::vector<std::string> args = {"--workers", "1", "--listen", address};
+  url_ = again.Start(args);
+  auto c = Connect();
+  EXPECT_TRUE(WaitDriver(c, "arm-1", true, std::chrono::seconds(30))) << arm.Log();
+  const std::string job = SucceededJob(c, "table2_sea_j2.json");
+  const std::string execution = (*c.Dispatch(job, "arm-1", 2))["execution"];
+  EXPECT_EQ(WaitExecution(c, execution)["status"], "completed");
+  EXPECT_NE(arm.Log().find("reconnect"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace springtune
