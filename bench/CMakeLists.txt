@@ -18,3 +18,16 @@ target_link_libraries(bench_optimize PRIVATE springtune::core nlohmann_json::nlo
 target_compile_definitions(bench_optimize PRIVATE
   SPRINGTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SPRINGTUNE_BENCH_PYTHON="${SPRINGTUNE_BENCH_PYTHON}")
+
+# The daemon end to end (issue 4): starts the real springtuned through the integration tests'
+# helper (tests/server/daemon_process.hpp, which needs SPRINGTUNED) and drives it with the
+# client library and wrk (Debian package `wrk`, looked for at SPRINGTUNE_WRK when it runs).
+set(SPRINGTUNE_WRK /usr/bin/wrk CACHE FILEPATH "wrk for bench_daemon's part (a)")
+add_executable(bench_daemon daemon_bench.cpp)
+target_link_libraries(bench_daemon PRIVATE springtune::client nlohmann_json::nlohmann_json)
+target_include_directories(bench_daemon PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
+target_compile_definitions(bench_daemon PRIVATE
+  SPRINGTUNED="$<TARGET_FILE:springtuned>"
+  SPRINGTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SPRINGTUNE_WRK="${SPRINGTUNE_WRK}")
+add_dependencies(bench_daemon springtuned springtune-worker)

@@ -1,0 +1,622 @@
+// The daemon end to end (issue 4, "Benchmark"): starts the real springtuned on 127.0.0.1:0 with
+// a fresh store per part (tests/server/daemon_process.hpp) and drives it through the client
+// library over loopback, as the lab's tools do.
+//   (a) GET /v1/jobs/{id} of a succeeded stiffness-only job (examples/table2_sea_j2.json) with
+//       wrk, 2 threads, 64 connections, 10 s; the daemon runs at --log-level warn, since a log
+//       line per request would measure the logger. GET /healthz on the same daemon (a tiny
+//       answer) is printed beside it for reference, and the daemon's CPU per request.
+//   (b) ~200 sequential stiffness-only jobs: the time from just before POST until the client
+//       sees `succeeded` on the event stream (Watch right after the submit; its first event is
+//       the current state, so nothing is missed), minus the worker's solve time (the result's
+//       solver.time_ms). Median and p90, and where the overhead goes by the daemon's own
+//       created/started/finished stamps (whole ms).
+//   (c) Table III optimize jobs (examples/table3_sea_j2_optimize.json) per second with
+//       --workers 1 and with --workers 2: one warm-up job per worker, then rounds of 40
+//       submitted at once, each timed until the last is seen succeeded; the two daemons take
+//       turns (3 rounds each, the median counts), with their own and their workers' CPU per job.
+//   (d) the daemon's VmRSS (/proc/PID/status) idle after start and after 250, 500 and 1,000
+//       finished stiffness-only jobs (submitted in batches of 50, each waited for).
+// Targets on the 2-core VM: >= 20,000 requests/s; median overhead < 5 ms; 2 workers >= 1.8x of
+// 1; < 50 MB resident and flat (growth below 5 KB per job, where a result kept in memory would
+// be ~75 KB). wrk and the client share the machine with the daemon, so (a) and (b) measure the
+// pair; that is the configuration of the issue. Anything else running shows in every figure:
+// the summary prints the load average as each part started.
+//
+// Usage: bench_daemon [--quick] [--only a,b,c,d] [--keep]
+//   --quick  fewer jobs (50 in b, one round of 10 in c, checkpoints 50/100/200 in d), 3 s of wrk
+//   --keep   keep each part's data folder (store and springtuned.log) and print where it is
+// The exit status is 0 when every selected part ran, MISS or not: a benchmark reports, it does
+// not judge. It is 1 when a part could not run (the summary says why), 2 on a bad argument.
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "daemon_process.hpp"
+#include "springtune/client/client.hpp"
+
+#ifndef SPRINGTUNE_SOURCE_DIR
+#define SPRINGTUNE_SOURCE_DIR "."
+#endif
+#ifndef SPRINGTUNE_WRK
+#define SPRINGTUNE_WRK "/usr/bin/wrk"
+#endif
+
+namespace {
+
+namespace client = springtune::client;
+namespace fs = std::filesystem;
+using nlohmann::json;
+using springtune::testing::DaemonProcess;
+using springtune::testing::MakeTempDir;
+using Clock = std::chrono::steady_clock;
+
+// Something a part needed did not work (no wrk, a failed job, ...): the part could not run.
+class BenchError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Options {
+  bool quick = false;
+  bool keep = false;
+  std::string parts = "abcd";
+};
+
+// One line of the summary.
+struct Figure {
+  char part;
+  std::string what;
+  std::string value;
+  std::string target;
+  std::string verdict;  // PASS, MISS or ERROR
+};
+
+std::string Format(const char* format, double value) {
+  char text[64];
+  std::snprintf(text, sizeof text, format, value);
+  return text;
+}
+
+double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
+
+double UnixMs() {
+  return std::chrono::duration<double, std::milli>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// Linear-interpolation percentile of unsorted values.
+double Percentile(std::vector<double> v, double p) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double x = p * static_cast<double>(v.size() - 1);
+  const auto i = static_cast<std::size_t>(std::floor(x));
+  const std::size_t k = std::min(i + 1, v.size() - 1);
+  return v[i] + (x - static_cast<double>(i)) * (v[k] - v[i]);
+}
+
+std::string Example(const std::string& name) {
+  const std::string path = std::string(SPRINGTUNE_SOURCE_DIR) + "/examples/" + name;
+  std::ifstream in(path);
+  if (!in) throw BenchError("cannot read " + path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string Describe(const client::ClientError& e) {
+  return e.code + (e.http_status ? " (HTTP " + std::to_string(e.http_status) + ")" : "") + ": " +
+         e.message;
+}
+
+// A /proc/PID/status field in kB (VmRSS, VmHWM); -1 when it cannot be read.
+long StatusKb(pid_t pid, const std::string& field) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind(field + ":", 0) == 0) return std::atol(line.c_str() + field.size() + 1);
+  }
+  return -1;
+}
+
+double KbToMb(long kb) { return static_cast<double>(kb) * 1024.0 / 1e6; }
+
+// User + system CPU seconds of a process so far (/proc/PID/stat); 0 when it cannot be read.
+double ProcessCpuSeconds(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto close_paren = text.rfind(')');
+  if (close_paren == std::string::npos) return 0.0;
+  std::istringstream fields(text.substr(close_paren + 2));
+  std::string field;
+  double ticks = 0.0;
+  for (int i = 3; i <= 15 && fields >> field; ++i) {
+    if (i >= 14) ticks += std::atof(field.c_str());  // utime, stime
+  }
+  return ticks / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
+// The 1-minute load average: other work on the machine shows up in every figure here.
+std::string LoadAverage() {
+  std::ifstream in("/proc/loadavg");
+  std::string one;
+  in >> one;
+  return one.empty() ? "?" : one;
+}
+
+// springtuned with its own data folder, and a client of it. SIGTERM and the folder removed on
+// scope exit.
+class Daemon {
+ public:
+  Daemon(const std::string& tag, const std::vector<std::string>& args, bool keep)
+      : data_(MakeTempDir("bench-" + tag)), process_(data_), keep_(keep) {
+    try {
+      url_ = process_.Start(args);  // its message carries the daemon's log
+    } catch (...) {
+      RemoveData();
+      throw;
+    }
+    client::ClientOptions options;
+    options.server = url_;
+    auto made = client::Client::Create(options);
+    if (!made) throw BenchError("client for " + url_ + ": " + Describe(made.error()));
+    client_.emplace(std::move(made).value());
+  }
+  ~Daemon() {
+    client_.reset();
+    process_.Terminate();
+    if (keep_) {
+      std::printf("  (kept %s: the store and springtuned.log)\n", data_.c_str());
+    } else {
+      RemoveData();
+    }
+  }
+  Daemon(const Daemon&) = delete;
+  Daemon& operator=(const Daemon&) = delete;
+
+  client::Client& client() { return *client_; }
+  const std::string& url() const { return url_; }
+  pid_t pid() const { return process_.pid(); }
+  long RssKb() const { return StatusKb(pid(), "VmRSS"); }
+  double CpuSeconds() const { return ProcessCpuSeconds(pid()); }
+  double WorkersCpuSeconds() const {
+    double total = 0.0;
+    for (const pid_t w : process_.Workers()) total += ProcessCpuSeconds(w);
+    return total;
+  }
+  long WorkersRssKb() const {
+    long total = 0;
+    for (const pid_t w : process_.Workers()) total += std::max(0L, StatusKb(w, "VmRSS"));
+    return total;
+  }
+
+ private:
+  void RemoveData() const {
+    std::error_code ignored;
+    fs::remove_all(data_, ignored);
+  }
+
+  std::string data_;
+  DaemonProcess process_;
+  bool keep_;
+  std::string url_;
+  std::optional<client::Client> client_;
+};
+
+std::string SubmitOrThrow(client::Client& c, const std::string& task) {
+  auto submitted = c.Submit(task);
+  if (!submitted) throw BenchError("POST /v1/jobs: " + Describe(submitted.error()));
+  return submitted->id;
+}
+
+// Follows the job's event stream until its final state; `first` (if given) gets the moment the
+// first event came, the return value the moment the final state did.
+Clock::time_point WaitFinal(client::Client& c, const std::string& id,
+                            Clock::time_point* first = nullptr) {
+  std::string status;
+  Clock::time_point seen{};
+  bool any = false;
+  const auto watched = c.Watch(id, [&](const std::string& event, const json& data) {
+    if (!any && first != nullptr) *first = Clock::now();
+    any = true;
+    if (event != "state" || !data.is_object()) return true;
+    status = data.value("status", "");
+    if (!client::IsFinalStatus(status)) return true;
+    seen = Clock::now();
+    return false;
+  });
+  if (!watched) throw BenchError("watching job " + id + ": " + Describe(watched.error()));
+  if (status != "succeeded") {
+    throw BenchError("job " + id + " ended " + (status.empty() ? "without a final state" : status));
+  }
+  return seen;
+}
+
+// The result of a job known to have succeeded.
+json ResultOrThrow(client::Client& c, const std::string& id, json* document = nullptr) {
+  auto got = c.Result(id);
+  if (!got) throw BenchError("GET /v1/jobs/" + id + ": " + Describe(got.error()));
+  if (got->status != "succeeded") throw BenchError("job " + id + " is " + got->status);
+  if (document != nullptr) *document = got->document;
+  return got->result;
+}
+
+double SolveMs(const json& result) {
+  const json& solver = result.at("solver");
+  return solver.at("time_ms").get<double>();
+}
+
+// Submits `count` copies of the task at once, then waits for each; the wall time from the first
+// POST until the last job is seen succeeded. `ids` (if given) gets the jobs.
+double RunBatch(client::Client& c, const std::string& task, int count,
+                std::vector<std::string>* ids = nullptr) {
+  const auto t0 = Clock::now();
+  std::vector<std::string> submitted;
+  submitted.reserve(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) submitted.push_back(SubmitOrThrow(c, task));
+  Clock::time_point last = t0;
+  for (const std::string& id : submitted) last = std::max(last, WaitFinal(c, id));
+  if (ids != nullptr) *ids = std::move(submitted);
+  return Ms(last - t0);
+}
+
+// --- (a) wrk -------------------------------------------------------------------------------
+
+// "14.74ms" -> 14.74; us, ms, s and m as wrk prints them.
+double WrkDurationMs(const std::string& text) {
+  std::size_t used = 0;
+  const double v = std::stod(text, &used);
+  const std::string unit = text.substr(used);
+  if (unit == "us") return v / 1000.0;
+  if (unit == "ms") return v;
+  if (unit == "s") return v * 1000.0;
+  if (unit == "m") return v * 60000.0;
+  throw BenchError("wrk printed a duration in \"" + unit + "\"");
+}
+
+struct WrkRun {
+  double requests_per_s = 0.0;
+  double latency_avg_ms = 0.0, latency_stdev_ms = 0.0, latency_max_ms = 0.0;
+  double p50_ms = 0.0, p75_ms = 0.0, p90_ms = 0.0, p99_ms = 0.0;
+  long requests = 0;
+  long non_2xx = 0;
+  std::string socket_errors;  // wrk's line, empty when none
+  std::string output;
+};
+
+WrkRun RunWrk(const std::string& url, int seconds) {
+  const std::string command = std::string(SPRINGTUNE_WRK) + " -t2 -c64 -d" +
+                              std::to_string(seconds) + "s --latency " + url + " 2>&1";
+  std::fflush(stdout);
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) throw BenchError("cannot run " + command);
+  WrkRun run;
+  char chunk[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(chunk, 1, sizeof chunk, pipe)) > 0) run.output.append(chunk, n);
+  const int status = pclose(pipe);
+  if (status != 0) throw BenchError(command + " failed:\n" + run.output);
+  std::istringstream lines(run.output);
+  std::string line;
+  bool have_rate = false;
+  while (std::getline(lines, line)) {
+    std::istringstream words(line);
+    std::string first;
+    words >> first;
+    std::string a, b, c;
+    if (first == "Latency" && words >> a >> b >> c) {
+      run.latency_avg_ms = WrkDurationMs(a);
+      run.latency_stdev_ms = WrkDurationMs(b);
+      run.latency_max_ms = WrkDurationMs(c);
+    } else if (first == "50%" && words >> a) {
+      run.p50_ms = WrkDurationMs(a);
+    } else if (first == "75%" && words >> a) {
+      run.p75_ms = WrkDurationMs(a);
+    } else if (first == "90%" && words >> a) {
+      run.p90_ms = WrkDurationMs(a);
+    } else if (first == "99%" && words >> a) {
+      run.p99_ms = WrkDurationMs(a);
+    } else if (first == "Requests/sec:" && words >> a) {
+      run.requests_per_s = std::stod(a);
+      have_rate = true;
+    } else if (first == "Non-2xx") {
+      run.non_2xx = std::atol(line.substr(line.find(':') + 1).c_str());
+    } else if (first == "Socket") {
+      run.socket_errors = line.substr(line.find_first_not_of(' '));
+    } else if (line.find(" requests in ") != std::string::npos) {
+      run.requests = std::atol(first.c_str());
+    }
+  }
+  if (!have_rate)
+    throw BenchError("no Requests/sec in the output of " + command + ":\n" + run.output);
+  return run;
+}
+
+void PrintWrk(const char* label, const WrkRun& w) {
+  std::printf("%-22s %10.0f %8.2f %8.2f %8.2f %8.2f %8.2f %9.2f %10ld\n", label, w.requests_per_s,
+              w.latency_avg_ms, w.p50_ms, w.p75_ms, w.p90_ms, w.p99_ms, w.latency_max_ms,
+              w.requests);
+  if (w.non_2xx != 0) std::printf("  %ld answers were not 2xx/3xx\n", w.non_2xx);
+  if (!w.socket_errors.empty()) std::printf("  %s\n", w.socket_errors.c_str());
+}
+
+void PartA(const Options& options, std::vector<Figure>* figures) {
+  if (access(SPRINGTUNE_WRK, X_OK) != 0) {
+    throw BenchError(std::string(SPRINGTUNE_WRK) +
+                     " is missing: apt-get install -y wrk (scripts/setup.sh installs it)");
+  }
+  const int seconds = options.quick ? 3 : 10;
+  std::printf(
+      "\n(a) GET /v1/jobs/{id} throughput: wrk -t2 -c64 -d%ds --latency, springtuned "
+      "--log-level warn --workers 1\n",
+      seconds);
+  Daemon daemon("a", {"--log-level", "warn", "--workers", "1"}, options.keep);
+  const std::string id = SubmitOrThrow(daemon.client(), Example("table2_sea_j2.json"));
+  WaitFinal(daemon.client(), id);
+  auto document = daemon.client().GetJob(id);
+  if (!document) throw BenchError("GET /v1/jobs/" + id + ": " + Describe(document.error()));
+  std::printf("job %s (table2_sea_j2.json, succeeded), job document ~%zu bytes\n", id.c_str(),
+              document->dump().size());
+  std::printf("%-22s %10s %8s %8s %8s %8s %8s %9s %10s\n", "target", "req/s", "avg_ms", "p50_ms",
+              "p75_ms", "p90_ms", "p99_ms", "max_ms", "requests");
+  const double cpu0 = daemon.CpuSeconds();
+  const WrkRun job = RunWrk(daemon.url() + "/v1/jobs/" + id, seconds);
+  const double cpu = daemon.CpuSeconds() - cpu0;
+  PrintWrk("GET /v1/jobs/{id}", job);
+  const WrkRun health = RunWrk(daemon.url() + "/healthz", std::min(seconds, 3));
+  PrintWrk("GET /healthz (ref.)", health);
+  std::printf("springtuned CPU during the GET /v1/jobs/{id} run: %.2f cores, %.0f us per request\n",
+              cpu / seconds,
+              job.requests > 0 ? 1e6 * cpu / static_cast<double>(job.requests) : 0.0);
+  if (job.non_2xx != 0) throw BenchError("wrk saw answers other than 200 from GET /v1/jobs/{id}");
+  figures->push_back({'a', "GET /v1/jobs/{id} req/s", Format("%.0f", job.requests_per_s),
+                      ">= 20000", job.requests_per_s >= 20000.0 ? "PASS" : "MISS"});
+}
+
+// --- (b) submit-to-succeeded overhead ------------------------------------------------------
+
+void PartB(const Options& options, std::vector<Figure>* figures) {
+  const int warmup = 5;
+  const int jobs = options.quick ? 50 : 200;
+  std::printf(
+      "\n(b) submit -> succeeded of %d sequential stiffness-only jobs "
+      "(table2_sea_j2.json, after %d warm-up jobs), springtuned --workers 1, log level "
+      "info\n",
+      jobs, warmup);
+  Daemon daemon("b", {"--workers", "1"}, options.keep);
+  const std::string task = Example("table2_sea_j2.json");
+  std::vector<double> latency, solve, overhead, post, first_event, queued, worker, notify;
+  double cpu0 = 0.0;
+  for (int i = 0; i < warmup + jobs; ++i) {
+    const double wall0 = UnixMs();
+    const auto t0 = Clock::now();
+    const std::string id = SubmitOrThrow(daemon.client(), task);
+    const auto t_post = Clock::now();
+    Clock::time_point t_first{};
+    const auto t_seen = WaitFinal(daemon.client(), id, &t_first);
+    const double wall_seen = wall0 + Ms(t_seen - t0);
+    json doc;
+    const double solve_ms = SolveMs(ResultOrThrow(daemon.client(), id, &doc));
+    if (i + 1 == warmup) cpu0 = daemon.CpuSeconds();
+    if (i < warmup) continue;
+    const auto created = doc.at("created_ms").get<double>();
+    const auto started = doc.at("started_ms").get<double>();
+    const auto finished = doc.at("finished_ms").get<double>();
+    latency.push_back(Ms(t_seen - t0));
+    solve.push_back(solve_ms);
+    overhead.push_back(latency.back() - solve_ms);
+    post.push_back(Ms(t_post - t0));
+    first_event.push_back(Ms(t_first - t_post));
+    queued.push_back(started - created);
+    worker.push_back(finished - started - solve_ms);
+    notify.push_back(wall_seen - finished);
+  }
+  std::printf("%-44s %9s %9s %9s %9s\n", "ms", "p10", "median", "p90", "max");
+  const auto row = [](const char* name, const std::vector<double>& v) {
+    std::printf("%-44s %9.2f %9.2f %9.2f %9.2f\n", name, Percentile(v, 0.1), Percentile(v, 0.5),
+                Percentile(v, 0.9), Percentile(v, 1.0));
+  };
+  row("latency: before POST -> `succeeded` seen", latency);
+  row("solve (result solver.time_ms)", solve);
+  row("overhead = latency - solve", overhead);
+  std::printf("where the overhead goes (daemon stamps are whole ms):\n");
+  row("  POST answered (202)", post);
+  row("  202 -> first event of the stream", first_event);
+  row("  created_ms -> started_ms (queue, claim)", queued);
+  row("  started_ms -> finished_ms, minus solve", worker);
+  row("  finished_ms -> `succeeded` seen", notify);
+  std::printf("springtuned CPU per job (its threads, not the worker's): %.2f ms\n",
+              1e3 * (daemon.CpuSeconds() - cpu0) / jobs);
+  const double median = Percentile(overhead, 0.5);
+  figures->push_back(
+      {'b', "median overhead ms", Format("%.2f", median), "< 5", median < 5.0 ? "PASS" : "MISS"});
+}
+
+// --- (c) Table III jobs per second ---------------------------------------------------------
+
+void PartC(const Options& options, std::vector<Figure>* figures) {
+  const int jobs = options.quick ? 10 : 40;
+  const int rounds = options.quick ? 1 : 3;
+  std::printf(
+      "\n(c) Table III optimize jobs (table3_sea_j2_optimize.json): rounds of %d submitted at "
+      "once, after one warm-up job per worker; the two daemons run side by side and take turns, "
+      "%d round(s) each, so that a burst of other load hits both alike\n",
+      jobs, rounds);
+  const std::string task = Example("table3_sea_j2_optimize.json");
+  std::vector<std::unique_ptr<Daemon>> daemons;
+  for (int workers = 1; workers <= 2; ++workers) {
+    daemons.push_back(std::make_unique<Daemon>(
+        "c" + std::to_string(workers),
+        std::vector<std::string>{"--workers", std::to_string(workers)}, options.keep));
+    RunBatch(daemons.back()->client(), task, workers);
+  }
+  std::printf("%-8s %5s %8s %8s %14s %12s %17s %17s\n", "workers", "round", "wall_s", "jobs/s",
+              "mean_solve_ms", "worker_busy", "daemon_cpu_ms/job", "worker_cpu_ms/job");
+  std::vector<double> rates[2];
+  for (int round = 1; round <= rounds; ++round) {
+    for (int workers = 1; workers <= 2; ++workers) {
+      Daemon& daemon = *daemons[static_cast<std::size_t>(workers - 1)];
+      std::vector<std::string> ids;
+      const double cpu0 = daemon.CpuSeconds();
+      const double worker_cpu0 = daemon.WorkersCpuSeconds();
+      const double wall_ms = RunBatch(daemon.client(), task, jobs, &ids);
+      const double cpu_ms = 1e3 * (daemon.CpuSeconds() - cpu0) / jobs;
+      const double worker_cpu_ms = 1e3 * (daemon.WorkersCpuSeconds() - worker_cpu0) / jobs;
+      double solve_ms = 0.0;
+      for (const std::string& id : ids) solve_ms += SolveMs(ResultOrThrow(daemon.client(), id));
+      rates[workers - 1].push_back(1000.0 * jobs / wall_ms);
+      // The share of the workers' time spent solving: 1 means they never waited for work.
+      const double busy = solve_ms / (workers * wall_ms);
+      std::printf("%-8d %5d %8.3f %8.2f %14.1f %12.2f %17.1f %17.1f\n", workers, round,
+                  wall_ms / 1000.0, rates[workers - 1].back(), solve_ms / jobs, busy, cpu_ms,
+                  worker_cpu_ms);
+    }
+  }
+  daemons.clear();
+  const double one = Percentile(rates[0], 0.5);
+  const double two = Percentile(rates[1], 0.5);
+  const double ratio = two / one;
+  std::printf("median jobs/s: %.2f with 1 worker, %.2f with 2; ratio %.2f\n", one, two, ratio);
+  figures->push_back({'c', "Table III jobs/s, 1 worker", Format("%.2f", one), "-", "-"});
+  figures->push_back({'c', "Table III jobs/s, 2 workers", Format("%.2f", two), "-", "-"});
+  figures->push_back({'c', "ratio 2 / 1 workers", Format("%.2f", ratio), ">= 1.8",
+                      ratio >= 1.8 ? "PASS" : "MISS"});
+}
+
+// --- (d) resident memory -------------------------------------------------------------------
+
+void PartD(const Options& options, std::vector<Figure>* figures) {
+  const std::vector<int> checkpoints =
+      options.quick ? std::vector<int>{50, 100, 200} : std::vector<int>{250, 500, 1000};
+  const int batch = 50;
+  std::printf(
+      "\n(d) springtuned VmRSS idle and after finished stiffness-only jobs "
+      "(table2_sea_j2.json, output.samples 256, batches of %d), default workers and log "
+      "level\n",
+      batch);
+  Daemon daemon("d", {}, options.keep);
+  const std::string task = Example("table2_sea_j2.json");
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  const long idle = daemon.RssKb();
+  if (idle < 0) throw BenchError("cannot read VmRSS of springtuned");
+  std::printf("%-10s %12s %14s %16s\n", "jobs", "VmRSS_MB", "vs_idle_MB", "workers_RSS_MB");
+  std::printf("%-10s %12.1f %14s %16.1f\n", "idle", KbToMb(idle), "-",
+              KbToMb(daemon.WorkersRssKb()));
+  int done = 0;
+  std::vector<long> rss;
+  for (const int checkpoint : checkpoints) {
+    while (done < checkpoint) {
+      const int n = std::min(batch, checkpoint - done);
+      RunBatch(daemon.client(), task, n);
+      done += n;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    rss.push_back(daemon.RssKb());
+    std::printf("%-10d %12.1f %14.1f %16.1f\n", checkpoint, KbToMb(rss.back()),
+                KbToMb(rss.back() - idle), KbToMb(daemon.WorkersRssKb()));
+  }
+  const long peak = StatusKb(daemon.pid(), "VmHWM");
+  std::printf("peak (VmHWM) %.1f MB; MB = 10^6 bytes\n", KbToMb(peak));
+  const double largest = KbToMb(std::max(peak, *std::max_element(rss.begin(), rss.end())));
+  const double per_job_kb = static_cast<double>(rss.back() - rss.front()) * 1.024 /
+                            (checkpoints.back() - checkpoints.front());
+  figures->push_back(
+      {'d', "VmRSS peak MB", Format("%.1f", largest), "< 50", largest < 50.0 ? "PASS" : "MISS"});
+  figures->push_back({'d',
+                      "VmRSS growth KB/job, " + std::to_string(checkpoints.front()) + "->" +
+                          std::to_string(checkpoints.back()),
+                      Format("%.2f", per_job_kb), "< 5 (flat)",
+                      per_job_kb < 5.0 ? "PASS" : "MISS"});
+}
+
+int Usage(const char* why) {
+  std::fprintf(stderr,
+               "bench_daemon: %s\nusage: bench_daemon [--quick] [--only a,b,c,d] [--keep]\n", why);
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options options;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--quick") {
+      options.quick = true;
+    } else if (arg == "--keep") {
+      options.keep = true;
+    } else if (arg == "--only" && i + 1 < argc) {
+      options.parts.clear();
+      for (const char c : std::string(argv[++i])) {
+        if (c == ',') continue;
+        if (c < 'a' || c > 'd') return Usage("--only takes parts a, b, c and d, e.g. --only a,c");
+        if (options.parts.find(c) == std::string::npos) options.parts += c;
+      }
+      std::sort(options.parts.begin(), options.parts.end());
+      if (options.parts.empty()) return Usage("--only needs at least one part");
+    } else {
+      return Usage(("unknown argument " + arg).c_str());
+    }
+  }
+
+  char date[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M", std::localtime(&now));
+  std::printf("springtuned end to end (issue 4): %s, %u cores, %s run, parts %s\n", date,
+              std::thread::hardware_concurrency(), options.quick ? "quick" : "full",
+              options.parts.c_str());
+  std::printf("daemon %s\n", SPRINGTUNED);
+
+  std::vector<Figure> figures;
+  std::vector<std::string> errors;
+  std::string loads;  // the 1-minute load average as each part started
+  for (const char part : options.parts) {
+    loads += std::string(loads.empty() ? "" : ", ") + part + " " + LoadAverage();
+    try {
+      switch (part) {
+        case 'a':
+          PartA(options, &figures);
+          break;
+        case 'b':
+          PartB(options, &figures);
+          break;
+        case 'c':
+          PartC(options, &figures);
+          break;
+        default:
+          PartD(options, &figures);
+          break;
+      }
+    } catch (const std::exception& e) {
+      std::printf("(%c) could not run: %s\n", part, e.what());
+      errors.push_back(std::string(1, part) + ": " + e.what());
+      figures.push_back({part, "could not run", "-", "-", "ERROR"});
+    }
+    std::fflush(stdout);
+  }
+
+  std::printf("\nsummary\n%-4s %-34s %12s %12s  %s\n", "part", "figure", "measured", "target",
+              "verdict");
+  for (const Figure& f : figures) {
+    std::printf("%-4c %-34s %12s %12s  %s\n", f.part, f.what.c_str(), f.value.c_str(),
+                f.target.c_str(), f.verdict.c_str());
+  }
+  std::printf("load average (1 min) as each part started: %s; at the end: %s\n", loads.c_str(),
+              LoadAverage().c_str());
+  for (const std::string& e : errors) std::printf("could not run (%s)\n", e.c_str());
+  return errors.empty() ? 0 : 1;
+}
