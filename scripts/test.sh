@@ -8,9 +8,9 @@ bash scripts/setup.sh
 echo "clang-format: every C++ source follows .clang-format"
 git ls-files '*.cpp' '*.hpp' | xargs clang-format --dry-run --Werror
 echo "clang-format: clean"
-echo "clang-tidy: core, proto, client, server"
+echo "clang-tidy: core, proto, client, server, drivers"
 run-clang-tidy -p build -quiet -j "$(nproc)" 'core/src/.*\.cpp$' 'proto/src/.*\.cpp$' \
-  'client/src/.*\.cpp$' 'server/src/.*\.cpp$' > build/clang-tidy.log 2>&1 || {
+  'client/src/.*\.cpp$' 'server/src/.*\.cpp$' 'drivers/.*/.*\.cpp$' > build/clang-tidy.log 2>&1 || {
   grep -E "error:|warning:" build/clang-tidy.log | sort -u | head -50
   echo "clang-tidy found problems (build/clang-tidy.log)"
   exit 1

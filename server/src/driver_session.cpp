@@ -17,7 +17,7 @@ DriverSession::DriverSession(net::ip::tcp::socket&& socket, DriverHub& hub)
   peer_ = ec ? "?" : remote.address().to_string() + ":" + std::to_string(remote.port());
 }
 
-void DriverSession::Start(Request request) {
+void DriverSession::Start(const Request& request) {
   beast::get_lowest_layer(ws_).expires_never();
   // Pings keep NATs open and find dead peers; the hub's heartbeats are the protocol's own check.
   ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));

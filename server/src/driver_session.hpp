@@ -20,7 +20,7 @@ class DriverSession : public DriverLink, public std::enable_shared_from_this<Dri
  public:
   using Request = boost::beast::http::request<boost::beast::http::string_body>;
   DriverSession(boost::asio::ip::tcp::socket&& socket, DriverHub& hub);
-  void Start(Request request);
+  void Start(const Request& request);
 
   void Send(std::string text) override;
   void Close(const std::string& reason) override;

@@ -184,8 +184,7 @@ class Session : public std::enable_shared_from_this<Session> {
     if (response.upgrade_driver && server_->drivers != nullptr &&
         beast::websocket::is_upgrade(req)) {
       Log(server_->NextRequestId(), request.method, request.target, 101);
-      std::make_shared<DriverSession>(stream_.release_socket(), *server_->drivers)
-          ->Start(std::move(req));
+      std::make_shared<DriverSession>(stream_.release_socket(), *server_->drivers)->Start(req);
       return;
     }
     Send(std::move(response), request.method, request.target, req.keep_alive());
