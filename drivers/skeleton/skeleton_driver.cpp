@@ -15,10 +15,9 @@
 
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
-#include <cstring>
 #include <string>
 #include <thread>
 #include <vector>
@@ -132,8 +131,8 @@ class SkeletonArm final : public Arm {
         // YOUR ARM: read the sensors. The skeleton "measures" the reference itself.
         const SensorReading reading = ReadSensors(dispatch, i);
 
-        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-                             .count();
+        const double t =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         telemetry.Add(t, reading.q, reading.theta, reading.current);
         for (int j = 0; j < kJoints; ++j) {
           const double error = reading.q[j] - dispatch.q[j][i];
@@ -203,10 +202,12 @@ int main(int argc, char** argv) {
 
   // Signals go to a thread that waits for them, so that Stop() runs outside a signal handler
   // (it takes locks). Blocked before any thread starts, so that every thread inherits it.
+  // SIGUSR1 is this program's own: it wakes the waiting thread when Run ends by itself.
   sigset_t signals;
   sigemptyset(&signals);
   sigaddset(&signals, SIGINT);
   sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGUSR1);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
   SkeletonArm arm;
@@ -214,12 +215,11 @@ int main(int argc, char** argv) {
   std::thread stopper([&] {
     int signal = 0;
     sigwait(&signals, &signal);
-    client.Stop();
+    if (signal != SIGUSR1) client.Stop();
   });
 
   const RunResult result = client.Run();
-  // Run can also end on its own (a fatal error): wake the stopper with a signal of our own.
-  pthread_kill(stopper.native_handle(), SIGTERM);
+  pthread_kill(stopper.native_handle(), SIGUSR1);
   stopper.join();
   if (!result.ok()) {
     std::fprintf(stderr, "springtune-driver-skeleton: %s (%s)\n", result.message.c_str(),

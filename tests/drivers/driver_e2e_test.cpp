@@ -107,9 +107,6 @@ class DriverE2eTest : public ::testing::Test {
   SimArmProcess& StartArm(const std::string& name, const std::string& arm_file,
                           std::vector<std::string> extra = {}) {
     std::vector<std::string> args = {"--server", url_, "--name", name, "--arm", arm_file};
-    if (std::find(extra.begin(), extra.end(), "--token") == extra.end()) {
-      args.insert(args.end(), {"--token", "open"});
-    }
     args.insert(args.end(), extra.begin(), extra.end());
     arms_.push_back(std::make_unique<SimArmProcess>(
         data_ + "/arm-" + std::to_string(arms_.size()) + ".log", args));

@@ -255,8 +255,10 @@ TEST(DriverClientTest, RefusesASecondDispatchWhileRunningAsBusy) {
   EXPECT_EQ(arm.runs, 1);
 }
 
-TEST(DriverClientTest, AnAbortStopsTheArmAndSendsFailed) {
-  FakeDaemon daemon;
+TEST(DriverClientTest, AnAbortStopsTheArmAndSendsNothingMoreForIt) {
+  FakeDaemonOptions daemon_options;
+  daemon_options.heartbeat_s = 0.05;
+  FakeDaemon daemon(daemon_options);
   TestArm arm;
   arm.hold_until_stop = true;
   RunningClient client(OptionsFor(daemon), arm);
@@ -266,18 +268,27 @@ TEST(DriverClientTest, AnAbortStopsTheArmAndSendsFailed) {
   ASSERT_TRUE(daemon.WaitForType<Accepted>(kWait));
   daemon.Send(driver::Abort{"exec-other", "not this one"});  // ignored
   daemon.Send(driver::Abort{"exec-x", "operator pressed abort"});
-  const auto failed = daemon.WaitForType<Failed>(kWait);
-  ASSERT_TRUE(failed);
-  EXPECT_EQ(failed->As<Failed>()->execution, "exec-x");
-  EXPECT_EQ(failed->As<Failed>()->reason, "aborted by the daemon: operator pressed abort");
+  const auto stopped = client.WaitForEvent(DriverEventKind::kExecutionStopped, kWait);
+  ASSERT_TRUE(stopped);
+  EXPECT_NE(stopped->message.find("operator pressed abort"), std::string::npos) << stopped->message;
   EXPECT_TRUE(arm.saw_stop);
-  EXPECT_FALSE(daemon.WaitForType<Report>(200ms));
   EXPECT_GE(client.CountEvents(DriverEventKind::kIgnoredMessage), 1);
+
+  // Idle again, and nothing but heartbeats after the last telemetry: no report, no failed.
+  std::size_t idle_at = 0;
+  ASSERT_TRUE(daemon.WaitFor(
+      [](const Received& r) { return r.As<Heartbeat>() && r.As<Heartbeat>()->state == "idle"; },
+      kWait, 0, &idle_at));
+  for (const Received& r : daemon.Messages()) {
+    EXPECT_FALSE(r.As<Report>() || r.As<Failed>()) << r.text;
+  }
 
   // The arm is free again: the next dispatch runs.
   arm.hold_until_stop = false;
   daemon.Send(TestDispatch("exec-y"));
-  EXPECT_TRUE(daemon.WaitForType<Report>(kWait));
+  const auto report = daemon.WaitForType<Report>(kWait);
+  ASSERT_TRUE(report);
+  EXPECT_EQ(report->As<Report>()->execution, "exec-y");
 }
 
 TEST(DriverClientTest, ARejectionEndsRunWithItsCode) {
@@ -296,6 +307,19 @@ TEST(DriverClientTest, ARejectionEndsRunWithItsCode) {
     EXPECT_EQ(daemon.Connections().size(), 1U);  // not retried
     EXPECT_TRUE(client.WaitForEvent(DriverEventKind::kRejected, 0ms));
   }
+}
+
+TEST(DriverClientTest, AWelcomeOfAnotherProtocolVersionEndsRun) {
+  FakeDaemonOptions options;
+  options.welcome_protocol = 2;
+  FakeDaemon daemon(options);
+  TestArm arm;
+  RunningClient client(OptionsFor(daemon), arm);
+  const auto result = client.Wait(kWait);
+  ASSERT_TRUE(result) << "Run did not return";
+  EXPECT_EQ(result->code, kErrorProtocolVersion);
+  EXPECT_NE(result->message.find("/protocol"), std::string::npos) << result->message;
+  EXPECT_EQ(daemon.Connections().size(), 1U);
 }
 
 TEST(DriverClientTest, AWrongTokenEndsRunUnauthorized) {
@@ -391,7 +415,7 @@ TEST(DriverClientTest, IgnoresMalformedDaemonMessages) {
   daemon.SendText("this is not JSON");
   daemon.SendText(R"({"type": "no-such-message"})");
   daemon.SendText("[1, 2, 3]");
-  daemon.SendText(R"({"type": "dispatch"})");                   // no execution id: ignored
+  daemon.SendText(R"({"type": "dispatch"})");                     // no execution id: ignored
   daemon.SendText(std::string("\x00\x01\xff binary", 10), true);  // a binary frame
   daemon.SendText(R"({"type": "welcome", "protocol": 1, "heartbeat_s": 1})");  // a second one
   // A dispatch with an execution id but no reference: refused "invalid", not left hanging.
@@ -424,7 +448,8 @@ TEST(DriverClientTest, StopEndsRunPromptlyAndClosesTheConnection) {
   EXPECT_LT(SecondsBetween(start, Clock::now()), 1.0);
   ASSERT_TRUE(daemon.WaitForConnections(1, 0ms));
   // The daemon sees the close.
-  for (int k = 0; k < 100 && !daemon.Connections()[0].closed; ++k) std::this_thread::sleep_for(10ms);
+  for (int k = 0; k < 100 && !daemon.Connections()[0].closed; ++k)
+    std::this_thread::sleep_for(10ms);
   EXPECT_TRUE(daemon.Connections()[0].closed);
 }
 
@@ -455,8 +480,7 @@ TEST(DriverClientTest, StopWhileWaitingToReconnectIsPrompt) {
   unsigned short port = 0;
   {
     boost::asio::io_context ioc;
-    boost::asio::ip::tcp::acceptor acceptor(
-        ioc, {boost::asio::ip::address_v4::loopback(), 0});
+    boost::asio::ip::tcp::acceptor acceptor(ioc, {boost::asio::ip::address_v4::loopback(), 0});
     port = acceptor.local_endpoint().port();
   }
   TestArm arm;

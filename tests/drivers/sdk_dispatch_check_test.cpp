@@ -122,8 +122,7 @@ TEST(DispatchCheckTest, StiffnessMismatchOfZeroAndRigidSprings) {
   EXPECT_EQ(StiffnessMismatch(zero, zero), 0.0);
   EXPECT_TRUE(std::isinf(StiffnessMismatch(some, zero)));
   EXPECT_TRUE(std::isinf(StiffnessMismatch(rigid, some)));
-  EXPECT_DOUBLE_EQ(StiffnessMismatch(some, driver::InstalledSpring{2.0, std::nullopt, false}),
-                   0.5);
+  EXPECT_DOUBLE_EQ(StiffnessMismatch(some, driver::InstalledSpring{2.0, std::nullopt, false}), 0.5);
 }
 
 TEST(DispatchCheckTest, ComparesPeaPreloadsWithinTheirTolerance) {

@@ -72,9 +72,8 @@ class FakeDaemon::Impl {
 
   bool WaitForConnections(int count, std::chrono::milliseconds timeout) {
     std::unique_lock<std::mutex> lock(mutex_);
-    return changed_.wait_for(lock, timeout, [&] {
-      return connections_.size() >= static_cast<std::size_t>(count);
-    });
+    return changed_.wait_for(
+        lock, timeout, [&] { return connections_.size() >= static_cast<std::size_t>(count); });
   }
 
   std::vector<Received> Messages() const {
@@ -106,10 +105,9 @@ class FakeDaemon::Impl {
         : daemon_(daemon), stream_(std::move(socket)), index_(index) {}
 
     void Start() {
-      http::async_read(stream_, buffer_, request_,
-                       [self = shared_from_this()](beast::error_code ec, std::size_t) {
-                         self->OnRequest(ec);
-                       });
+      http::async_read(
+          stream_, buffer_, request_,
+          [self = shared_from_this()](beast::error_code ec, std::size_t) { self->OnRequest(ec); });
     }
 
     void Queue(std::string text, bool binary, bool close_after = false) {
@@ -151,10 +149,9 @@ class FakeDaemon::Impl {
         response_.body() = R"({"error":{"code":"unauthorized","message":"no valid token"}})";
         response_.keep_alive(false);
         response_.prepare_payload();
-        http::async_write(stream_, response_,
-                          [self = shared_from_this()](beast::error_code, std::size_t) {
-                            self->Cut();
-                          });
+        http::async_write(
+            stream_, response_,
+            [self = shared_from_this()](beast::error_code, std::size_t) { self->Cut(); });
         return;
       }
       ws_.emplace(std::move(stream_));
@@ -187,11 +184,12 @@ class FakeDaemon::Impl {
       const FakeDaemonOptions& options = daemon_.options_;
       if (index_ < options.drop_on_hello) return Cut();
       if (options.reject) {
-        return Queue(proto::driver::Serialize(proto::driver::DaemonMessage{*options.reject}),
-                     false, true);
+        return Queue(proto::driver::Serialize(proto::driver::DaemonMessage{*options.reject}), false,
+                     true);
       }
       proto::driver::Welcome welcome;
       welcome.heartbeat_s = options.heartbeat_s;
+      welcome.protocol = options.welcome_protocol;
       Queue(proto::driver::Serialize(proto::driver::DaemonMessage{welcome}), false);
     }
 
@@ -332,9 +330,7 @@ void FakeDaemon::Send(const proto::driver::DaemonMessage& message) {
   impl_->SendText(proto::driver::Serialize(message), false);
 }
 
-void FakeDaemon::SendText(const std::string& text, bool binary) {
-  impl_->SendText(text, binary);
-}
+void FakeDaemon::SendText(const std::string& text, bool binary) { impl_->SendText(text, binary); }
 
 void FakeDaemon::Drop() { impl_->Drop(); }
 

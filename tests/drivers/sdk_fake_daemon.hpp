@@ -26,6 +26,7 @@ using Clock = std::chrono::steady_clock;
 struct FakeDaemonOptions {
   std::string token = "driver-secret";
   double heartbeat_s = 0.2;  // in the welcome
+  int welcome_protocol = proto::driver::kProtocolVersion;
   // Answer every hello with this rejection (then close) instead of a welcome.
   std::optional<proto::driver::Rejected> reject;
   // The first N connections are cut (TCP, no close frame) as soon as their hello arrives.

@@ -39,10 +39,10 @@ TEST(DriverOptionsTest, AcceptsTheUsualForms) {
 }
 
 TEST(DriverOptionsTest, RefusesBadUrlsNamingTheServer) {
-  for (const char* url : {"", "127.0.0.1:8080", "https://host:443", "ws://host:1",
-                          "http://host:8080/v1/drivers/connect", "http://user@host:1",
-                          "http://host:0", "http://host:99999", "http://host:80a", "http://:80",
-                          "http://[::1", "http://ho st:1"}) {
+  for (const char* url :
+       {"", "127.0.0.1:8080", "https://host:443", "ws://host:1",
+        "http://host:8080/v1/drivers/connect", "http://user@host:1", "http://host:0",
+        "http://host:99999", "http://host:80a", "http://:80", "http://[::1", "http://ho st:1"}) {
     DriverOptions options = Valid();
     options.server = url;
     EXPECT_EQ(Blamed(options), "server") << url << ": " << options.Validate();
@@ -55,15 +55,15 @@ TEST(DriverOptionsTest, RefusesBadUrlsNamingTheServer) {
 TEST(DriverOptionsTest, RefusesBadTokensAndNames) {
   DriverOptions options = Valid();
   options.token = "";
-  EXPECT_NE(options.Validate().find("SPRINGTUNE_TOKEN"), std::string::npos);
+  EXPECT_EQ(options.Validate(), "");  // an open daemon (loopback, no token file) needs none
   options.token = "two words";
   EXPECT_EQ(Blamed(options), "token");
   options.token = "line\r\nX-Injected: 1";
   EXPECT_EQ(Blamed(options), "token");
 
   options = Valid();
-  for (const std::string& name : {std::string(), std::string("arm 1"), std::string("arm/1"),
-                                  std::string(65, 'a')}) {
+  for (const std::string& name :
+       {std::string(), std::string("arm 1"), std::string("arm/1"), std::string(65, 'a')}) {
     options.name = name;
     EXPECT_EQ(Blamed(options), "name") << name;
   }
@@ -110,6 +110,7 @@ TEST(ReconnectBackoffTest, DefaultsAreHalfASecondDoublingToTen) {
   options.jitter = 0.0;
   ReconnectBackoff backoff(options);
   std::vector<double> delays;
+  delays.reserve(8);
   for (int k = 0; k < 8; ++k) delays.push_back(backoff.Next());
   EXPECT_EQ(delays, (std::vector<double>{0.5, 1.0, 2.0, 4.0, 8.0, 10.0, 10.0, 10.0}));
   backoff.Reset();

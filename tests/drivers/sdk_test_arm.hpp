@@ -11,8 +11,8 @@
 #include <condition_variable>
 #include <future>
 #include <iostream>
-#include <mutex>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -79,8 +79,8 @@ inline driver::Dispatch TestDispatch(const std::string& execution, int joints = 
   d.predicted = {{"J1", 1.5}, {"J2", 2.5}, {"JT", nullptr}};
   nlohmann::json links = nlohmann::json::array();
   for (int j = 0; j < joints; ++j) {
-    links.push_back({{"length", 0.3}, {"mass", 1.0}, {"com", 0.15}, {"inertia", 0.01},
-                     {"damping", 0.0}});
+    links.push_back(
+        {{"length", 0.3}, {"mass", 1.0}, {"com", 0.15}, {"inertia", 0.01}, {"damping", 0.0}});
   }
   d.robot = {{"plane", "horizontal"}, {"links", links}};
   d.motors = nlohmann::json::array();

@@ -33,8 +33,8 @@ std::string Describe(const InstalledSpring& spring) {
 }
 
 // One sample array against [low, high]; the first sample outside, as a refusal.
-CheckOutcome CheckRange(const std::vector<double>& samples, double low, double high,
-                        double rate_hz, const std::string& what, const char* unit,
+CheckOutcome CheckRange(const std::vector<double>& samples, double low, double high, double rate_hz,
+                        const std::string& what, const char* unit,
                         const CheckTolerances& tolerances) {
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const double value = samples[i];
@@ -44,8 +44,8 @@ CheckOutcome CheckRange(const std::vector<double>& samples, double low, double h
     std::ostringstream out;
     out << what << " reaches " << value << " " << unit << " at sample " << i;
     if (rate_hz > 0.0) out << " (t = " << static_cast<double>(i) / rate_hz << " s)";
-    out << ", " << (below ? "below its limit " : "above its limit ") << (below ? low : high)
-        << " " << unit;
+    out << ", " << (below ? "below its limit " : "above its limit ") << (below ? low : high) << " "
+        << unit;
     return CheckOutcome::Refuse(kRefusedLimits, out.str());
   }
   return CheckOutcome::Accept();
@@ -107,13 +107,12 @@ CheckOutcome CheckLimits(const Hello& arm, const Dispatch& dispatch,
     const std::string joint = "joint " + std::to_string(j);
 
     // The link's position: q_d where the dispatch has it, else θ_d (equal for a PEA).
-    const std::vector<std::vector<double>>& position = dispatch.q.empty() ? dispatch.theta
-                                                                          : dispatch.q;
+    const std::vector<std::vector<double>>& position =
+        dispatch.q.empty() ? dispatch.theta : dispatch.q;
     if ((limits.position_min || limits.position_max) && j < position.size()) {
-      CheckOutcome outcome =
-          CheckRange(position[j], limits.position_min.value_or(-kInf),
-                     limits.position_max.value_or(kInf), dispatch.rate_hz,
-                     joint + "'s position reference", "rad", tolerances);
+      CheckOutcome outcome = CheckRange(position[j], limits.position_min.value_or(-kInf),
+                                        limits.position_max.value_or(kInf), dispatch.rate_hz,
+                                        joint + "'s position reference", "rad", tolerances);
       if (!outcome.accepted) return outcome;
     }
     if (limits.torque && j < dispatch.tau.size()) {
@@ -160,8 +159,8 @@ CheckOutcome CheckSprings(const Hello& arm, const Dispatch& dispatch,
       return CheckOutcome::Refuse(kRefusedSprings, out.str());
     }
     if (!installed.rigid && !wanted.rigid) {
-      const double preload_gap = std::abs(installed.preload.value_or(0.0) -
-                                          wanted.preload.value_or(0.0));
+      const double preload_gap =
+          std::abs(installed.preload.value_or(0.0) - wanted.preload.value_or(0.0));
       if (!(preload_gap <= tolerances.preload)) {
         std::ostringstream out;
         out << "joint " << j << "'s spring preload is " << installed.preload.value_or(0.0)

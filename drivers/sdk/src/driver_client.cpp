@@ -123,7 +123,8 @@ class DriverClient::Impl {
 
   void Wait(double seconds) {
     std::unique_lock<std::mutex> lock(mutex_);
-    wake_.wait_for(lock, std::chrono::duration<double>(seconds), [this] { return stop_requested_; });
+    wake_.wait_for(lock, std::chrono::duration<double>(seconds),
+                   [this] { return stop_requested_; });
   }
 
   const DriverOptions options_;

@@ -5,18 +5,30 @@ namespace springtune::drivers {
 
 const char* ToString(DriverEventKind kind) {
   switch (kind) {
-    case DriverEventKind::kConnecting: return "connecting";
-    case DriverEventKind::kConnected: return "connected";
-    case DriverEventKind::kRejected: return "rejected";
-    case DriverEventKind::kDisconnected: return "disconnected";
-    case DriverEventKind::kReconnecting: return "reconnecting";
-    case DriverEventKind::kDispatchAccepted: return "dispatch_accepted";
-    case DriverEventKind::kDispatchRefused: return "dispatch_refused";
-    case DriverEventKind::kExecutionFinished: return "execution_finished";
-    case DriverEventKind::kExecutionFailed: return "execution_failed";
-    case DriverEventKind::kExecutionStopped: return "execution_stopped";
-    case DriverEventKind::kIgnoredMessage: return "ignored_message";
-    case DriverEventKind::kWarning: return "warning";
+    case DriverEventKind::kConnecting:
+      return "connecting";
+    case DriverEventKind::kConnected:
+      return "connected";
+    case DriverEventKind::kRejected:
+      return "rejected";
+    case DriverEventKind::kDisconnected:
+      return "disconnected";
+    case DriverEventKind::kReconnecting:
+      return "reconnecting";
+    case DriverEventKind::kDispatchAccepted:
+      return "dispatch_accepted";
+    case DriverEventKind::kDispatchRefused:
+      return "dispatch_refused";
+    case DriverEventKind::kExecutionFinished:
+      return "execution_finished";
+    case DriverEventKind::kExecutionFailed:
+      return "execution_failed";
+    case DriverEventKind::kExecutionStopped:
+      return "execution_stopped";
+    case DriverEventKind::kIgnoredMessage:
+      return "ignored_message";
+    case DriverEventKind::kWarning:
+      return "warning";
   }
   return "unknown";
 }

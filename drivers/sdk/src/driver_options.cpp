@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
+#include <utility>
 
 #include "server_url.hpp"
 
@@ -25,16 +26,14 @@ std::string CheckSeconds(const char* field, double value) {
 }  // namespace
 
 std::string TokenFromEnvironment() {
-  const char* token = std::getenv("SPRINGTUNE_TOKEN");  // NOLINT(concurrency-mt-unsafe)
+  const char* token = std::getenv("SPRINGTUNE_TOKEN");
   return token == nullptr ? std::string() : std::string(token);
 }
 
 std::string DriverOptions::Validate() const {
   if (const auto url = detail::ParseServerUrl(server); !url.url) return "server: " + url.error;
 
-  if (token.empty()) {
-    return "token: empty (pass the daemon's token of role driver, or set SPRINGTUNE_TOKEN)";
-  }
+  // Empty is allowed: a daemon without a token file (loopback only) takes drivers without one.
   for (const char c : token) {
     // Printable ASCII without spaces: anything else would break (or inject into) the header.
     if (c <= ' ' || c > '~') {
@@ -55,10 +54,10 @@ std::string DriverOptions::Validate() const {
   }
 
   if (std::string error = backoff.Validate(); !error.empty()) return error;
-  for (const auto& [field, value] : {std::pair<const char*, double>{"connect_timeout_s",
-                                                                     connect_timeout_s},
-                                     {"welcome_timeout_s", welcome_timeout_s},
-                                     {"silence_timeout_s", silence_timeout_s}}) {
+  for (const auto& [field, value] :
+       {std::pair<const char*, double>{"connect_timeout_s", connect_timeout_s},
+        {"welcome_timeout_s", welcome_timeout_s},
+        {"silence_timeout_s", silence_timeout_s}}) {
     if (std::string error = CheckSeconds(field, value); !error.empty()) return error;
   }
   if (max_message_bytes < 1024) {

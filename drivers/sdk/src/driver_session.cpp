@@ -73,8 +73,7 @@ std::string FormatSeconds(double seconds) {
 
 std::string Quote(const std::string& text) {
   if (text.size() <= kQuoteChars) return "\"" + text + "\"";
-  return "\"" + text.substr(0, kQuoteChars) + "...\" (" + std::to_string(text.size()) +
-         " bytes)";
+  return "\"" + text.substr(0, kQuoteChars) + "...\" (" + std::to_string(text.size()) + " bytes)";
 }
 
 // The message of the daemon's error document {"error": {"message"}} in a declined upgrade.
@@ -167,8 +166,15 @@ class BeastSession final : public DriverSession {
   EventLog& log() { return log_; }
 
  private:
-  enum class Phase { kResolving, kConnecting, kUpgrading, kAwaitingWelcome, kWelcomed, kClosing,
-                     kDone };
+  enum class Phase {
+    kResolving,
+    kConnecting,
+    kUpgrading,
+    kAwaitingWelcome,
+    kWelcomed,
+    kClosing,
+    kDone
+  };
 
   struct Frame {
     std::string text;
@@ -180,10 +186,9 @@ class BeastSession final : public DriverSession {
   void Start() {
     log_.Emit(DriverEventKind::kConnecting, "connecting to " + url_.WebSocketUrl());
     phase_ = Phase::kResolving;
-    resolver_.async_resolve(url_.host, std::to_string(url_.port),
-                            [this](beast::error_code ec, const tcp::resolver::results_type& to) {
-                              OnResolve(ec, to);
-                            });
+    resolver_.async_resolve(
+        url_.host, std::to_string(url_.port),
+        [this](beast::error_code ec, const tcp::resolver::results_type& to) { OnResolve(ec, to); });
   }
 
   void OnResolve(beast::error_code ec, const tcp::resolver::results_type& endpoints) {
@@ -213,8 +218,8 @@ class BeastSession final : public DriverSession {
     timeout.keep_alive_pings = true;
     ws_.set_option(timeout);
     ws_.set_option(websocket::stream_base::decorator(
-        [authorization = "Bearer " + options_.token](websocket::request_type& request) {
-          request.set(http::field::authorization, authorization);
+        [token = options_.token](websocket::request_type& request) {
+          if (!token.empty()) request.set(http::field::authorization, "Bearer " + token);
           request.set(http::field::user_agent, "springtune-driver-sdk");
         }));
     ws_.read_message_max(options_.max_message_bytes);
@@ -226,8 +231,8 @@ class BeastSession final : public DriverSession {
   void OnHandshake(beast::error_code ec) {
     if (phase_ == Phase::kDone) return;
     if (ec == websocket::error::upgrade_declined) return OnUpgradeDeclined();
-    if (ec) return Finish("the WebSocket upgrade at " + url_.WebSocketUrl() + " failed: " +
-                          ec.message());
+    if (ec)
+      return Finish("the WebSocket upgrade at " + url_.WebSocketUrl() + " failed: " + ec.message());
     {
       const std::lock_guard<std::mutex> lock(mutex_);
       open_ = true;
@@ -306,6 +311,15 @@ class BeastSession final : public DriverSession {
 
   void OnUnparsable(const std::string& text, const std::optional<proto::Error>& error) {
     const std::string what = error ? error->message : std::string("it does not parse");
+    // A welcome of another version does not parse (the parser reads `protocol` first); it is
+    // the daemon's answer all the same, and not one that retrying changes.
+    if (phase_ == Phase::kAwaitingWelcome && error && error->code == kErrorProtocolVersion) {
+      welcome_timer_.cancel();
+      end_.fatal = RunResult{kErrorProtocolVersion, "the daemon at " + url_.WebSocketUrl() +
+                                                        " speaks another protocol: " + what};
+      log_.Emit(DriverEventKind::kRejected, end_.fatal->message, "", end_.fatal->code);
+      return CloseGracefully("protocol version mismatch");
+    }
     // A dispatch is answered even when it cannot be read, if its execution id can: the daemon
     // would otherwise wait for an accepted or refused that never comes.
     const nlohmann::json document = nlohmann::json::parse(text, nullptr, false);
@@ -332,14 +346,6 @@ class BeastSession final : public DriverSession {
   void OnWelcome(const Welcome& welcome) {
     if (phase_ != Phase::kAwaitingWelcome) return Ignore("a welcome after the welcome");
     welcome_timer_.cancel();
-    if (welcome.protocol != proto::driver::kProtocolVersion) {
-      end_.fatal = RunResult{kErrorProtocolVersion,
-                             "the daemon at " + url_.WebSocketUrl() + " speaks protocol " +
-                                 std::to_string(welcome.protocol) + ", this driver speaks " +
-                                 std::to_string(proto::driver::kProtocolVersion)};
-      log_.Emit(DriverEventKind::kRejected, end_.fatal->message, "", end_.fatal->code);
-      return CloseGracefully("protocol version mismatch");
-    }
     phase_ = Phase::kWelcomed;
     end_.welcomed = true;
     // The parser bounds heartbeat_s; the floor only guards a timer loop against a zero.
@@ -455,8 +461,8 @@ class BeastSession final : public DriverSession {
     try {
       check = arm_.CheckDispatch(dispatch);
     } catch (const std::exception& e) {
-      check = CheckOutcome::Refuse(kRefusedInvalid, std::string("the arm's check threw: ") +
-                                                        e.what());
+      check =
+          CheckOutcome::Refuse(kRefusedInvalid, std::string("the arm's check threw: ") + e.what());
     } catch (...) {
       check = CheckOutcome::Refuse(kRefusedInvalid, "the arm's check threw");
     }
@@ -536,22 +542,23 @@ class BeastSession final : public DriverSession {
     }
   }
 
-  // The arm was stopped. By the daemon's abort: `failed` says so (whatever the arm returned,
-  // the daemon has written the execution off, and a report would contradict it). By Stop():
-  // `failed` too — sent from here or from OnStop(), whichever comes first; the other is
-  // suppressed. By a dropped connection: nothing can be sent.
+  // The arm was stopped. By the daemon's abort: nothing more is sent for the execution
+  // (proto/DRIVERS.md: the daemon has written it off; a report would contradict it). By
+  // Stop(): `failed`, sent from here or from OnStop(), whichever comes first (the other is
+  // suppressed). By a dropped connection: nothing can be sent.
   void EndAfterStop(const std::string& execution, const std::string& when) {
     std::optional<std::string> aborted;
     {
       const std::lock_guard<std::mutex> lock(mutex_);
       aborted = abort_reason_;
     }
-    if (aborted) return EndFailed(execution, "aborted by the daemon: " + *aborted);
-    if (stop_requested_) return EndFailed(execution, kStoppingReason);
+    if (!aborted && stop_requested_) return EndFailed(execution, kStoppingReason);
     EndExecution(std::nullopt);
-    log_.Emit(DriverEventKind::kExecutionStopped,
-              "execution " + execution + " stopped " + when + ": the connection is gone",
-              execution);
+    log_.Emit(
+        DriverEventKind::kExecutionStopped,
+        "execution " + execution + " stopped " + when +
+            (aborted ? ": aborted by the daemon (" + *aborted + ")" : ": the connection is gone"),
+        execution);
   }
 
   void EndFailed(const std::string& execution, const std::string& reason) {
@@ -605,10 +612,9 @@ class BeastSession final : public DriverSession {
   bool QueueFromHere(const DriverMessage& message) {
     const CheckedText checked = SerializeChecked(message);
     if (!checked.text) {
-      log_.Emit(DriverEventKind::kWarning, std::string("not sent: a ") +
-                                               proto::driver::TypeOf(message) +
-                                               " that fails the protocol's checks: " +
-                                               checked.error);
+      log_.Emit(DriverEventKind::kWarning,
+                std::string("not sent: a ") + proto::driver::TypeOf(message) +
+                    " that fails the protocol's checks: " + checked.error);
       return false;
     }
     QueueFromHere(*checked.text);
@@ -762,11 +768,11 @@ class BeastSession final : public DriverSession {
   std::deque<Frame> outbox_;
   std::size_t queued_telemetry_bytes_ = 0;
   int dropped_telemetry_ = 0;
-  bool open_ = false;             // the WebSocket is up: frames may be queued
-  bool worker_may_send_ = true;   // false once Stop() has told the daemon the run's end
+  bool open_ = false;            // the WebSocket is up: frames may be queued
+  bool worker_may_send_ = true;  // false once Stop() has told the daemon the run's end
   bool flush_posted_ = false;
-  std::string dispatched_;        // the dispatch in hand (checked or running), else empty
-  std::string running_;           // the accepted one, for the heartbeats
+  std::string dispatched_;  // the dispatch in hand (checked or running), else empty
+  std::string running_;     // the accepted one, for the heartbeats
   std::optional<std::string> abort_reason_;
 
   std::atomic<bool> stop_requested_{false};

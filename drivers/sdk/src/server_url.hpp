@@ -18,7 +18,7 @@ struct ServerUrl {
   std::string host;  // without the brackets of an IPv6 address
   std::uint16_t port = 80;
 
-  std::string Authority() const;  // "HOST:PORT", IPv6 in brackets: the Host header
+  std::string Authority() const;     // "HOST:PORT", IPv6 in brackets: the Host header
   std::string WebSocketUrl() const;  // "ws://HOST:PORT/v1/drivers/connect", for messages
 };
 

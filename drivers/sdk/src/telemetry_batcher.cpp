@@ -20,8 +20,8 @@ void TelemetryBatcher::Clear() {
   batch_.current.assign(joints_, {});
 }
 
-bool TelemetryBatcher::Add(double t, const std::vector<double>& q,
-                           const std::vector<double>& theta, const std::vector<double>& current) {
+bool TelemetryBatcher::Add(double t, const std::vector<double>& q, const std::vector<double>& theta,
+                           const std::vector<double>& current) {
   if (q.size() != joints_ || theta.size() != joints_ || current.size() != joints_) return false;
   batch_.t.push_back(t);
   for (std::size_t j = 0; j < joints_; ++j) {

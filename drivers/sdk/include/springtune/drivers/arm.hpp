@@ -39,7 +39,7 @@ struct ExecutionReport {
   // completed: report.execution is filled in by the SDK, and a `measured` left null is sent
   // as {"J1": null, "J2": null, "JT": null} (not computed by this arm).
   proto::driver::Report report;
-  std::string failure;           // not completed: the reason, for people
+  std::string failure;  // not completed: the reason, for people
 
   static ExecutionReport Completed(proto::driver::Report report);
   static ExecutionReport Failed(std::string reason);
@@ -72,7 +72,8 @@ class Arm {
   // read the sensors, push telemetry through `sink` in batches, and return the report
   // (measured indices, I_RMS, tracking error, waypoint distances) or a failure. `stop` turns
   // true when the daemon aborts, the connection drops or the program stops: bring the arm to
-  // a safe halt and return promptly — what is returned then is not sent as a report.
+  // a safe halt and return promptly — what is returned then is not sent (the daemon has been
+  // told, or has written the execution off).
   virtual ExecutionReport Run(const proto::driver::Dispatch& dispatch, TelemetrySink& sink,
                               const std::atomic<bool>& stop) = 0;
 };

@@ -5,12 +5,12 @@
 //      (401/403 on the upgrade end Run: a wrong token does not get better by retrying);
 //   2. sends the hello (the arm's Describe(), checked with the protocol's own parser first);
 //   3. waits for the welcome, or a rejection (duplicate_name, invalid_hello, protocol_version:
-//      each ends Run with that code);
+//      each ends Run with that code; so does a welcome of another protocol version);
 //   4. sends a heartbeat every heartbeat_s of the welcome, saying idle or running;
 //   5. takes dispatches one at a time on an execution thread: the arm's CheckDispatch, then
 //      accepted + the arm's Run (telemetry batches) + report or failed; or refused. A dispatch
-//      while one is in hand is refused "busy"; an abort of the running one stops the arm and
-//      sends failed ("aborted by the daemon: ...");
+//      while one is in hand is refused "busy"; an abort of the running one stops the arm, and
+//      nothing more is sent for it (proto/DRIVERS.md);
 //   6. parses every daemon message with ParseDaemonMessage: one that fails is reported as an
 //      event and ignored (a dispatch whose execution id can be read is refused "invalid", so
 //      the daemon is not left waiting);
@@ -36,8 +36,8 @@ namespace springtune::drivers {
 inline constexpr const char* kErrorDuplicateName = "duplicate_name";
 inline constexpr const char* kErrorInvalidHello = "invalid_hello";  // the daemon's or ours
 inline constexpr const char* kErrorProtocolVersion = "protocol_version";
-inline constexpr const char* kErrorUnauthorized = "unauthorized";    // 401 on the upgrade
-inline constexpr const char* kErrorForbidden = "forbidden";          // 403: not role driver
+inline constexpr const char* kErrorUnauthorized = "unauthorized";  // 401 on the upgrade
+inline constexpr const char* kErrorForbidden = "forbidden";        // 403: not role driver
 inline constexpr const char* kErrorInvalidOptions = "invalid_options";
 inline constexpr const char* kErrorArm = "arm_error";      // Describe() threw
 inline constexpr const char* kErrorInternal = "internal";  // a bug of the SDK, caught

@@ -19,8 +19,8 @@ enum class DriverEventKind {
   kDispatchAccepted,   // a dispatch passed the arm's checks; the run starts
   kDispatchRefused,    // a dispatch was refused (code)
   kExecutionFinished,  // the report was sent
-  kExecutionFailed,    // `failed` was sent (the arm's failure, an abort, a stop)
-  kExecutionStopped,   // the connection dropped mid-run: the arm was stopped, nothing sent
+  kExecutionFailed,    // `failed` was sent (the arm's failure, Stop())
+  kExecutionStopped,   // the daemon's abort or a dropped connection stopped the arm; nothing sent
   kIgnoredMessage,     // a daemon message that did not parse or did not fit the state
   kWarning,            // anything else worth a line (telemetry dropped, an invalid batch)
 };
