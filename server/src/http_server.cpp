@@ -357,6 +357,9 @@ void HttpServer::Impl::Accept() {
           // EMFILE and the like: say so and keep accepting after a pause-free retry.
           spdlog::warn("accept: {}", ec.message());
         } else {
+          // Answers and SSE events are small writes that must go out now, not wait for an ACK.
+          beast::error_code ignored;
+          socket.set_option(tcp::no_delay(true), ignored);
           const bool over = self->connections.load() >= self->options.max_connections;
           std::make_shared<Session>(std::move(socket), self, over)->Start();
         }
