@@ -2,7 +2,8 @@
 # The main job: set up, build, start the daemon springtuned on 127.0.0.1:8080 with its embedded
 # store (out/daemon/), submit the paper's examples through the client (`springtune submit
 # --wait`), and print each result's springs and indices (the full result documents go to out/).
-# The daemon is stopped (SIGTERM) at the end. SPRINGTUNE_LISTEN picks another address.
+# The daemon is stopped (SIGTERM) at the end, unless SPRINGTUNE_KEEP=1 keeps it serving (and
+# its dashboard at http://ADDRESS/) until Ctrl-C. SPRINGTUNE_LISTEN picks another address.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -20,6 +21,12 @@ for _ in $(seq 100); do
 done
 cat out/daemon/address
 ./build/client/springtune health --server "$server"
+# The dashboard is served from the build tree; say so, or why not.
+if curl -fsS -o /dev/null "$server/"; then
+  echo "dashboard: $server/ ($(curl -fsS "$server/assets/examples/index.json" | grep -c '"file"') examples)"
+else
+  echo "dashboard: not served ($(curl -sS "$server/"))"
+fi
 
 for task in examples/*.json; do
   name=$(basename "$task" .json)
@@ -54,5 +61,11 @@ echo "== the daemon's last jobs (springtune list, newest first)"
 import datetime, json, sys
 for j in json.load(open(sys.argv[1]))["jobs"]:
     t = datetime.datetime.fromtimestamp(j["created_ms"] / 1000).strftime("%H:%M:%S")
-    print(f"   {j['id']}  {j['status']:<10} submitted {t}")
+    saved = "" if j.get("savings_vs_rigid") is None else f"{100 * j['savings_vs_rigid']:.1f} % saved"
+    print(f"   {j['id'][:12]}  {j['status']:<10} {t}  {j['index']} {j['trajectory']:<8} {saved:>13}"
+          f"  {(j['name'] or '')[:44]}")
 PY
+if [ "${SPRINGTUNE_KEEP:-0}" = 1 ]; then
+  echo "== springtuned keeps serving on $server (dashboard: $server/); Ctrl-C stops it"
+  wait $daemon || true
+fi

@@ -8,7 +8,13 @@ packages=(
   build-essential cmake pkg-config ca-certificates
   libeigen3-dev coinor-libipopt-dev libboost-dev nlohmann-json3-dev libspdlog-dev
   libsqlite3-dev libgtest-dev clang-tidy clang-format git python3 python3-scipy curl wrk
+  chromium
 )
+# Node.js and npm build the dashboard's assets; Debian's packages unless a Node.js is already
+# there (NodeSource's bundles npm, and Debian's npm would conflict with it).
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  packages+=(nodejs npm)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -18,6 +24,16 @@ if [ ${#missing[@]} -gt 0 ]; then
   export DEBIAN_FRONTEND=noninteractive
   apt-get update -q
   apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+# The dashboard's npm packages (server/dashboard/package-lock.json: uPlot, and playwright-core
+# for the browser tests), installed again only when the lock file changed.
+dashboard=server/dashboard
+lock_hash="$(sha256sum "$dashboard/package-lock.json" | cut -d' ' -f1)"
+if [ "$(cat "$dashboard/node_modules/.springtune-lock" 2>/dev/null)" != "$lock_hash" ]; then
+  echo "setup: npm ci in $dashboard"
+  (cd "$dashboard" && npm ci --no-audit --no-fund)
+  echo "$lock_hash" > "$dashboard/node_modules/.springtune-lock"
 fi
 
 build_type="${SPRINGTUNE_BUILD_TYPE:-Release}"

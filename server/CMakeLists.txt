@@ -9,7 +9,7 @@ target_link_libraries(springtune_server_store PUBLIC SQLite::SQLite3)
 
 # The pure router: HTTP request -> response over the store, no sockets (router.hpp), and the
 # driver registry it dispatches through (driver_hub.hpp: no sockets either).
-add_library(springtune_server_router src/router.cpp src/driver_hub.cpp)
+add_library(springtune_server_router src/router.cpp src/driver_hub.cpp src/static_assets.cpp)
 add_library(springtune::server_router ALIAS springtune_server_router)
 target_link_libraries(springtune_server_router PUBLIC springtune::server_store springtune::proto
   PRIVATE spdlog::spdlog Threads::Threads)
@@ -36,3 +36,33 @@ add_dependencies(springtuned springtune-worker)
 add_executable(springtune-worker src/worker_main.cpp)
 target_link_libraries(springtune-worker PRIVATE springtune::proto Threads::Threads)
 install(TARGETS springtuned springtune-worker RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The dashboard (dashboard/README.md): assembled into build/server/dashboard, where springtuned
+# finds it beside itself, and installed in share/springtune/dashboard. It needs the npm packages
+# of dashboard/package-lock.json (`npm ci` there; scripts/setup.sh does it).
+option(SPRINGTUNE_DASHBOARD "assemble and install the browser dashboard (needs npm ci)" ON)
+if(SPRINGTUNE_DASHBOARD)
+  set(uplot "${CMAKE_CURRENT_SOURCE_DIR}/dashboard/node_modules/uplot")
+  if(NOT EXISTS "${uplot}/dist/uPlot.esm.js")
+    message(FATAL_ERROR "the dashboard needs its npm packages: run `npm ci` in "
+      "${CMAKE_CURRENT_SOURCE_DIR}/dashboard (scripts/setup.sh does), or configure with "
+      "-DSPRINGTUNE_DASHBOARD=OFF to build without it")
+  endif()
+  file(GLOB_RECURSE dashboard_sources CONFIGURE_DEPENDS
+    "${CMAKE_CURRENT_SOURCE_DIR}/dashboard/src/*")
+  file(GLOB dashboard_examples CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/examples/*.json")
+  set(dashboard_out "${CMAKE_CURRENT_BINARY_DIR}/dashboard")
+  add_custom_command(
+    OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/dashboard.stamp"
+    COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/dashboard/src
+            -DOUT=${dashboard_out} -DUPLOT=${uplot} -DEXAMPLES=${PROJECT_SOURCE_DIR}/examples
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/assemble.cmake
+    COMMAND ${CMAKE_COMMAND} -E touch "${CMAKE_CURRENT_BINARY_DIR}/dashboard.stamp"
+    DEPENDS ${dashboard_sources} ${dashboard_examples}
+            "${CMAKE_CURRENT_SOURCE_DIR}/dashboard/assemble.cmake"
+            "${uplot}/dist/uPlot.esm.js" "${CMAKE_CURRENT_SOURCE_DIR}/dashboard/package-lock.json"
+    COMMENT "Assembling the dashboard")
+  add_custom_target(dashboard ALL DEPENDS "${CMAKE_CURRENT_BINARY_DIR}/dashboard.stamp")
+  add_dependencies(springtuned dashboard)
+  install(DIRECTORY "${dashboard_out}/" DESTINATION "${CMAKE_INSTALL_DATADIR}/springtune/dashboard")
+endif()

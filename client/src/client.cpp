@@ -330,8 +330,15 @@ Outcome<json> Client::Drivers() {
 
 Outcome<WatchSummary> Client::Watch(std::string_view id, const WatchHandler& on_event) {
   if (id.empty()) return Invalid("the job id is empty");
-  const detail::Request request = impl_->MakeRequest(
-      http::verb::get, "/v1/jobs/" + PercentEncode(id) + "/events", "text/event-stream");
+  return Follow("/v1/jobs/" + PercentEncode(id) + "/events", on_event);
+}
+
+Outcome<WatchSummary> Client::WatchAll(const WatchHandler& on_event) {
+  return Follow("/v1/events", on_event);
+}
+
+Outcome<WatchSummary> Client::Follow(const std::string& target, const WatchHandler& on_event) {
+  const detail::Request request = impl_->MakeRequest(http::verb::get, target, "text/event-stream");
   WatchSummary summary;
   SseParser parser;
   SseParser::Status status = SseParser::Status::kOk;

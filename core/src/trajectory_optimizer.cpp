@@ -410,8 +410,9 @@ class Optimizer {
       const double start_value = std::fabs(start_objective);
       settings.objective_scale = start_value > 0.0 ? 1.0 / start_value : 1.0;
       settings.on_iteration = [&](int iter, double f, double inf) {
+        const IterationInfo info{H, total_iterations_ + iter, f, inf};
+        if (history_.size() < OptimizeSummary::kMaxHistory) history_.push_back(info);
         if (!options_.on_iteration) return true;
-        IterationInfo info{H, total_iterations_ + iter, f, inf};
         return options_.on_iteration(info);
       };
       const NlpOutcome out = internal::SolveWithIpopt(nlp, y0, settings);
@@ -455,6 +456,7 @@ class Optimizer {
   double scaling_power_ = 2.0;
   bool derivative_test_ = false;
   int derivative_errors_ = -1;
+  std::vector<IterationInfo> history_;
 
  private:
   const ArmModel& arm_;
@@ -617,8 +619,10 @@ OptimizeResult OptimizeTrajectory(const ArmModel& arm, const Actuation& act, Cos
   OptimizeResult result;
   OptimizeSummary& sum = result.summary;
   int* derivative_errors = nullptr;  // set once the optimiser exists (early exits check none)
+  std::vector<IterationInfo>* history = nullptr;
   auto finish = [&]() -> OptimizeResult {
     if (derivative_errors) sum.derivative_errors = *derivative_errors;
+    if (history) sum.history = std::move(*history);
     sum.time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     return result;
   };
@@ -643,6 +647,7 @@ OptimizeResult OptimizeTrajectory(const ArmModel& arm, const Actuation& act, Cos
   Optimizer opt(arm, act, index, task, wps, options, deadline);
   opt.derivative_test_ = options.check_derivatives;
   derivative_errors = &opt.derivative_errors_;
+  history = &opt.history_;
 
   // The best sinusoid through the waypoints: the start, and the comparison the paper makes.
   Stage best = opt.Run(1, nullptr);

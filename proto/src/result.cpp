@@ -138,6 +138,16 @@ void AddOptimizeOutcome(const Task& task, const StiffnessSolution& solution,
 
   json by_harmonics = json::array();
   for (double j : summary.objective_by_harmonics) by_harmonics.push_back(NumberOrNull(j));
+  json history = {{"harmonics", json::array()},
+                  {"iteration", json::array()},
+                  {"objective", json::array()},
+                  {"infeasibility", json::array()}};
+  for (const IterationInfo& i : summary.history) {
+    history["harmonics"].push_back(i.harmonics);
+    history["iteration"].push_back(i.iteration);
+    history["objective"].push_back(NumberOrNull(i.objective));
+    history["infeasibility"].push_back(NumberOrNull(i.infeasibility));
+  }
   (*doc)["solver"] = {
       {"status", ToString(summary.status)},
       {"iterations", summary.iterations},
@@ -149,6 +159,7 @@ void AddOptimizeOutcome(const Task& task, const StiffnessSolution& solution,
       {"sinusoid_objective",
        result.has_sinusoid ? NumberOrNull(summary.sinusoid_objective) : json(nullptr)},
       {"objective_by_harmonics", std::move(by_harmonics)},
+      {"history", std::move(history)},
       {"message", detail::SanitizeUtf8(summary.message)},
       {"notes", std::move(notes)}};
   (*doc)["fourier"] = FourierDocument(result.trajectory);

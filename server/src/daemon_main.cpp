@@ -17,6 +17,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -27,6 +28,7 @@
 #include "springtune/server/job_store.hpp"
 #include "springtune/server/metrics.hpp"
 #include "springtune/server/router.hpp"
+#include "springtune/server/static_assets.hpp"
 #include "springtune/server/worker_pool.hpp"
 
 #ifndef SPRINGTUNE_VERSION
@@ -47,6 +49,7 @@ using springtune::server::Metrics;
 using springtune::server::OpenSqliteJobStore;
 using springtune::server::Router;
 using springtune::server::RouterConfig;
+using springtune::server::StaticAssets;
 using springtune::server::TokenTable;
 using springtune::server::WorkerPool;
 using springtune::server::WorkerPoolOptions;
@@ -80,6 +83,9 @@ std::vector<Flag> Flags() {
       {"grace", "SECONDS", "30", "on SIGTERM, time running solves get to finish"},
       {"worker", "PATH", "", "the springtune-worker executable (default: beside springtuned)"},
       {"heartbeat", "SECONDS", "2", "interval asked of arm drivers; 3 missed drop a driver"},
+      {"dashboard", "DIR", "",
+       "the dashboard's files, served at / (default: ../share/springtune/dashboard beside "
+       "springtuned, then dashboard/ beside it; `none`: serve none)"},
   };
 }
 
@@ -130,6 +136,33 @@ double Seconds(const std::map<std::string, std::string>& v, const std::string& n
   } catch (const std::exception&) {
   }
   Die("--" + name + " must be a number of seconds in (0, 604800], not \"" + text + "\"");
+}
+
+// The dashboard: the folder --dashboard names (an error when it cannot be served), else the
+// install's or the build tree's beside the executable, else none (a warning: the API runs on).
+std::optional<StaticAssets> LoadDashboard(const std::string& flag) {
+  std::string error;
+  if (flag == "none") return std::nullopt;
+  if (!flag.empty()) {
+    auto assets = StaticAssets::Load(flag, &error);
+    if (!assets) Die("--dashboard " + error);
+    return assets;
+  }
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path bin = self.parent_path();
+    for (const fs::path& dir :
+         {bin / ".." / "share" / "springtune" / "dashboard", bin / "dashboard"}) {
+      if (!fs::exists(dir / "index.html", ec)) continue;
+      auto assets = StaticAssets::Load(dir.string(), &error);
+      if (assets) return assets;
+      spdlog::warn("dashboard {}: {}", dir.string(), error);
+    }
+  }
+  spdlog::warn("no dashboard found beside {}: / answers 404 (pass --dashboard DIR)",
+               ec ? "springtuned" : self.string());
+  return std::nullopt;
 }
 
 std::string DefaultWorker() {
@@ -213,6 +246,12 @@ int main(int argc, char** argv) {
         " without --tokens: an open daemon binds loopback only (127.0.0.1 or ::1)");
   }
   router_config.max_queued = static_cast<std::size_t>(Integer(v, "max-queued", 1, 100000000));
+  const std::optional<StaticAssets> dashboard = LoadDashboard(v["dashboard"]);
+  if (dashboard) {
+    router_config.dashboard = &*dashboard;
+    spdlog::info("dashboard: {} file(s), {} bytes from {}", dashboard->files(), dashboard->bytes(),
+                 dashboard->root());
+  }
 
   HttpServerOptions http_options;
   http_options.max_body = static_cast<std::size_t>(Integer(v, "max-body", 1024, 1L << 30));
@@ -260,11 +299,14 @@ int main(int argc, char** argv) {
   DriverHub drivers(*store, hub_options);
   router_config.drivers = &drivers;
   WorkerPool pool(*store, events, metrics, pool_options);
-  router_config.hooks.submitted = [&pool](const std::string&) { pool.Wake(); };
+  router_config.hooks.submitted = [&pool, &events](const std::string& id) {
+    events.Publish(id, "state", R"({"id":")" + id + R"(","status":"queued"})");
+    pool.Wake();
+  };
   router_config.hooks.cancelled = [&pool, &events](const std::string& id) {
     spdlog::info("job {} cancelled", id);
     pool.Cancel(id);
-    events.Publish(id, "state", R"({"id": ")" + id + R"(", "status": "cancelled"})");
+    events.Publish(id, "state", R"({"id":")" + id + R"(","status":"cancelled"})");
   };
   router_config.hooks.metrics = [&metrics, &store, &pool] {
     return metrics.Render(*store, pool.size());

@@ -180,7 +180,8 @@ class Session : public std::enable_shared_from_this<Session> {
       spdlog::error("request {} {}: {}", request.method, request.target, e.what());
       response = ErrorResponse(500, "internal", std::string("the daemon failed: ") + e.what());
     }
-    if (!response.stream_job.empty()) return StartStream(request, response);
+    if (!response.stream_job.empty()) return StartStream(request, response.stream_job);
+    if (response.stream_all) return StartStream(request, JobEvents::kAllJobs);
     if (response.upgrade_driver && server_->drivers != nullptr &&
         beast::websocket::is_upgrade(req)) {
       Log(server_->NextRequestId(), request.method, request.target, 101);
@@ -197,7 +198,7 @@ class Session : public std::enable_shared_from_this<Session> {
     res->result(static_cast<unsigned>(r.status));
     res->version(11);
     res->set(http::field::server, "springtuned");
-    res->set(http::field::content_type, r.content_type);
+    if (!r.content_type.empty()) res->set(http::field::content_type, r.content_type);
     res->set("X-Request-Id", id);
     for (const auto& [name, value] : r.headers) res->set(name, value);
     res->body() = std::move(r.body);
@@ -242,8 +243,10 @@ class Session : public std::enable_shared_from_this<Session> {
   }
 
   // --- Server-Sent Events --------------------------------------------------------------------
-  void StartStream(const HttpRequest& request, const HttpResponse& response) {
-    const std::string job = response.stream_job;
+  // One job's events (ending after its final state), or with kAllJobs every job's state
+  // changes (never ending; it opens with an `event: ready`).
+  void StartStream(const HttpRequest& request, const std::string& job) {
+    all_jobs_ = job == JobEvents::kAllJobs;
     auto executor = stream_.get_executor();
     std::weak_ptr<Session> weak = shared_from_this();
     // Subscribe before the snapshot, so that no change between the two is lost.
@@ -253,7 +256,8 @@ class Session : public std::enable_shared_from_this<Session> {
             if (auto self = weak.lock()) self->Push(event, data);
           });
         });
-    const auto snapshot = server_->router.StateEventOf(job);
+    const auto snapshot =
+        all_jobs_ ? std::optional<std::string>("{}") : server_->router.StateEventOf(job);
     const std::string id = server_->NextRequestId();
     Log(id, request.method, request.target, snapshot ? 200 : 404);
     if (!snapshot) {
@@ -278,13 +282,13 @@ class Session : public std::enable_shared_from_this<Session> {
                                self->ScheduleKeepAlive();
                                self->WriteNext();
                              });
-    Push("state", *snapshot);
+    Push(all_jobs_ ? "ready" : "state", *snapshot);
   }
 
   void Push(const std::string& event, const std::string& data) {
     if (ending_) return;  // the final state went out: later duplicates are dropped
     outbox_.push_back(SseFrame(event, data));
-    if (IsFinalStateEvent(event, data)) ending_ = true;
+    if (!all_jobs_ && IsFinalStateEvent(event, data)) ending_ = true;
     WriteNext();
   }
 
@@ -343,6 +347,7 @@ class Session : public std::enable_shared_from_this<Session> {
   std::optional<http::response_serializer<http::empty_body>> sse_serializer_;
   std::deque<std::string> outbox_;
   bool writing_ = false;
+  bool all_jobs_ = false;
   bool ending_ = false;
   bool closed_ = false;
 };

@@ -18,6 +18,9 @@ void JobEvents::Publish(const std::string& job, const std::string& event, const 
   std::lock_guard<std::mutex> lock(mutex_);
   const auto [begin, end] = listeners_.equal_range(job);
   for (auto it = begin; it != end; ++it) it->second.second(event, data);
+  if (event != "state") return;  // the list follows states, not every solver iteration
+  const auto [all_begin, all_end] = listeners_.equal_range(kAllJobs);
+  for (auto it = all_begin; it != all_end; ++it) it->second.second(event, data);
 }
 
 std::size_t JobEvents::Subscribers() const {

@@ -13,6 +13,20 @@ namespace {
 
 using nlohmann::json;
 
+const char* ToString(Role role) {
+  switch (role) {
+    case Role::kSubmit:
+      return "submit";
+    case Role::kRead:
+      return "read";
+    case Role::kDriver:
+      return "driver";
+    case Role::kAdmin:
+      return "admin";
+  }
+  return "read";
+}
+
 std::optional<Role> RoleFromString(const std::string& s) {
   if (s == "submit") return Role::kSubmit;
   if (s == "read") return Role::kRead;
@@ -38,6 +52,13 @@ HttpResponse Json(int status, const json& body) {
   r.status = status;
   r.body = body.dump(-1, ' ', false, json::error_handler_t::replace);
   return r;
+}
+
+// Stored JSON text as a value; null when empty (or, never expected, not JSON).
+json JsonOrNull(const std::string& text) {
+  if (text.empty()) return nullptr;
+  json value = json::parse(text, nullptr, false);
+  return value.is_discarded() ? json() : value;
 }
 
 json ErrorOf(const JobRecord& job) {
@@ -178,6 +199,19 @@ HttpResponse Router::Route(const HttpRequest& request) {
     if (request.method != "GET") return not_allowed("GET");
     HttpResponse r;
     r.body = proto::OpenApiDocument();
+    return r;
+  }
+  // The dashboard: its files hold no data, so they need no token (the page asks for one).
+  if (path == "/" || path == "/index.html" || path.rfind("/assets/", 0) == 0) {
+    if (request.method != "GET") return not_allowed("GET");
+    return ServeAsset(request, path);
+  }
+  if (path == "/v1/whoami") return request.method == "GET" ? WhoAmI(request) : not_allowed("GET");
+  if (path == "/v1/events") {
+    if (request.method != "GET") return not_allowed("GET");
+    if (auto denied = Authorize(request, path, Role::kRead)) return *denied;
+    HttpResponse r;
+    r.stream_all = true;
     return r;
   }
   if (path == "/metrics") {
@@ -347,6 +381,52 @@ std::optional<std::string> Router::StateEventOf(const std::string& id) {
   return data.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
+HttpResponse Router::WhoAmI(const HttpRequest& request) const {
+  if (!config_.tokens) return Json(200, {{"auth", false}, {"roles", {"admin"}}});
+  // Any known token may ask, whatever its roles: Authorize for kAdmin would 403 the others.
+  const auto auth = request.headers.find("authorization");
+  const std::string prefix = "Bearer ";
+  const std::set<Role> roles = auth == request.headers.end() || auth->second.rfind(prefix, 0) != 0
+                                   ? std::set<Role>{}
+                                   : config_.tokens->RolesOf(auth->second.substr(prefix.size()));
+  if (roles.empty()) {
+    if (auto denied = Authorize(request, "/v1/whoami", Role::kRead)) return *denied;
+  }
+  json names = json::array();
+  for (const Role role : roles) names.push_back(ToString(role));
+  return Json(200, {{"auth", true}, {"roles", names}});
+}
+
+HttpResponse Router::ServeAsset(const HttpRequest& request, const std::string& path) const {
+  if (config_.dashboard == nullptr) {
+    return ErrorResponse(404, "not_found",
+                         "this daemon serves no dashboard: build it (scripts/setup.sh installs "
+                         "its npm packages) or pass --dashboard DIR");
+  }
+  const StaticAsset* asset = config_.dashboard->Find(path == "/" ? "/index.html" : path);
+  if (asset == nullptr) return ErrorResponse(404, "not_found", "no such file: " + path);
+  HttpResponse r;
+  // Revalidated on every load (the names carry no hash), answered 304 when unchanged.
+  r.headers.emplace_back("ETag", asset->etag);
+  r.headers.emplace_back("Cache-Control", "no-cache");
+  r.headers.emplace_back("X-Content-Type-Options", "nosniff");
+  if (asset->content_type.rfind("text/html", 0) == 0) {
+    r.headers.emplace_back("Content-Security-Policy",
+                           "default-src 'self'; img-src 'self' data: blob:; "
+                           "style-src 'self' 'unsafe-inline'; frame-ancestors 'none'");
+    r.headers.emplace_back("Referrer-Policy", "no-referrer");
+  }
+  const auto match = request.headers.find("if-none-match");
+  if (match != request.headers.end() && match->second == asset->etag) {
+    r.status = 304;
+    r.content_type.clear();
+    return r;
+  }
+  r.content_type = asset->content_type;
+  r.body = asset->body;
+  return r;
+}
+
 HttpResponse Router::Health() {
   if (draining_) return Json(503, {{"status", "draining"}});
   return Json(200, {{"status", "ok"},
@@ -428,11 +508,23 @@ HttpResponse Router::ListJobs(const std::map<std::string, std::string>& query) {
     }
   }
   const auto before = query.find("before");
-  const std::vector<JobRecord> list =
+  const std::vector<JobSummary> list =
       store_.List(limit, before == query.end() ? "" : before->second);
   json jobs = json::array();
-  for (const JobRecord& j : list) {
-    jobs.push_back({{"id", j.id}, {"status", ToString(j.state)}, {"created_ms", j.created_ms}});
+  auto text_or_null = [](const std::string& s) { return s.empty() ? json() : json(s); };
+  for (const JobSummary& j : list) {
+    json item = {{"id", j.id},
+                 {"status", ToString(j.state)},
+                 {"created_ms", j.created_ms},
+                 {"name", text_or_null(j.name)},
+                 {"index", text_or_null(j.index)},
+                 {"actuator", text_or_null(j.actuator)},
+                 {"trajectory", text_or_null(j.trajectory)},
+                 {"savings_vs_rigid", j.savings_vs_rigid ? json(*j.savings_vs_rigid) : json()},
+                 {"stiffness", JsonOrNull(j.stiffness)}};
+    if (j.started_ms) item["started_ms"] = j.started_ms;
+    if (j.finished_ms) item["finished_ms"] = j.finished_ms;
+    jobs.push_back(std::move(item));
   }
   json body = {{"jobs", jobs}};
   if (static_cast<int>(list.size()) == limit) body["next"] = list.back().id;

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -65,6 +66,10 @@ class Statement {
     return t ? std::string(reinterpret_cast<const char*>(t)) : std::string();
   }
   std::int64_t Int(int col) const { return sqlite3_column_int64(stmt_, col); }
+  std::optional<double> Double(int col) const {
+    if (sqlite3_column_type(stmt_, col) == SQLITE_NULL) return std::nullopt;
+    return sqlite3_column_double(stmt_, col);
+  }
 
  private:
   sqlite3* db_;
@@ -74,6 +79,20 @@ class Statement {
 constexpr const char* kColumns =
     "id, state, task, progress, result, error, idempotency_key, attempts, created_ms, "
     "started_ms, finished_ms";
+
+// The list's columns: a few members read out of the stored documents (text the daemon wrote
+// after validation, but guarded by json_valid all the same: a list never fails on one row).
+constexpr const char* kSummaryColumns =
+    "SELECT id, state, attempts, created_ms, started_ms, finished_ms,"
+    " CASE WHEN json_valid(task) THEN json_extract(task, '$.name') END,"
+    " CASE WHEN json_valid(task) THEN json_extract(task, '$.index') END,"
+    " CASE WHEN json_valid(task) THEN json_extract(task, '$.actuator.type') END,"
+    " CASE WHEN NOT json_valid(task) THEN NULL"
+    "   WHEN json_type(task, '$.trajectory.optimize') IS NOT NULL THEN 'optimize'"
+    "   WHEN json_type(task, '$.trajectory.samples') IS NOT NULL THEN 'samples'"
+    "   WHEN json_type(task, '$.trajectory.fourier') IS NOT NULL THEN 'fourier' END,"
+    " CASE WHEN json_valid(result) THEN json_extract(result, '$.savings_vs_rigid') END,"
+    " CASE WHEN json_valid(result) THEN json_extract(result, '$.stiffness') END";
 
 JobRecord ReadRecord(const Statement& s) {
   JobRecord r;
@@ -208,17 +227,32 @@ class SqliteJobStore : public JobStore {
     return ReadRecord(s);
   }
 
-  std::vector<JobRecord> List(int limit, const std::string& before) override {
+  std::vector<JobSummary> List(int limit, const std::string& before) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    std::vector<JobRecord> out;
+    std::vector<JobSummary> out;
     const std::string cut =
         before.empty() ? "" : " WHERE seq < (SELECT seq FROM jobs WHERE id = ?2)";
-    Statement s(db_, (std::string("SELECT ") + kColumns + " FROM jobs" + cut +
-                      " ORDER BY seq DESC LIMIT ?1")
-                         .c_str());
+    Statement s(db_,
+                (std::string(kSummaryColumns) + " FROM jobs" + cut + " ORDER BY seq DESC LIMIT ?1")
+                    .c_str());
     s.Bind(1, static_cast<std::int64_t>(limit));
     if (!before.empty()) s.Bind(2, before);
-    while (s.Step()) out.push_back(ReadRecord(s));
+    while (s.Step()) {
+      JobSummary j;
+      j.id = s.Text(0);
+      j.state = JobStateFromString(s.Text(1)).value_or(JobState::kFailed);
+      j.attempts = static_cast<int>(s.Int(2));
+      j.created_ms = s.Int(3);
+      j.started_ms = s.Int(4);
+      j.finished_ms = s.Int(5);
+      j.name = s.Text(6);
+      j.index = s.Text(7);
+      j.actuator = s.Text(8);
+      j.trajectory = s.Text(9);
+      j.savings_vs_rigid = s.Double(10);
+      j.stiffness = s.Text(11);
+      out.push_back(std::move(j));
+    }
     return out;
   }
 

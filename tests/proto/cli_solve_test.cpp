@@ -167,6 +167,11 @@ void ExpectOptimizeParts(const json& task, const json& result) {
   EXPECT_GE(solver["harmonics"].get<int>(), 1);
   EXPECT_LE(solver["constraint_violation"].get<double>(), 1e-6);
   EXPECT_TRUE(solver["objective_by_harmonics"].is_array());
+  // Every Ipopt iteration, for the dashboard's plot of the solve after the fact.
+  const json& history = solver["history"];
+  ASSERT_EQ(history["iteration"].size(), history["objective"].size());
+  EXPECT_EQ(history["iteration"].size(), history["harmonics"].size());
+  EXPECT_GE(history["iteration"].size(), solver["iterations"].get<std::size_t>());
   EXPECT_TRUE(solver["message"].is_string());
   EXPECT_TRUE(solver["notes"].is_array());
   // The optimiser's objective is the index of the whole arm at the optimal springs, on the

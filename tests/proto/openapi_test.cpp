@@ -479,12 +479,15 @@ TEST(OpenApiDocumentTest, EveryStatusCodeOfApiMd) {
 
 TEST(OpenApiDocumentTest, SecurityHeadersParametersAndMediaTypes) {
   const json& paths = Document().at("paths");
-  // No token on these two; every other call inherits bearerAuth and answers 401 and 403.
-  EXPECT_EQ(paths.at("/healthz").at("get").at("security"), json::array());
-  EXPECT_EQ(paths.at("/v1/openapi.json").at("get").at("security"), json::array());
+  // No token on these (the dashboard's files hold no data); every other call inherits
+  // bearerAuth and answers 401 and 403.
+  const std::set<std::string> open = {"/healthz", "/v1/openapi.json", "/", "/assets/{file}"};
+  for (const std::string& path : open) {
+    EXPECT_EQ(paths.at(path).at("get").at("security"), json::array()) << path;
+  }
   for (const auto& [path, item] : paths.items()) {
     for (const auto& [method, operation] : item.items()) {
-      if (method == "parameters" || path == "/healthz" || path == "/v1/openapi.json") continue;
+      if (method == "parameters" || open.count(path)) continue;
       EXPECT_FALSE(operation.contains("security")) << method << " " << path;
       EXPECT_TRUE(operation.at("responses").contains("401")) << method << " " << path;
     }
@@ -933,11 +936,26 @@ TEST(OpenApiJobSchemaTest, DocumentsOfApiMdValidate) {
   failed["error"] = {{"code", "worker_crashed"}, {"message", "the worker died (signal 9)"}};
   EXPECT_EQ(checker.CheckComponent("Job", failed), "");
   EXPECT_EQ(checker.CheckComponent("JobRef", {{"id", id}, {"status", "cancelled"}}), "");
-  EXPECT_EQ(
-      checker.CheckComponent(
-          "JobList", {{"jobs", {{{"id", id}, {"status", "queued"}, {"created_ms", 1700000000000}}}},
-                      {"next", id}}),
-      "");
+  const json listed = {{"id", id},
+                       {"status", "succeeded"},
+                       {"created_ms", 1700000000000},
+                       {"started_ms", 1700000000100},
+                       {"finished_ms", 1700000000200},
+                       {"name", "Table III"},
+                       {"index", "J2"},
+                       {"actuator", "sea"},
+                       {"trajectory", "optimize"},
+                       {"savings_vs_rigid", 0.61},
+                       {"stiffness", {0.157, nullptr}}};
+  EXPECT_EQ(checker.CheckComponent("JobList", {{"jobs", {listed}}, {"next", id}}), "");
+  json fresh = listed;
+  fresh["status"] = "queued";
+  fresh.erase("started_ms");
+  fresh.erase("finished_ms");
+  for (const char* key : {"name", "savings_vs_rigid", "stiffness"}) fresh[key] = nullptr;
+  EXPECT_EQ(checker.CheckComponent("JobList", {{"jobs", {fresh}}}), "");
+  fresh.erase("trajectory");
+  EXPECT_NE(checker.CheckComponent("JobList", {{"jobs", {fresh}}}), "");
   EXPECT_EQ(checker.CheckComponent("StateEvent", {{"id", id}, {"status", "succeeded"}}), "");
   EXPECT_EQ(checker.CheckComponent("Health", {{"status", "ok"}, {"workers", 2}, {"queued", 0}}),
             "");

@@ -20,3 +20,6 @@ target_compile_definitions(server_daemon_cli_test PRIVATE
   SPRINGTUNED="$<TARGET_FILE:springtuned>" SPRINGTUNE_CLI="$<TARGET_FILE:springtune>")
 add_dependencies(server_daemon_cli_test springtuned springtune-worker springtune)
 springtune_add_test(server_driver_hub_test SOURCES driver_hub_test.cpp LIBS springtune::server)
+# What the dashboard asks of the router and the event fan-out (issue 6), without sockets.
+springtune_add_test(server_router_dashboard_test SOURCES router_dashboard_test.cpp
+  LIBS springtune::server)

@@ -290,6 +290,40 @@ TEST_F(DaemonTest, TheEventStreamCarriesStatesAndSolverIterations) {
   EXPECT_EQ(late, std::vector<std::string>{"state:succeeded"});
 }
 
+TEST_F(DaemonTest, TheAllJobsStreamFollowsEveryJobFromQueuedToFinal) {
+  const std::string url = Start({"--workers", "1"});
+  auto watcher = Connect(url);
+  auto submitter = Connect(url);
+  std::map<std::string, std::vector<std::string>> states;
+  std::vector<std::string> ids;
+  bool ready = false;
+  const auto w = watcher.WatchAll([&](const std::string& event, const json& data) {
+    if (event == "ready") {
+      ready = true;
+      // Submitted only now, on another connection: the stream must hear of them.
+      ids.push_back(submitter.Submit(Example("table2_sea_j2.json"))->id);
+      ids.push_back(submitter.Submit(Example("pea_vertical.json"))->id);
+      return true;
+    }
+    if (event == "state") states[data["id"].get<std::string>()].push_back(data["status"]);
+    const auto done = [&](const std::string& id) {
+      return !states[id].empty() && states[id].back() == "succeeded";
+    };
+    return !(ids.size() == 2 && done(ids[0]) && done(ids[1]));
+  });
+  ASSERT_TRUE(w) << w.error().message;
+  EXPECT_TRUE(ready);
+  EXPECT_TRUE(w->stopped);  // the stream itself goes on
+  ASSERT_EQ(ids.size(), 2u);
+  const std::vector<std::string> path = {"queued", "running", "succeeded"};
+  EXPECT_EQ(states[ids[0]], path);
+  EXPECT_EQ(states[ids[1]], path);
+  // The list tells the dashboard what each job was and what it saved.
+  const auto list = submitter.List();
+  ASSERT_TRUE(list) << list.error().message;
+  ASSERT_EQ(list->jobs.size(), 2u);
+}
+
 TEST_F(DaemonTest, KillingTheDaemonMidSolveLosesNoAcceptedJob) {
   std::string url = Start({"--workers", "1"});
   std::vector<std::string> ids;

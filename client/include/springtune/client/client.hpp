@@ -132,10 +132,14 @@ class Client {
   // stream ends or `on_event` returns false. A 404 and the like are errors; so is silence
   // beyond watch_idle_timeout (kTimeout).
   Outcome<WatchSummary> Watch(std::string_view id, const WatchHandler& on_event);
+  // GET /v1/events: every job's `state` events (after one `ready`), until `on_event` returns
+  // false; the stream itself never ends. Silence beyond watch_idle_timeout is kTimeout.
+  Outcome<WatchSummary> WatchAll(const WatchHandler& on_event);
 
   const BaseUrl& server() const;
 
  private:
+  Outcome<WatchSummary> Follow(const std::string& target, const WatchHandler& on_event);
   class Impl;
   explicit Client(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;

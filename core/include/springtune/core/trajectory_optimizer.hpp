@@ -16,6 +16,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <functional>
 #include <optional>
 #include <string>
@@ -99,6 +100,10 @@ struct OptimizeSummary {
   double sinusoid_objective = 0.0;             // the same for the best sinusoid
   std::vector<double> objective_by_harmonics;  // entry h−1: the optimum with h harmonics
   int derivative_errors = -1;  // with check_derivatives: entries Ipopt's checker flagged
+  // Every Ipopt iteration over all harmonic counts, in order (at most kMaxHistory: a plot of
+  // the solve after the fact; on_iteration gives them live).
+  std::vector<IterationInfo> history;
+  static constexpr std::size_t kMaxHistory = 10000;
 
   bool usable() const;  // a trajectory that meets the constraints was found
   std::string BriefReport() const;

@@ -19,6 +19,9 @@ class JobEvents {
   // (post it to the session's executor), never block or call back into JobEvents.
   using Listener = std::function<void(const std::string& event, const std::string& data)>;
 
+  // Subscribed under this name, a listener gets every job's `state` events (GET /v1/events).
+  static constexpr const char* kAllJobs = "*";
+
   // Keeps the listener registered until the returned handle is destroyed.
   std::shared_ptr<void> Subscribe(const std::string& job, Listener listener);
   void Publish(const std::string& job, const std::string& event, const std::string& data);

@@ -35,6 +35,24 @@ struct JobRecord {
   std::int64_t finished_ms = 0;  // 0 until final
 };
 
+// A line of the job list: the record's state and times, and the few members of its documents
+// that a list shows (the dashboard's, GET /v1/jobs). The store reads them out of the stored
+// JSON text itself (SQLite's json_extract), so that a page of 50 jobs does not carry 50 results.
+struct JobSummary {
+  std::string id;
+  JobState state = JobState::kQueued;
+  int attempts = 0;
+  std::int64_t created_ms = 0;
+  std::int64_t started_ms = 0;
+  std::int64_t finished_ms = 0;
+  std::string name;                        // the task's name; empty when it has none
+  std::string index;                       // "J1", "J2" or "JT"
+  std::string actuator;                    // "sea" or "pea"
+  std::string trajectory;                  // "fourier", "samples" or "optimize"
+  std::optional<double> savings_vs_rigid;  // of the result, once succeeded
+  std::string stiffness;  // the result's stiffness array as JSON text, once succeeded
+};
+
 // A succeeded job's run on an arm (issue 5): dispatched → running → completed, or refused by
 // the driver, or aborted (the driver went away, or the daemon restarted during the run).
 enum class ExecutionState { kDispatched, kRunning, kCompleted, kRefused, kAborted };
@@ -68,7 +86,7 @@ class JobStore {
   virtual SubmitOutcome Submit(const std::string& task, const std::string& idempotency_key) = 0;
   virtual std::optional<JobRecord> Get(const std::string& id) = 0;
   // Newest first; `limit` jobs created before the job `before` (all when empty).
-  virtual std::vector<JobRecord> List(int limit, const std::string& before) = 0;
+  virtual std::vector<JobSummary> List(int limit, const std::string& before) = 0;
   // The oldest queued job, now running with one more attempt; nothing when the queue is empty.
   virtual std::optional<JobRecord> ClaimNext() = 0;
   virtual bool UpdateProgress(const std::string& id, const std::string& progress) = 0;

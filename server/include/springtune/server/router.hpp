@@ -18,6 +18,7 @@
 
 #include "springtune/server/driver_hub.hpp"
 #include "springtune/server/job_store.hpp"
+#include "springtune/server/static_assets.hpp"
 
 namespace springtune::server {
 
@@ -39,6 +40,9 @@ struct HttpResponse {
   // Set for an authorised GET /v1/drivers/connect upgrade: the session hands the connection
   // to a driver WebSocket session (DriverHub).
   bool upgrade_driver = false;
+  // Set for an authorised GET /v1/events: the session turns the connection into the stream of
+  // every job's state changes (the dashboard's live list).
+  bool stream_all = false;
 };
 
 enum class Role { kSubmit, kRead, kDriver, kAdmin };
@@ -69,6 +73,8 @@ struct RouterConfig {
   std::optional<TokenTable> tokens;  // none: open (loopback only)
   RouterHooks hooks;
   DriverHub* drivers = nullptr;  // none: the driver calls answer 503
+  // The dashboard's files, served at / and /assets/ without a token; none: 404 saying so.
+  const StaticAssets* dashboard = nullptr;
 };
 
 class Router {
@@ -88,6 +94,8 @@ class Router {
   HttpResponse Health();
   HttpResponse DispatchJob(const std::string& id, const HttpRequest& request);
   HttpResponse GetExecution(const std::string& id, bool telemetry);
+  HttpResponse WhoAmI(const HttpRequest& request) const;
+  HttpResponse ServeAsset(const HttpRequest& request, const std::string& path) const;
   // 401/403 as an error response, or nothing when the request may go on.
   std::optional<HttpResponse> Authorize(const HttpRequest& request, const std::string& path,
                                         Role needed) const;
