@@ -16,7 +16,7 @@ target_include_directories(springtune_client PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(springtune_client
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE Boost::headers Threads::Threads)
+  PRIVATE springtune::server_url Boost::headers Threads::Threads)
 
 # The commands, as a library so that tests/client can run them without a process; main.cpp
 # only dispatches.

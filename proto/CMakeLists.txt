@@ -28,6 +28,13 @@ const std::string& OpenApiDocument() {
 }  // namespace springtune::proto
 ]==])
 
+# The daemon's address as clients are given it (server_url.hpp): free of the rest of proto, so
+# that the client library and the driver SDK link it without core.
+add_library(springtune_server_url src/server_url.cpp)
+add_library(springtune::server_url ALIAS springtune_server_url)
+target_include_directories(springtune_server_url PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+
 add_library(springtune_proto
   src/error.cpp
   src/json_reader.cpp

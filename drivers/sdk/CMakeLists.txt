@@ -24,4 +24,4 @@ target_include_directories(springtune_driver_sdk PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(springtune_driver_sdk
   PUBLIC springtune::proto Threads::Threads
-  PRIVATE Boost::headers)
+  PRIVATE springtune::server_url Boost::headers)

@@ -1,8 +1,9 @@
 // The daemon's address as a driver is given it, `http://HOST[:PORT][/]`, turned into what the
 // WebSocket upgrade needs: the host to resolve, the port, the Host header and the fixed path
 // /v1/drivers/connect. Private to the SDK; DriverOptions::Validate() reports its errors. The
-// rules are the springtune CLI's (client/base_url.hpp): plain http only, no path or user info
-// (the API's paths are fixed; a token in a URL ends up in logs, it goes in the header).
+// parser and its rules are the springtune CLI's, shared in proto/server_url.hpp: plain http
+// only, no path or user info (the API's paths are fixed; a token in a URL ends up in logs, it
+// goes in the header).
 #pragma once
 
 #include <cstdint>
