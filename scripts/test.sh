@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Set up, build warning-free, run every test through ctest, then check the format and run
-# clang-tidy over the sources.
+# Set up, build warning-free, run every test through ctest (the browser tests of the dashboard
+# included), then check the C++ format, that every dashboard module parses, and run clang-tidy
+# over the sources.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -8,6 +9,9 @@ bash scripts/setup.sh
 echo "clang-format: every C++ source follows .clang-format"
 git ls-files '*.cpp' '*.hpp' | xargs clang-format --dry-run --Werror
 echo "clang-format: clean"
+echo "dashboard: every JavaScript module parses (node --check)"
+git ls-files 'server/dashboard/src/*.js' 'tests/dashboard/*.mjs' | xargs -r -n1 node --check
+echo "dashboard: clean"
 echo "clang-tidy: core, proto, client, server, drivers"
 run-clang-tidy -p build -quiet -j "$(nproc)" 'core/src/.*\.cpp$' 'proto/src/.*\.cpp$' \
   'client/src/.*\.cpp$' 'server/src/.*\.cpp$' 'drivers/.*/.*\.cpp$' > build/clang-tidy.log 2>&1 || {

@@ -19,3 +19,7 @@ add_subdirectory(client)
 add_subdirectory(server)
 add_subdirectory(drivers)
 add_subdirectory(install)
+# The dashboard's browser tests, when the build assembles it (SPRINGTUNE_DASHBOARD).
+if(SPRINGTUNE_DASHBOARD)
+  add_subdirectory(dashboard)
+endif()

@@ -8,11 +8,25 @@ function(run)
   set(last_output "${out}" PARENT_SCOPE)
 endfunction()
 run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK_DIR}/prefix)
-foreach(bin springtune)
-  if(NOT EXISTS ${WORK_DIR}/prefix/bin/${bin})
-    message(FATAL_ERROR "install did not put ${bin} in bin/")
+foreach(file bin/springtune bin/springtuned bin/springtune-worker
+             share/springtune/dashboard/index.html share/springtune/dashboard/assets/app.js
+             share/springtune/dashboard/assets/vendor/uPlot.esm.js
+             share/springtune/dashboard/assets/examples/index.json)
+  if(NOT EXISTS ${WORK_DIR}/prefix/${file})
+    message(FATAL_ERROR "install did not put ${file} in the prefix")
   endif()
 endforeach()
+
+# The installed daemon finds its dashboard by itself (../share/springtune/dashboard) and serves
+# the same page as the build tree's.
+run(sh ${CMAKE_CURRENT_LIST_DIR}/fetch_dashboard.sh ${WORK_DIR}/prefix ${WORK_DIR}/serve
+    ${WORK_DIR}/index.html)
+file(READ ${WORK_DIR}/index.html served)
+file(READ ${BUILD_DIR}/server/dashboard/index.html built)
+if(NOT served STREQUAL built OR served STREQUAL "")
+  file(READ ${WORK_DIR}/serve/springtuned.log log)
+  message(FATAL_ERROR "the installed springtuned did not serve the dashboard's page:\n${log}")
+endif()
 run(${CMAKE_COMMAND} -S ${CONSUMER_DIR} -B ${WORK_DIR}/build -DCMAKE_BUILD_TYPE=Release
     -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix)
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)

@@ -1,0 +1,597 @@
+// task_form.js: the task form and its JSON editor, kept in step. One task object is the source
+// of truth: every input carries `data-path` (the JSON pointer of the field it edits) and writes
+// its value there (numbers as numbers, checkboxes as booleans, an emptied input removes the
+// member); the editor (#task-json) shows JSON.stringify(task, null, 2), and editing it re-parses
+// and re-renders the form. The API's validation errors are placed next to the input their
+// `path` names (or the nearest input above it, or the editor).
+
+import { h, replaceChildren } from './dom.js';
+import { getAt, setAt, removeAt, hasAt, parsePointer, toPointer, ptr } from './json_pointer.js';
+
+const KINDS = ['fourier', 'samples', 'optimize'];
+const clone = (v) => (v === undefined ? undefined : JSON.parse(JSON.stringify(v)));
+
+/** The trajectory kind of a task ('' when it has none or several). */
+export function trajectoryKind(task) {
+  const t = task && task.trajectory;
+  if (!t || typeof t !== 'object') return '';
+  const kinds = KINDS.filter((k) => Object.prototype.hasOwnProperty.call(t, k));
+  return kinds.length === 1 ? kinds[0] : '';
+}
+
+function jointCount(task) {
+  const links = getAt(task, '/robot/links');
+  return Array.isArray(links) ? links.length : 0;
+}
+
+/** A fresh trajectory of `kind` for n joints and period T. */
+function defaultTrajectory(kind, n, period) {
+  const T = typeof period === 'number' && period > 0 ? period : 2 * Math.PI;
+  if (kind === 'fourier') {
+    return { period: T, joints: Array.from({ length: n }, () => ({ offset: 0, cos: [0.5], sin: [0] })) };
+  }
+  if (kind === 'samples') {
+    const N = 32;
+    const row = Array.from({ length: N }, (_, k) => Number((0.5 * Math.cos((2 * Math.PI * k) / N)).toFixed(6)));
+    return { period: T, q: Array.from({ length: n }, () => row.slice()) };
+  }
+  return {
+    period: T,
+    waypoints: [
+      { time: 0, q: Array.from({ length: n }, () => 0), rest: true },
+      { time: T / 2, q: Array.from({ length: n }, () => 0.5), rest: true },
+    ],
+  };
+}
+
+let uid = 0;
+const inputId = (path) => `f${++uid}-${path.replace(/[^a-zA-Z0-9]+/g, '-')}`;
+
+export class TaskForm {
+  /**
+   * root: the element the form renders into; editor: the #task-json textarea; jsonField: the
+   * editor's .field (#json-field); onChange(task) after every change.
+   */
+  constructor({ root, editor, jsonField, onChange }) {
+    this.root = root;
+    this.editor = editor;
+    this.jsonField = jsonField;
+    this.onChange = onChange || (() => {});
+    this.task = {};
+    this.parseError = null;
+    this.stash = {}; // trajectories of the other kinds, to switch back to
+    this.options = new Map(); // data-path -> field options (prune, array element)
+    this.debounce = 0;
+
+    root.addEventListener('input', (e) => this.onInput(e));
+    root.addEventListener('change', (e) => this.onInput(e));
+    root.addEventListener('click', (e) => this.onAction(e));
+    editor.addEventListener('input', () => {
+      clearTimeout(this.debounce);
+      this.debounce = setTimeout(() => this.readEditor(), 350);
+    });
+    editor.addEventListener('blur', () => this.flush());
+  }
+
+  /** Loads a task: both form and editor show it. */
+  setTask(task) {
+    this.task = clone(task) || {};
+    this.stash = {};
+    this.parseError = null;
+    this.showParseError(null);
+    this.renderForm();
+    this.writeEditor();
+    this.onChange(this.task);
+  }
+
+  /** Reads the editor now if an edit is waiting. */
+  flush() {
+    if (this.debounce) {
+      clearTimeout(this.debounce);
+      this.debounce = 0;
+      this.readEditor();
+    }
+  }
+
+  /** What to send: the task, or the editor's text as it is when it does not parse. */
+  body() {
+    this.flush();
+    return this.parseError ? this.editor.value : JSON.stringify(this.task);
+  }
+
+  writeEditor() {
+    this.editor.value = JSON.stringify(this.task, null, 2);
+  }
+
+  readEditor() {
+    this.debounce = 0;
+    let parsed;
+    try {
+      parsed = JSON.parse(this.editor.value);
+    } catch (err) {
+      this.parseError = err.message;
+      this.showParseError(`The JSON does not parse: ${err.message}`);
+      return;
+    }
+    if (parsed === null || typeof parsed !== 'object' || Array.isArray(parsed)) {
+      this.parseError = 'not an object';
+      this.showParseError('A task is a JSON object ({...}).');
+      return;
+    }
+    this.parseError = null;
+    this.showParseError(null);
+    this.task = parsed;
+    this.renderForm();
+    this.onChange(this.task);
+  }
+
+  showParseError(message) {
+    for (const el of this.jsonField.querySelectorAll('.field-error.parse')) el.remove();
+    this.editor.classList.toggle('invalid', Boolean(message));
+    if (message) {
+      this.jsonField.append(h('div', { class: 'field-error parse', 'data-error-for': '' }, message));
+    }
+  }
+
+  // ---- edits from the form ----
+
+  onInput(event) {
+    const input = event.target;
+    if (!(input instanceof HTMLElement) || !input.dataset) return;
+    if (input.id === 'trajectory-kind') {
+      if (event.type === 'change') this.switchKind(input.value);
+      return;
+    }
+    const path = input.dataset.path;
+    if (path === undefined) return;
+    const kind = input.dataset.kind;
+    // text-like inputs write on `input`, selects and checkboxes on `change`
+    const onChange = kind === 'bool' || kind === 'select';
+    if ((event.type === 'change') !== onChange) return;
+    const field = input.closest('.field');
+    if (field) for (const el of field.querySelectorAll('.field-error')) el.remove();
+    input.removeAttribute('aria-invalid');
+
+    let value;
+    let remove = false;
+    if (kind === 'bool') {
+      value = input.checked;
+    } else if (kind === 'number') {
+      if (input.validity && input.validity.badInput) return; // mid-typing ("-", "1e"): wait
+      if (input.value.trim() === '') remove = true;
+      else value = Number(input.value);
+      if (!remove && !Number.isFinite(value)) return; // mid-typing ("1e"): wait
+    } else if (kind === 'list') {
+      const parts = input.value.split(/[\s,;]+/).filter((s) => s !== '');
+      if (!parts.length) remove = true;
+      else value = parts.map((s) => (Number.isFinite(Number(s)) ? Number(s) : s));
+    } else {
+      if (input.value === '') remove = true;
+      else value = input.value;
+    }
+    const opts = this.options.get(path) || {};
+    if (remove) this.removeValue(path, opts);
+    else this.setValue(path, value, opts);
+
+    if (path === '/actuator/type') this.adaptActuator();
+    if (opts.rerender || path === '/actuator/type') this.renderForm();
+    this.writeEditor();
+    this.onChange(this.task);
+  }
+
+  setValue(path, value, opts) {
+    if (opts.init && !Array.isArray(getAt(this.task, opts.init.at))) {
+      setAt(this.task, opts.init.at, Array.from({ length: opts.init.count }, opts.init.make));
+    }
+    setAt(this.task, path, value);
+  }
+
+  removeValue(path, opts) {
+    const tokens = parsePointer(path);
+    const parent = getAt(this.task, toPointer(tokens.slice(0, -1)));
+    if (Array.isArray(parent)) {
+      // an element of an array keeps its place: null
+      if (hasAt(this.task, path)) setAt(this.task, path, null);
+    } else {
+      removeAt(this.task, path);
+      // empty objects on the way up go too (an optional block left with nothing in it)
+      for (let depth = tokens.length - 1; depth > 0; --depth) {
+        const at = toPointer(tokens.slice(0, depth));
+        const node = getAt(this.task, at);
+        const up = getAt(this.task, toPointer(tokens.slice(0, depth - 1)));
+        if (Array.isArray(up) || !node || typeof node !== 'object' || Array.isArray(node) || Object.keys(node).length) break;
+        removeAt(this.task, at);
+      }
+    }
+    if (opts.prune) {
+      const list = getAt(this.task, opts.prune);
+      const empty = (v) => v === null || (typeof v === 'object' && !Array.isArray(v) && !Object.keys(v).length);
+      if (Array.isArray(list) && list.every(empty)) removeAt(this.task, opts.prune);
+    }
+  }
+
+  adaptActuator() {
+    const type = getAt(this.task, '/actuator/type');
+    const joints = getAt(this.task, '/actuator/joints');
+    if (!Array.isArray(joints)) return;
+    for (const j of joints) {
+      if (!j || typeof j !== 'object') continue;
+      if (type === 'pea' && !j.preload) j.preload = { min: -3.2, max: 3.2 };
+      if (type === 'sea') delete j.preload;
+    }
+  }
+
+  switchKind(kind) {
+    const old = trajectoryKind(this.task);
+    if (kind === old || !KINDS.includes(kind)) return;
+    const current = old ? this.task.trajectory[old] : null;
+    if (old) this.stash[old] = current;
+    const period = current && current.period;
+    const next = this.stash[kind] ? clone(this.stash[kind]) : defaultTrajectory(kind, jointCount(this.task), period);
+    if (typeof period === 'number') next.period = period;
+    this.task.trajectory = { [kind]: next };
+    this.renderForm();
+    this.writeEditor();
+    this.onChange(this.task);
+  }
+
+  // ---- structural edits (buttons with data-action) ----
+
+  onAction(event) {
+    const button = event.target.closest('button[data-action]');
+    if (!button || !this.root.contains(button)) return;
+    event.preventDefault();
+    const i = Number(button.dataset.index);
+    const t = this.task;
+    const kind = trajectoryKind(t);
+    const traj = kind ? t.trajectory[kind] : null;
+    switch (button.dataset.action) {
+      case 'add-link': this.addLink(); break;
+      case 'remove-link': this.removeLink(i); break;
+      case 'add-waypoint': {
+        const wps = traj.waypoints || (traj.waypoints = []);
+        const last = wps[wps.length - 1];
+        const w = last ? clone(last) : { time: 0, q: Array.from({ length: jointCount(t) }, () => 0) };
+        const T = typeof traj.period === 'number' ? traj.period : 1;
+        if (last && typeof last.time === 'number') w.time = Number(((last.time + T) / 2).toPrecision(6));
+        wps.push(w);
+        break;
+      }
+      case 'remove-waypoint': traj.waypoints.splice(i, 1); break;
+      case 'waypoint-point': {
+        const w = traj.waypoints[i];
+        delete w.q;
+        w.point = [0, 0];
+        if (jointCount(t) === 2) w.elbow = 'up';
+        break;
+      }
+      case 'waypoint-q': {
+        const w = traj.waypoints[i];
+        delete w.point;
+        delete w.elbow;
+        w.q = Array.from({ length: jointCount(t) }, () => 0);
+        break;
+      }
+      case 'add-motor':
+        t.actuator.joints[i].motor = { resistance: 1, torque_constant: 0.02, gear_ratio: 100, recovery: 0 };
+        break;
+      case 'remove-motor': delete t.actuator.joints[i].motor; break;
+      default: return;
+    }
+    this.renderForm();
+    this.writeEditor();
+    this.onChange(this.task);
+  }
+
+  addLink() {
+    const t = this.task;
+    const links = getAt(t, '/robot/links');
+    if (!Array.isArray(links)) setAt(t, '/robot/links', []);
+    const L = t.robot.links;
+    L.push(clone(L[L.length - 1]) || { length: 0.1, mass: 0.1, com: 0.05, inertia: 0.0001, damping: 0.01 });
+    const joints = getAt(t, '/actuator/joints');
+    if (Array.isArray(joints)) {
+      joints.push(clone(joints[joints.length - 1]) || { motor_inertia: 0.01, stiffness: { min: 0.01 } });
+    }
+    const kind = trajectoryKind(t);
+    const traj = kind ? t.trajectory[kind] : null;
+    if (!traj) return;
+    if (kind === 'fourier' && Array.isArray(traj.joints)) traj.joints.push({ offset: 0, cos: [0], sin: [0] });
+    if (kind === 'samples' && Array.isArray(traj.q)) traj.q.push(clone(traj.q[traj.q.length - 1]) || [0, 0, 0]);
+    if (kind === 'optimize') {
+      for (const w of traj.waypoints || []) if (Array.isArray(w.q)) w.q.push(0);
+      if (Array.isArray(traj.joint_limits)) traj.joint_limits.push(clone(traj.joint_limits[traj.joint_limits.length - 1]) || {});
+      for (const key of ['torque_limit', 'speed_limit']) if (Array.isArray(traj[key])) traj[key].push(null);
+    }
+  }
+
+  removeLink(i) {
+    const t = this.task;
+    const drop = (a) => {
+      if (Array.isArray(a) && a.length > i) a.splice(i, 1);
+    };
+    drop(getAt(t, '/robot/links'));
+    drop(getAt(t, '/actuator/joints'));
+    const kind = trajectoryKind(t);
+    const traj = kind ? t.trajectory[kind] : null;
+    if (!traj) return;
+    if (kind === 'fourier') drop(traj.joints);
+    if (kind === 'samples') drop(traj.q);
+    if (kind === 'optimize') {
+      for (const w of traj.waypoints || []) drop(w.q);
+      drop(traj.joint_limits);
+      drop(traj.torque_limit);
+      drop(traj.speed_limit);
+    }
+  }
+
+  // ---- API errors ----
+
+  clearErrors() {
+    for (const el of this.root.querySelectorAll('.field-error')) el.remove();
+    for (const el of this.jsonField.querySelectorAll('.field-error:not(.parse)')) el.remove();
+    for (const el of this.root.querySelectorAll('[aria-invalid]')) el.removeAttribute('aria-invalid');
+    for (const el of this.root.querySelectorAll('.group-error')) el.classList.remove('group-error');
+  }
+
+  /** The input an error path belongs to: the one editing it, else the nearest one above it. */
+  inputFor(path) {
+    if (typeof path !== 'string') return null;
+    const inputs = [...this.root.querySelectorAll('[data-path]')];
+    const exact = inputs.find((el) => el.dataset.path === path);
+    if (exact) return exact;
+    let best = null;
+    for (const el of inputs) {
+      const p = el.dataset.path;
+      if (p && path.startsWith(`${p}/`) && (!best || p.length > best.dataset.path.length)) best = el;
+    }
+    return best;
+  }
+
+  /** Shows an ApiError of POST /v1/jobs where it belongs; returns the .field-error element. */
+  showApiError(error) {
+    const path = typeof error.path === 'string' ? error.path : '';
+    const input = this.inputFor(error.path);
+    const field = (input && input.closest('.field')) || this.jsonField;
+    const el = h('div', { class: 'field-error', 'data-error-for': path, role: 'alert' }, error.message);
+    field.append(el);
+    if (input) {
+      input.setAttribute('aria-invalid', 'true');
+    } else if (path) {
+      // a row or block with no input of its own (a waypoint, the joint list): outline it
+      for (const group of this.root.querySelectorAll('[data-group]')) {
+        if (group.dataset.group === path) group.classList.add('group-error');
+      }
+    }
+    return { element: el, input };
+  }
+
+  // ---- rendering ----
+
+  field(label, path, { kind = 'number', unit, help, options, wide, placeholder, prune, init, rerender, integer, title } = {}) {
+    this.options.set(path, { prune, init, rerender });
+    const id = inputId(path);
+    const value = getAt(this.task, path);
+    let input;
+    if (kind === 'select') {
+      input = h('select', { id, 'data-path': path, 'data-kind': 'select' },
+        (options || []).map(([v, text]) => h('option', { value: v }, text)));
+      const v = value === undefined || value === null ? '' : String(value);
+      if (![...input.options].some((o) => o.value === v)) input.append(h('option', { value: v }, v || '—'));
+      input.value = v;
+    } else if (kind === 'bool') {
+      input = h('input', { id, type: 'checkbox', 'data-path': path, 'data-kind': 'bool', checked: value === true });
+    } else if (kind === 'list') {
+      input = h('input', {
+        id, type: 'text', 'data-path': path, 'data-kind': 'list', placeholder, autocomplete: 'off', spellcheck: 'false',
+        value: Array.isArray(value) ? value.join(', ') : value === undefined || value === null ? '' : String(value),
+      });
+    } else if (kind === 'text') {
+      input = h('input', { id, type: 'text', 'data-path': path, 'data-kind': 'text', placeholder, autocomplete: 'off',
+        value: value === undefined || value === null ? '' : String(value) });
+    } else {
+      input = h('input', { id, type: 'number', step: integer ? '1' : 'any', 'data-path': path, 'data-kind': 'number',
+        placeholder, inputmode: 'decimal',
+        value: typeof value === 'number' ? String(value) : '' });
+      if (value !== undefined && value !== null && typeof value !== 'number') {
+        // not a number in the JSON: show it, the API will say what is wrong
+        input.type = 'text';
+        input.value = typeof value === 'string' ? value : JSON.stringify(value);
+      }
+    }
+    const labelEl = h('label', { for: id, title: title || path },
+      label, unit ? h('span', { class: 'unit' }, unit) : null);
+    return h('div', { class: ['field', kind === 'bool' && 'check', kind === 'select' && 'select', wide && 'wide'], dataset: { field: path } },
+      kind === 'bool' ? [input, labelEl] : [labelEl, input],
+      help ? h('div', { class: 'help' }, help) : null);
+  }
+
+  section(title, ...children) {
+    return h('fieldset', { class: 'form-section' }, h('legend', null, title), ...children);
+  }
+
+  renderForm() {
+    this.options.clear();
+    const n = jointCount(this.task);
+    replaceChildren(this.root,
+      this.renderGeneral(),
+      this.renderRobot(n),
+      this.renderActuator(n),
+      this.renderTrajectory(n),
+      this.renderOutput());
+  }
+
+  renderGeneral() {
+    return this.section('Task',
+      h('div', { class: 'row' },
+        this.field('name', '/name', { kind: 'text', wide: true, placeholder: 'free text, echoed in the result' })),
+      h('div', { class: 'row' },
+        this.field('index', '/index', {
+          kind: 'select',
+          options: [['J1', 'J1: mechanical power² (W²·s)'], ['J2', 'J2: motor torque² (N²·m²·s)'], ['JT', 'JT: supply energy (J per period)']],
+          help: 'the index the springs are optimised for; JT needs motor data on every joint',
+        })));
+  }
+
+  renderRobot(n) {
+    const rows = [];
+    for (let j = 0; j < n; ++j) {
+      const base = ptr('/robot/links', j);
+      rows.push(h('div', { class: 'grid-row', dataset: { group: base } },
+        h('div', { class: 'row-label' }, `link ${j + 1}`),
+        this.field('length', `${base}/length`, { unit: 'm' }),
+        this.field('mass', `${base}/mass`, { unit: 'kg' }),
+        this.field('com', `${base}/com`, { unit: 'm', title: 'distance of the centre of mass from the joint' }),
+        this.field('inertia', `${base}/inertia`, { unit: 'kg·m²', title: 'about the link\'s own centre of mass' }),
+        this.field('damping', `${base}/damping`, { unit: 'N·m·s/rad' }),
+        h('button', { type: 'button', class: 'icon', 'data-action': 'remove-link', 'data-index': j, title: `remove link ${j + 1}`, disabled: n <= 1 }, '×')));
+    }
+    return this.section('Robot',
+      h('div', { class: 'row' },
+        this.field('plane', '/robot/plane', { kind: 'select', options: [['horizontal', 'horizontal'], ['vertical', 'vertical (gravity along −y)']] })),
+      h('div', { class: 'grid', dataset: { group: '/robot/links' } }, rows),
+      h('div', { class: 'row-actions' },
+        h('button', { type: 'button', class: 'secondary small', 'data-action': 'add-link' }, '+ link'),
+        h('span', { class: 'help' }, 'adding or removing a link does the same to the actuators and the trajectory')));
+  }
+
+  renderActuator(n) {
+    const type = getAt(this.task, '/actuator/type');
+    const joints = [];
+    const count = Math.max(n, (getAt(this.task, '/actuator/joints') || []).length || 0);
+    for (let j = 0; j < count; ++j) {
+      const base = ptr('/actuator/joints', j);
+      const joint = getAt(this.task, base) || {};
+      const motor = joint.motor && typeof joint.motor === 'object';
+      joints.push(h('div', { class: 'joint-block', dataset: { group: base } },
+        h('div', { class: 'block-title' }, `joint ${j + 1}`),
+        h('div', { class: 'row' },
+          this.field('motor inertia', `${base}/motor_inertia`, { unit: 'kg·m²', title: 'reflected to the link side' }),
+          this.field('K min', `${base}/stiffness/min`, { unit: 'N·m/rad' }),
+          this.field('K max', `${base}/stiffness/max`, { unit: 'N·m/rad', placeholder: 'unbounded' }),
+          this.field('catalogue', `${base}/stiffness/catalogue`, { kind: 'list', unit: 'N·m/rad', placeholder: 'springs the lab owns, e.g. 0.05, 0.1', wide: true })),
+        type === 'pea' || joint.preload ? h('div', { class: 'row' },
+          this.field('preload min', `${base}/preload/min`, { unit: 'rad' }),
+          this.field('preload max', `${base}/preload/max`, { unit: 'rad' })) : null,
+        motor ? h('div', { class: 'row' },
+          this.field('resistance', `${base}/motor/resistance`, { unit: 'Ω' }),
+          this.field('torque constant', `${base}/motor/torque_constant`, { unit: 'N·m/A' }),
+          this.field('gear ratio', `${base}/motor/gear_ratio`, { unit: ':1' }),
+          this.field('recovery', `${base}/motor/recovery`, { unit: '0..1', title: 'share of braking power recovered' }),
+          h('button', { type: 'button', class: 'icon', 'data-action': 'remove-motor', 'data-index': j, title: 'remove the motor data' }, '×'))
+          : h('div', { class: 'row-actions' },
+            h('button', { type: 'button', class: 'secondary small', 'data-action': 'add-motor', 'data-index': j }, '+ motor data'),
+            h('span', { class: 'help' }, 'needed for JT'))));
+    }
+    return this.section('Actuators',
+      h('div', { class: 'row' },
+        this.field('type', '/actuator/type', { kind: 'select', options: [['sea', 'SEA: series elastic'], ['pea', 'PEA: parallel elastic']] })),
+      h('div', { dataset: { group: '/actuator/joints' } }, joints));
+  }
+
+  renderTrajectory(n) {
+    const kind = trajectoryKind(this.task);
+    const base = kind ? `/trajectory/${kind}` : '';
+    const select = h('select', { id: 'trajectory-kind' },
+      h('option', { value: '', disabled: true }, '—'),
+      KINDS.map((k) => h('option', { value: k }, { fourier: 'fourier: a Fourier series', samples: 'samples: one period of samples', optimize: 'optimize: through waypoints (co-optimised)' }[k])));
+    select.value = kind;
+    const head = h('div', { class: 'row' },
+      h('div', { class: 'field select' }, h('label', { for: 'trajectory-kind' }, 'kind'), select),
+      kind ? this.field('period', `${base}/period`, { unit: 's' }) : null);
+    let body = null;
+    if (kind === 'fourier') body = this.renderFourier(base, n);
+    else if (kind === 'samples') body = this.renderSamples(base);
+    else if (kind === 'optimize') body = this.renderOptimize(base, n);
+    else body = h('p', { class: 'help' }, 'Choose a kind: the trajectory has none (or more than one) of fourier, samples, optimize.');
+    return h('fieldset', { class: 'form-section', dataset: { group: '/trajectory' } }, h('legend', null, 'Trajectory'), head, body);
+  }
+
+  renderFourier(base, n) {
+    const rows = [];
+    for (let j = 0; j < n; ++j) {
+      const jb = ptr(`${base}/joints`, j);
+      rows.push(h('div', { class: 'grid-row', dataset: { group: jb } },
+        h('div', { class: 'row-label' }, `q${j + 1}`),
+        this.field('offset', `${jb}/offset`, { unit: 'rad' }),
+        this.field('cos', `${jb}/cos`, { kind: 'list', unit: 'rad', placeholder: 'a1, a2, …', wide: true }),
+        this.field('sin', `${jb}/sin`, { kind: 'list', unit: 'rad', placeholder: 'b1, b2, …', wide: true })));
+    }
+    return h('div', null,
+      h('p', { class: 'help' }, 'q_j(t) = offset + Σ_k cos[k−1]·cos(kΩt) + sin[k−1]·sin(kΩt), Ω = 2π/period'),
+      h('div', { class: 'grid', dataset: { group: `${base}/joints` } }, rows));
+  }
+
+  renderSamples(base) {
+    const q = getAt(this.task, `${base}/q`);
+    const N = Array.isArray(q) && Array.isArray(q[0]) ? q[0].length : 0;
+    return h('div', null,
+      h('div', { class: 'row' },
+        this.field('max harmonic', `${base}/max_harmonic`, { integer: true, placeholder: 'all resolved', help: 'harmonics above it are dropped (a low-pass filter)' })),
+      h('p', { class: 'help', dataset: { group: `${base}/q` } },
+        `${Array.isArray(q) ? q.length : 0} joint row(s) of ${N} uniform samples over one period; edit the samples in the JSON editor.`));
+  }
+
+  renderOptimize(base, n) {
+    const wps = getAt(this.task, `${base}/waypoints`) || [];
+    const rows = wps.map((w, i) => {
+      const wb = ptr(`${base}/waypoints`, i);
+      const byPoint = w && Array.isArray(w.point);
+      const coords = [];
+      if (byPoint) {
+        coords.push(this.field('x', `${wb}/point/0`, { unit: 'm' }), this.field('y', `${wb}/point/1`, { unit: 'm' }));
+        if (n === 2 || (w && w.elbow !== undefined)) {
+          coords.push(this.field('elbow', `${wb}/elbow`, { kind: 'select', options: [['up', 'up'], ['down', 'down'], ['', '—']] }));
+        }
+      } else {
+        for (let j = 0; j < n; ++j) coords.push(this.field(`q${j + 1}`, `${wb}/q/${j}`, { unit: 'rad' }));
+      }
+      return h('div', { class: 'grid-row', dataset: { group: wb } },
+        h('div', { class: 'row-label' }, `#${i + 1}`),
+        this.field('time', `${wb}/time`, { unit: 's' }),
+        coords,
+        this.field('at rest', `${wb}/rest`, { kind: 'bool' }),
+        h('div', { class: 'row-buttons' },
+          h('button', {
+            type: 'button', class: 'secondary small', 'data-action': byPoint ? 'waypoint-q' : 'waypoint-point', 'data-index': i,
+            disabled: !byPoint && n < 2, title: byPoint ? 'give the joint angles instead' : 'give the end-effector point instead',
+          }, byPoint ? 'use q' : 'use point'),
+          h('button', { type: 'button', class: 'icon', 'data-action': 'remove-waypoint', 'data-index': i, title: `remove waypoint ${i + 1}`, disabled: wps.length <= 1 }, '×')));
+    });
+
+    const perJoint = [];
+    for (let j = 0; j < n; ++j) {
+      const lim = ptr(`${base}/joint_limits`, j);
+      const init = (make) => ({ at: `${base}/joint_limits`, count: n, make });
+      perJoint.push(h('div', { class: 'grid-row' },
+        h('div', { class: 'row-label' }, `joint ${j + 1}`),
+        this.field('q min', `${lim}/min`, { unit: 'rad', placeholder: 'none', prune: `${base}/joint_limits`, init: init(() => ({})) }),
+        this.field('q max', `${lim}/max`, { unit: 'rad', placeholder: 'none', prune: `${base}/joint_limits`, init: init(() => ({})) }),
+        this.field('torque limit', `${base}/torque_limit/${j}`, { unit: 'N·m', placeholder: 'none', prune: `${base}/torque_limit`, init: { at: `${base}/torque_limit`, count: n, make: () => null } }),
+        this.field('speed limit', `${base}/speed_limit/${j}`, { unit: 'rad/s', placeholder: 'none', prune: `${base}/speed_limit`, init: { at: `${base}/speed_limit`, count: n, make: () => null } })));
+    }
+
+    return h('div', null,
+      h('div', { class: 'subhead' }, 'Waypoints'),
+      h('div', { class: 'grid', dataset: { group: `${base}/waypoints` } }, rows),
+      h('div', { class: 'row-actions' },
+        h('button', { type: 'button', class: 'secondary small', 'data-action': 'add-waypoint' }, '+ waypoint')),
+      h('div', { class: 'subhead' }, 'Limits (optional)'),
+      h('div', { class: 'grid' }, perJoint),
+      h('div', { class: 'subhead' }, 'Optimiser'),
+      h('div', { class: 'row' },
+        this.field('harmonics', `${base}/harmonics`, { integer: true, placeholder: 'automatic' }),
+        this.field('max harmonics', `${base}/max_harmonics`, { integer: true, placeholder: '10' }),
+        this.field('grid samples', `${base}/samples`, { integer: true, placeholder: 'automatic' }),
+        this.field('max iterations', `${base}/solver/max_iterations`, { integer: true, placeholder: '500' }),
+        this.field('tolerance', `${base}/solver/tolerance`, { placeholder: '1e-8' }),
+        this.field('time limit', `${base}/solver/time_limit`, { unit: 's', placeholder: '120' })));
+  }
+
+  renderOutput() {
+    return this.section('Output',
+      h('div', { class: 'row' },
+        this.field('trajectory samples', '/output/samples', { integer: true, placeholder: '256' }),
+        this.field('sweep points', '/output/sweep_points', { integer: true, placeholder: '64', help: 'points of the J(K) curve per joint' })));
+  }
+}
