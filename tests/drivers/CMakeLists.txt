@@ -19,3 +19,12 @@ target_include_directories(drivers_e2e_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/
 target_compile_definitions(drivers_e2e_test PRIVATE
   SPRINGTUNED="$<TARGET_FILE:springtuned>" SPRINGTUNE_SIM_ARM="$<TARGET_FILE:springtune-sim-arm>")
 add_dependencies(drivers_e2e_test springtuned springtune-worker springtune-sim-arm)
+
+# The CLI's arm commands (drivers, dispatch, execution) against the real daemon and sim arm.
+springtune_add_test(drivers_cli_dispatch_test SOURCES cli_dispatch_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_include_directories(drivers_cli_dispatch_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
+target_compile_definitions(drivers_cli_dispatch_test PRIVATE SPRINGTUNED="$<TARGET_FILE:springtuned>"
+  SPRINGTUNE_SIM_ARM="$<TARGET_FILE:springtune-sim-arm>" SPRINGTUNE_CLI="$<TARGET_FILE:springtune>")
+add_dependencies(drivers_cli_dispatch_test springtuned springtune-worker springtune-sim-arm
+  springtune)

@@ -5,10 +5,6 @@
 // and a driver that reconnects after the daemon restarts.
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <fcntl.h>
 
 #include <algorithm>
 #include <chrono>
@@ -18,6 +14,7 @@
 #include <thread>
 
 #include "daemon_process.hpp"
+#include "sim_arm_process.hpp"
 #include "springtune/client/client.hpp"
 
 namespace springtune {
@@ -26,6 +23,7 @@ namespace {
 using nlohmann::json;
 using springtune::testing::DaemonProcess;
 using springtune::testing::MakeTempDir;
+using springtune::testing::SimArmProcess;
 using Clock = std::chrono::steady_clock;
 
 std::string Example(const std::string& name) {
@@ -36,52 +34,6 @@ std::string ReadFile(const std::string& path) {
   std::ifstream in(path);
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
-
-// springtune-sim-arm as a child process; its stderr goes to a file.
-class SimArmProcess {
- public:
-  SimArmProcess(const std::string& log, std::vector<std::string> args) : log_(log) {
-    args.insert(args.begin(), SPRINGTUNE_SIM_ARM);
-    pid_ = fork();
-    if (pid_ == 0) {
-      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-      dup2(fd, 2);
-      dup2(fd, 1);
-      std::vector<char*> raw;
-      for (auto& a : args) raw.push_back(a.data());
-      raw.push_back(nullptr);
-      execv(raw[0], raw.data());
-      _exit(127);
-    }
-  }
-  ~SimArmProcess() { Kill(SIGKILL); }
-  int Kill(int sig) {
-    if (pid_ <= 0) return -1;
-    kill(pid_, sig);
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    pid_ = -1;
-    return status;
-  }
-  // The exit status once it has ended by itself, or -1 after `timeout`.
-  int WaitExit(std::chrono::milliseconds timeout) {
-    const auto deadline = Clock::now() + timeout;
-    while (Clock::now() < deadline) {
-      int status = 0;
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return -1;
-  }
-  std::string Log() const { return ReadFile(log_); }
-
- private:
-  std::string log_;
-  pid_t pid_ = -1;
-};
 
 class DriverE2eTest : public ::testing::Test {
  protected:

@@ -1,0 +1,159 @@
+// The springtune CLI's arm commands against the real daemon and a real springtune-sim-arm:
+// `drivers` lists the connected arms, `dispatch ID --driver NAME [--cycles N] [--wait]` runs a
+// job's reference on one (exit 0 with the completed execution, 1 when the arm refuses it),
+// `execution EID` shows the run; an unknown driver is a 404 on stderr, a dispatch without
+// --driver a usage error (exit 2).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "daemon_process.hpp"
+#include "sim_arm_process.hpp"
+
+namespace springtune {
+namespace {
+
+using nlohmann::json;
+using springtune::testing::DaemonProcess;
+using springtune::testing::MakeTempDir;
+using springtune::testing::SimArmProcess;
+
+struct CliRun {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string Example(const std::string& name) {
+  return std::string(SPRINGTUNE_SOURCE_DIR) + "/examples/" + name;
+}
+
+class CliDispatchTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    data_ = MakeTempDir("cli-dispatch");
+    daemon_ = std::make_unique<DaemonProcess>(data_);
+    url_ = daemon_->Start({"--workers", "1"});
+  }
+  void TearDown() override {
+    if (HasFailure()) {
+      std::cerr << "--- springtuned ---\n" << daemon_->Log();
+      for (const auto& arm : arms_) std::cerr << "--- sim arm ---\n" << arm->Log();
+    }
+    arms_.clear();
+    daemon_.reset();
+    std::filesystem::remove_all(data_);
+  }
+  CliRun Cli(const std::string& args) const {
+    const std::string out = data_ + "/out", err = data_ + "/err";
+    const std::string command =
+        std::string(SPRINGTUNE_CLI) + " " + args + " --server " + url_ + " > " + out + " 2> " + err;
+    CliRun r;
+    const int status = std::system(command.c_str());
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = Read(out);
+    r.err = Read(err);
+    return r;
+  }
+  void StartArm(const std::string& name, const std::string& example) {
+    arms_.push_back(std::make_unique<SimArmProcess>(
+        data_ + "/" + name + ".log",
+        std::vector<std::string>{"--server", url_, "--name", name, "--arm", Example(example)}));
+  }
+  // `springtune drivers` until it lists every name in `names`.
+  json WaitDrivers(const std::vector<std::string>& names) {
+    json list;
+    for (int i = 0; i < 400; ++i) {
+      const CliRun r = Cli("drivers");
+      if (r.exit_code == 0) {
+        list = json::parse(r.out);
+        std::size_t found = 0;
+        for (const std::string& name : names) {
+          for (const auto& d : list) found += d["name"] == name ? 1 : 0;
+        }
+        if (found == names.size()) return list;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    ADD_FAILURE() << "springtune drivers never listed every arm: " << list.dump();
+    return list;
+  }
+  std::string SucceededJob(const std::string& example) {
+    const CliRun r = Cli("submit " + Example(example) + " --wait");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const std::string id = Cli("list --limit 1").out;
+    return json::parse(id)["jobs"][0]["id"];
+  }
+
+  std::string data_, url_;
+  std::unique_ptr<DaemonProcess> daemon_;
+  std::vector<std::unique_ptr<SimArmProcess>> arms_;
+};
+
+TEST_F(CliDispatchTest, DriversDispatchWaitAndExecutionRunAJobOnTheArm) {
+  StartArm("arm-1", "table2_sea_j2.json");
+  const json drivers = WaitDrivers({"arm-1"});
+  ASSERT_EQ(drivers.size(), 1u);
+  EXPECT_EQ(drivers[0]["joints"], 2);
+  EXPECT_EQ(drivers[0]["state"], "idle");
+  const std::string job = SucceededJob("table2_sea_j2.json");
+
+  const CliRun sent = Cli("dispatch " + job + " --driver arm-1 --cycles 2 --wait");
+  ASSERT_EQ(sent.exit_code, 0) << sent.err;
+  const json execution = json::parse(sent.out);
+  EXPECT_EQ(execution["status"], "completed");
+  EXPECT_EQ(execution["job"], job);
+  EXPECT_EQ(execution["cycles"], 2);
+  const json& report = execution["report"];
+  ASSERT_TRUE(report.is_object()) << sent.out;
+  const double measured = report["measured"]["J2"], predicted = report["predicted"]["J2"];
+  EXPECT_NEAR(measured / predicted, 1.0, 0.02);
+
+  const CliRun shown = Cli("execution " + execution["id"].get<std::string>());
+  ASSERT_EQ(shown.exit_code, 0) << shown.err;
+  EXPECT_EQ(json::parse(shown.out)["report"], report);
+
+  // Without --wait: the daemon's 202, the execution to follow.
+  const CliRun queued = Cli("dispatch " + job + " --driver arm-1");
+  ASSERT_EQ(queued.exit_code, 0) << queued.err;
+  EXPECT_EQ(json::parse(queued.out)["status"], "dispatched");
+}
+
+TEST_F(CliDispatchTest, ARefusalExitsOneAndBadArgumentsAreNamed) {
+  StartArm("one-link", "fig3_single_joint.json");
+  WaitDrivers({"one-link"});
+  const std::string job = SucceededJob("table2_sea_j2.json");
+
+  const CliRun refused = Cli("dispatch " + job + " --driver one-link --wait");
+  EXPECT_EQ(refused.exit_code, 1) << refused.out << refused.err;
+  EXPECT_EQ(json::parse(refused.out)["status"], "refused");
+  EXPECT_NE(refused.err.find("joint_count"), std::string::npos) << refused.err;
+
+  const CliRun unknown = Cli("dispatch " + job + " --driver nobody");
+  EXPECT_NE(unknown.exit_code, 0);
+  EXPECT_NE(unknown.err.find("not_found"), std::string::npos) << unknown.err;
+
+  const CliRun usage = Cli("dispatch " + job);
+  EXPECT_EQ(usage.exit_code, 2);
+  EXPECT_NE(usage.err.find("--driver"), std::string::npos) << usage.err;
+
+  const CliRun no_execution = Cli("execution 0123456789abcdef");
+  EXPECT_NE(no_execution.exit_code, 0);
+  EXPECT_NE(no_execution.err.find("not_found"), std::string::npos) << no_execution.err;
+}
+
+}  // namespace
+}  // namespace springtune
