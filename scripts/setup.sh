@@ -8,6 +8,7 @@ packages=(
   build-essential cmake pkg-config ca-certificates
   libeigen3-dev coinor-libipopt-dev libboost-dev nlohmann-json3-dev libspdlog-dev
   libsqlite3-dev libgtest-dev clang-tidy clang-format git python3 python3-scipy curl wrk
+  postgresql libpq-dev
   chromium
 )
 # Node.js and npm build the dashboard's assets; Debian's packages unless a Node.js is already

@@ -1,11 +1,15 @@
 # server: the daemon springtuned (issue 4, server/API.md): the durable job store, the pure
 # router, the Beast HTTP server, the worker-process pool and the worker itself.
+# Two implementations of one JobStore interface: SQLite for one daemon, PostgreSQL (libpq, Debian
+# libpq-dev) for several sharing a queue (issue 7). GLOBAL: the tests' cluster helper links it too.
 find_package(SQLite3 REQUIRED)
-add_library(springtune_server_store src/sqlite_job_store.cpp)
+pkg_check_modules(LIBPQ REQUIRED IMPORTED_TARGET GLOBAL libpq)
+add_library(springtune_server_store src/sqlite_job_store.cpp src/postgres_job_store.cpp)
 add_library(springtune::server_store ALIAS springtune_server_store)
 target_include_directories(springtune_server_store PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(springtune_server_store PUBLIC SQLite::SQLite3)
+target_link_libraries(springtune_server_store PUBLIC SQLite::SQLite3
+  PRIVATE PkgConfig::LIBPQ Threads::Threads)
 
 # The pure router: HTTP request -> response over the store, no sockets (router.hpp), and the
 # driver registry it dispatches through (driver_hub.hpp: no sockets either).

@@ -1,5 +1,6 @@
 // springtuned: the daemon (contract.md "Programs", server/API.md). Wires the pieces together:
-// the SQLite job store under --data, the pure router, the Beast HTTP server on a few I/O
+// the job store (SQLite under --data, or a PostgreSQL database that several daemons share with
+// --store postgres://...: issue 7), the pure router, the Beast HTTP server on a few I/O
 // threads, the pool of springtune-worker processes, the event fan-out for SSE and the metrics.
 // Every flag can also come from the environment (SPRINGTUNED_LISTEN for --listen, ...); a flag
 // wins over its variable. SIGTERM or SIGINT: stop accepting, let running solves finish within
@@ -46,7 +47,10 @@ using springtune::server::JobEvents;
 using springtune::server::JobState;
 using springtune::server::JobStore;
 using springtune::server::Metrics;
+using springtune::server::OpenPostgresJobStore;
 using springtune::server::OpenSqliteJobStore;
+using springtune::server::PostgresStoreOptions;
+using springtune::server::RedactedConninfo;
 using springtune::server::Router;
 using springtune::server::RouterConfig;
 using springtune::server::StaticAssets;
@@ -66,6 +70,12 @@ std::vector<Flag> Flags() {
   return {
       {"listen", "HOST:PORT", "127.0.0.1:8080", "address to serve on; port 0 picks a free port"},
       {"data", "DIR", ".", "folder of the embedded job store (springtune.db), made if missing"},
+      {"store", "URL", "",
+       "job store shared by several daemons: postgres://USER[:PASSWORD]@HOST[:PORT]/DB "
+       "(or postgresql://); empty: SQLite under --data"},
+      {"lease", "SECONDS", "10",
+       "with a PostgreSQL --store: a running job stays this daemon's that long past its last "
+       "renewal (every third of it); a daemon silent longer has its jobs taken by another"},
       {"workers", "N", std::to_string(cores), "solver processes (0: store and serve only)"},
       {"tokens", "FILE", "", "bearer tokens, `TOKEN ROLE[,ROLE...]` a line; none: open, loopback"},
       {"log-level", "LEVEL", "info", "trace, debug, info, warn, error or off"},
@@ -277,15 +287,42 @@ int main(int argc, char** argv) {
   ::signal(SIGPIPE, SIG_IGN);  // a worker or peer gone is an error code, not a death
 
   std::unique_ptr<JobStore> store;
-  try {
-    fs::create_directories(v["data"]);
-    store = OpenSqliteJobStore((fs::path(v["data"]) / "springtune.db").string());
-  } catch (const std::exception& e) {
-    Die(std::string("--data ") + v["data"] + ": " + e.what());
+  const std::string store_url = v["store"];
+  const bool shared = !store_url.empty();
+  std::string store_name;
+  if (!shared) {
+    try {
+      fs::create_directories(v["data"]);
+      store_name = fs::absolute(fs::path(v["data"]) / "springtune.db").string();
+      store = OpenSqliteJobStore(store_name);
+    } catch (const std::exception& e) {
+      Die(std::string("--data ") + v["data"] + ": " + e.what());
+    }
+  } else {
+    // The URL may carry a password: only its redacted form is ever printed.
+    store_name = RedactedConninfo(store_url);
+    if (store_url.rfind("postgres://", 0) != 0 && store_url.rfind("postgresql://", 0) != 0) {
+      Die("--store must be a postgres:// or postgresql:// URL (or empty for SQLite under "
+          "--data), not \"" +
+          store_name + "\"");
+    }
+    const double lease = Seconds(v, "lease");
+    if (lease < 1) Die("--lease must be at least 1 second, not \"" + v["lease"] + "\"");
+    PostgresStoreOptions options;
+    options.conninfo = store_url;
+    options.lease = std::chrono::milliseconds(static_cast<long>(lease * 1000));
+    options.max_attempts = max_attempts;
+    try {
+      store = OpenPostgresJobStore(options);
+    } catch (const std::exception& e) {
+      Die("--store " + store_name + ": " + e.what());
+    }
   }
+  // Shared: only jobs whose daemon's lease ran out, never those another live daemon runs.
   const int requeued = store->RecoverInterrupted(max_attempts);
   if (requeued > 0) {
-    spdlog::warn("{} job(s) were running when the daemon last stopped: queued again", requeued);
+    spdlog::warn("{} job(s) were running when {} stopped: queued again", requeued,
+                 shared ? "their daemon" : "the daemon last");
   }
 
   // A restart loses every driver connection: runs that were going on cannot report any more.
@@ -327,8 +364,8 @@ int main(int argc, char** argv) {
   }
   server.Run(io_threads);
   if (open) spdlog::warn("no --tokens: the daemon runs open (loopback only)");
-  spdlog::info("springtuned {} on http://{} with {} worker(s), data in {}", SPRINGTUNE_VERSION,
-               bound, pool.size(), fs::absolute(v["data"]).string());
+  spdlog::info("springtuned {} on http://{} with {} worker(s), store {}", SPRINGTUNE_VERSION, bound,
+               pool.size(), store_name);
   std::cout << "springtuned listening on http://" << bound << std::endl;
 
   int sig = 0;

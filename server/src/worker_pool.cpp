@@ -159,6 +159,27 @@ void WorkerPool::RunSlot(Slot& slot) {
   }
 }
 
+void WorkerPool::CheckStillOurs(Slot& slot, const JobRecord& job) {
+  std::optional<JobRecord> now;
+  try {
+    now = store_.Get(job.id);
+  } catch (const std::exception& e) {
+    spdlog::warn("job {}: the store cannot be read: {}; the solve goes on", job.id, e.what());
+    return;
+  }
+  if (now && now->state == JobState::kRunning && now->attempts == job.attempts) return;
+  if (now && now->state == JobState::kCancelled) {
+    // Cancelled through another daemon: its hook told that daemon's streams, not ours.
+    spdlog::info("job {} cancelled through another daemon", job.id);
+    events_.Publish(job.id, "state", StateEvent(job.id, JobState::kCancelled));
+  } else {
+    spdlog::warn("job {} is no longer this daemon's ({}, attempt {}): its solve stops", job.id,
+                 now ? ToString(now->state) : "gone", now ? now->attempts : 0);
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  slot.cancel = true;
+}
+
 void WorkerPool::RunJob(Slot& slot, std::unique_ptr<WorkerProcess>& worker, const JobRecord& job) {
   const std::string& id = job.id;
   {
@@ -171,9 +192,25 @@ void WorkerPool::RunJob(Slot& slot, std::unique_ptr<WorkerProcess>& worker, cons
                worker->pid());
   events_.Publish(id, "state", StateEvent(id, JobState::kRunning));
 
+  // A store call that throws (the database went away) is logged and taken as "not done": the
+  // job is then left to the store's own recovery (a lease that runs out, or the next start).
+  auto guarded = [&](const char* what, auto&& call) -> bool {
+    try {
+      return call();
+    } catch (const std::exception& e) {
+      spdlog::error("job {}: the store failed to {}: {}", id, what, e.what());
+      return false;
+    }
+  };
+  auto finish = [&](JobState state, const std::string& result, const std::string& error) {
+    return guarded("record the outcome", [&] { return store_.Finish(id, state, result, error); });
+  };
+  auto store_progress = [&](const std::string& progress) {
+    guarded("store progress", [&] { return store_.UpdateProgress(id, progress); });
+  };
   auto fail = [&](const std::string& code, const std::string& message) {
     const json error = ErrorBody(code, message);
-    if (store_.Finish(id, JobState::kFailed, "", Dump({{"error", error}}))) {
+    if (finish(JobState::kFailed, "", Dump({{"error", error}}))) {
       spdlog::warn("job {} failed: {}: {}", id, code, message);
       events_.Publish(id, "state", StateEvent(id, JobState::kFailed, error));
     }
@@ -194,6 +231,7 @@ void WorkerPool::RunJob(Slot& slot, std::unique_ptr<WorkerProcess>& worker, cons
   bool cancel_sent = false;
   Clock::time_point cancel_sent_at;
   Clock::time_point last_progress_store;
+  Clock::time_point last_store_check = started;
   std::string latest_progress;
   bool done = true;
   if (task.is_discarded()) {
@@ -229,14 +267,14 @@ void WorkerPool::RunJob(Slot& slot, std::unique_ptr<WorkerProcess>& worker, cons
         // Every iteration reaches the streams; the store (a durable write) gets it 4 times a
         // second at most, since losing progress to a crash costs nothing.
         if (Clock::now() - last_progress_store >= options_.progress_store_interval) {
-          store_.UpdateProgress(id, latest_progress);
+          store_progress(latest_progress);
           last_progress_store = Clock::now();
           latest_progress.clear();
         }
       } else if (event == "succeeded") {
-        if (!latest_progress.empty()) store_.UpdateProgress(id, latest_progress);
+        if (!latest_progress.empty()) store_progress(latest_progress);
         const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
-        if (store_.Finish(id, JobState::kSucceeded, Dump(msg["result"]), "")) {
+        if (finish(JobState::kSucceeded, Dump(msg["result"]), "")) {
           metrics_.ObserveSolveSeconds(seconds);
           spdlog::info("job {} succeeded in {:.1f} ms", id, seconds * 1e3);
           events_.Publish(id, "state", StateEvent(id, JobState::kSucceeded));
@@ -244,7 +282,7 @@ void WorkerPool::RunJob(Slot& slot, std::unique_ptr<WorkerProcess>& worker, cons
         done = true;
       } else if (event == "failed") {
         const json error = msg.contains("error") ? msg["error"] : ErrorBody("solver_failed", "");
-        if (store_.Finish(id, JobState::kFailed, "", Dump({{"error", error}}))) {
+        if (finish(JobState::kFailed, "", Dump({{"error", error}}))) {
           spdlog::info("job {} failed: {}", id, error.value("code", ""));
           events_.Publish(id, "state", StateEvent(id, JobState::kFailed, error));
         }
@@ -263,6 +301,10 @@ void WorkerPool::RunJob(Slot& slot, std::unique_ptr<WorkerProcess>& worker, cons
       break;
     }
     const auto now = Clock::now();
+    if (!slot.cancel && now - last_store_check >= options_.store_check_interval) {
+      last_store_check = now;
+      CheckStillOurs(slot, job);
+    }
     if (slot.cancel && !cancel_sent) {
       cancel_sent = worker->Send(Dump({{"cancel", id}}));
       cancel_sent_at = now;
@@ -281,7 +323,9 @@ void WorkerPool::RunJob(Slot& slot, std::unique_ptr<WorkerProcess>& worker, cons
     }
     if (hard_stop_) {
       replace_worker("the daemon is stopping");
-      if (store_.Requeue(id)) spdlog::info("job {} requeued: the daemon stopped", id);
+      if (guarded("requeue", [&] { return store_.Requeue(id); })) {
+        spdlog::info("job {} requeued: the daemon stopped", id);
+      }
       break;
     }
   }

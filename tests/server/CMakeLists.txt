@@ -23,3 +23,14 @@ springtune_add_test(server_driver_hub_test SOURCES driver_hub_test.cpp LIBS spri
 # What the dashboard asks of the router and the event fan-out (issue 6), without sockets.
 springtune_add_test(server_router_dashboard_test SOURCES router_dashboard_test.cpp
   LIBS springtune::server)
+
+# The shared PostgreSQL store (issue 7) on a throwaway server (postgres_cluster.hpp, libpq):
+# the contract of job_store_test.cpp runs on it too, leases here, two real daemons below.
+target_link_libraries(server_store_test PRIVATE PkgConfig::LIBPQ)
+springtune_add_test(server_postgres_store_test SOURCES postgres_job_store_test.cpp
+  LIBS springtune::server_store PkgConfig::LIBPQ Threads::Threads)
+springtune_add_test(server_postgres_daemon_test SOURCES postgres_daemon_test.cpp
+  LIBS springtune::client springtune::proto PkgConfig::LIBPQ)
+target_compile_definitions(server_postgres_daemon_test PRIVATE
+  SPRINGTUNED="$<TARGET_FILE:springtuned>")
+add_dependencies(server_postgres_daemon_test springtuned springtune-worker)

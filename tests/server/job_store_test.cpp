@@ -1,5 +1,8 @@
-// The SQLite job store: the state machine, idempotent submits, FIFO claims, paging, recovery
-// after a crash (a reopened file keeps every accepted job), and concurrent use.
+// The JobStore contract, held against both implementations (issue 7): the state machine,
+// idempotent submits, FIFO claims, paging and the list's summary, requeues, executions that
+// survive a reopen, and concurrent use, on SQLite and on a throwaway PostgreSQL server
+// (postgres_cluster.hpp). Recovery after a crash differs by design (job_store.hpp): SQLite's is
+// tested here, PostgreSQL's leases in postgres_job_store_test.cpp.
 #include "springtune/server/job_store.hpp"
 
 #include <gtest/gtest.h>
@@ -12,12 +15,14 @@
 #include <thread>
 #include <vector>
 
+#include "postgres_cluster.hpp"
+
 namespace springtune::server {
 namespace {
 
 namespace fs = std::filesystem;
 
-class JobStoreTest : public ::testing::Test {
+class SqliteJobStoreTest : public ::testing::Test {
  protected:
   void SetUp() override {
     char tmpl[] = "/tmp/springtune-store-XXXXXX";
@@ -30,8 +35,36 @@ class JobStoreTest : public ::testing::Test {
   std::string dir_, path_;
 };
 
-TEST_F(JobStoreTest, AJobGoesFromQueuedToSucceeded) {
-  auto store = OpenSqliteJobStore(path_);
+enum class Backend { kSqlite, kPostgres };
+void PrintTo(Backend b, std::ostream* out) {
+  *out << (b == Backend::kSqlite ? "sqlite" : "postgres");
+}
+
+// Open() gives a new store over the same data: the same file, or the same database.
+class JobStoreTest : public SqliteJobStoreTest, public ::testing::WithParamInterface<Backend> {
+ protected:
+  void SetUp() override {
+    SqliteJobStoreTest::SetUp();
+    if (GetParam() == Backend::kPostgres) {
+      try {
+        url_ = springtune::testing::SharedPostgresCluster().CreateDatabase();
+      } catch (const std::exception& e) {
+        FAIL() << e.what();
+      }
+    }
+  }
+  std::unique_ptr<JobStore> Open() {
+    if (GetParam() == Backend::kSqlite) return OpenSqliteJobStore(path_);
+    PostgresStoreOptions options;
+    options.conninfo = url_;
+    return OpenPostgresJobStore(options);
+  }
+
+  std::string url_;
+};
+
+TEST_P(JobStoreTest, AJobGoesFromQueuedToSucceeded) {
+  auto store = Open();
   const SubmitOutcome s = store->Submit(R"({"index": "J2"})", "");
   EXPECT_FALSE(s.existed);
   EXPECT_EQ(s.job.id.size(), 32u);
@@ -62,8 +95,8 @@ TEST_F(JobStoreTest, AJobGoesFromQueuedToSucceeded) {
   EXPECT_FALSE(store->Get("no-such-job"));
 }
 
-TEST_F(JobStoreTest, CancelStopsQueuedAndRunningJobsAndDropsALateOutcome) {
-  auto store = OpenSqliteJobStore(path_);
+TEST_P(JobStoreTest, CancelStopsQueuedAndRunningJobsAndDropsALateOutcome) {
+  auto store = Open();
   const std::string a = store->Submit("{}", "").job.id;
   const std::string b = store->Submit("{}", "").job.id;
   EXPECT_TRUE(store->Cancel(b));  // queued
@@ -77,8 +110,8 @@ TEST_F(JobStoreTest, CancelStopsQueuedAndRunningJobsAndDropsALateOutcome) {
   EXPECT_EQ(store->Count(JobState::kCancelled), 2);
 }
 
-TEST_F(JobStoreTest, AnIdempotencyKeyReturnsTheSameJob) {
-  auto store = OpenSqliteJobStore(path_);
+TEST_P(JobStoreTest, AnIdempotencyKeyReturnsTheSameJob) {
+  auto store = Open();
   const SubmitOutcome first = store->Submit(R"({"a": 1})", "key-1");
   const SubmitOutcome again = store->Submit(R"({"a": 1})", "key-1");
   EXPECT_FALSE(first.existed);
@@ -89,8 +122,8 @@ TEST_F(JobStoreTest, AnIdempotencyKeyReturnsTheSameJob) {
   EXPECT_EQ(store->Count(JobState::kQueued), 4);
 }
 
-TEST_F(JobStoreTest, ClaimsAreFirstInFirstOutAndListsNewestFirstInPages) {
-  auto store = OpenSqliteJobStore(path_);
+TEST_P(JobStoreTest, ClaimsAreFirstInFirstOutAndListsNewestFirstInPages) {
+  auto store = Open();
   std::vector<std::string> ids;
   for (int i = 0; i < 7; ++i) ids.push_back(store->Submit("{}", "").job.id);
   EXPECT_EQ(store->ClaimNext()->id, ids[0]);
@@ -107,7 +140,7 @@ TEST_F(JobStoreTest, ClaimsAreFirstInFirstOutAndListsNewestFirstInPages) {
   EXPECT_EQ(page3[0].id, ids[0]);
 }
 
-TEST_F(JobStoreTest, AReopenedStoreKeepsEveryJobAndRequeuesTheInterruptedOnes) {
+TEST_F(SqliteJobStoreTest, AReopenedStoreKeepsEveryJobAndRequeuesTheInterruptedOnes) {
   std::string done, interrupted, queued, worn_out;
   {
     auto store = OpenSqliteJobStore(path_);
@@ -149,8 +182,8 @@ TEST_F(JobStoreTest, AReopenedStoreKeepsEveryJobAndRequeuesTheInterruptedOnes) {
   EXPECT_EQ(store->ClaimNext()->id, queued);
 }
 
-TEST_F(JobStoreTest, ConcurrentSubmitsAndClaimsLoseNothingAndClaimEachJobOnce) {
-  auto store = OpenSqliteJobStore(path_);
+TEST_P(JobStoreTest, ConcurrentSubmitsAndClaimsLoseNothingAndClaimEachJobOnce) {
+  auto store = Open();
   constexpr int kThreads = 4, kEach = 50;
   std::vector<std::thread> threads;
   for (int t = 0; t < kThreads; ++t) {
@@ -178,8 +211,8 @@ TEST_F(JobStoreTest, ConcurrentSubmitsAndClaimsLoseNothingAndClaimEachJobOnce) {
   EXPECT_EQ(all.size(), total);  // no job claimed twice
 }
 
-TEST_F(JobStoreTest, ARequeuedJobRunsAgainWithoutCountingTheStoppedAttempt) {
-  auto store = OpenSqliteJobStore(path_);
+TEST_P(JobStoreTest, ARequeuedJobRunsAgainWithoutCountingTheStoppedAttempt) {
+  auto store = Open();
   const std::string id = store->Submit("{}", "").job.id;
   EXPECT_FALSE(store->Requeue(id));  // queued, not running
   ASSERT_TRUE(store->ClaimNext());
@@ -193,10 +226,10 @@ TEST_F(JobStoreTest, ARequeuedJobRunsAgainWithoutCountingTheStoppedAttempt) {
   EXPECT_EQ(store->Get(id)->attempts, 1);
 }
 
-TEST_F(JobStoreTest, ExecutionsGoFromDispatchedToAFinalStateAndSurviveAReopen) {
+TEST_P(JobStoreTest, ExecutionsGoFromDispatchedToAFinalStateAndSurviveAReopen) {
   std::string done, running;
   {
-    auto store = OpenSqliteJobStore(path_);
+    auto store = Open();
     const std::string job = store->Submit("{}", "").job.id;
     const ExecutionRecord e = store->CreateExecution(job, "arm-1", 5);
     EXPECT_EQ(e.state, ExecutionState::kDispatched);
@@ -210,7 +243,7 @@ TEST_F(JobStoreTest, ExecutionsGoFromDispatchedToAFinalStateAndSurviveAReopen) {
     EXPECT_EQ(store->ExecutionsOf(job).size(), 2u);
     EXPECT_FALSE(store->GetExecution("nope"));
   }
-  auto store = OpenSqliteJobStore(path_);
+  auto store = Open();
   EXPECT_EQ(store->AbortUnfinishedExecutions("restarted"), 1);
   const ExecutionRecord a = *store->GetExecution(running);
   EXPECT_EQ(a.state, ExecutionState::kAborted);
@@ -224,9 +257,57 @@ TEST_F(JobStoreTest, ExecutionsGoFromDispatchedToAFinalStateAndSurviveAReopen) {
   EXPECT_FALSE(store->AppendTelemetry(done, "{}", 10, 10));  // over the cap
 }
 
-TEST_F(JobStoreTest, AnUnwritablePathIsAClearError) {
+TEST_F(SqliteJobStoreTest, AnUnwritablePathIsAClearError) {
   EXPECT_THROW(OpenSqliteJobStore("/proc/springtune/jobs.db"), std::runtime_error);
 }
+
+TEST_P(JobStoreTest, TheListReadsTheTaskAndResultMembersAndNeverFailsOnARow) {
+  auto store = Open();
+  const std::string optimize =
+      store
+          ->Submit(R"({"name": "arm A", "index": "JT", "actuator": {"type": "pea"},)"
+                   R"( "trajectory": {"optimize": {"harmonics": 3}}})",
+                   "")
+          .job.id;
+  const std::string fourier =
+      store->Submit(R"({"index": "J2", "trajectory": {"fourier": {}}})", "").job.id;
+  const std::string broken = store->Submit("not json {", "").job.id;
+  ASSERT_EQ(store->ClaimNext()->id, optimize);
+  ASSERT_TRUE(store->Finish(optimize, JobState::kSucceeded,
+                            R"({"savings_vs_rigid": 0.25, "stiffness": [0.5, 2]})", ""));
+  const auto list = store->List(10, "");
+  ASSERT_EQ(list.size(), 3u);
+  EXPECT_EQ(list[0].id, broken);
+  EXPECT_EQ(list[0].name, "");
+  EXPECT_EQ(list[0].trajectory, "");
+  EXPECT_FALSE(list[0].savings_vs_rigid);
+  EXPECT_EQ(list[1].id, fourier);
+  EXPECT_EQ(list[1].index, "J2");
+  EXPECT_EQ(list[1].trajectory, "fourier");
+  EXPECT_TRUE(list[1].stiffness.empty());
+  const JobSummary& done = list[2];
+  EXPECT_EQ(done.name, "arm A");
+  EXPECT_EQ(done.index, "JT");
+  EXPECT_EQ(done.actuator, "pea");
+  EXPECT_EQ(done.trajectory, "optimize");
+  EXPECT_EQ(done.state, JobState::kSucceeded);
+  EXPECT_EQ(done.attempts, 1);
+  EXPECT_GE(done.finished_ms, done.started_ms);
+  ASSERT_TRUE(done.savings_vs_rigid);
+  EXPECT_DOUBLE_EQ(*done.savings_vs_rigid, 0.25);
+  std::string stiffness;  // the array as JSON text; spacing is the store's own
+  for (char c : done.stiffness) {
+    if (c != ' ') stiffness += c;
+  }
+  EXPECT_EQ(stiffness, "[0.5,2]");
+  EXPECT_EQ(store->Get(broken)->task, "not json {");  // stored as given
+}
+
+INSTANTIATE_TEST_SUITE_P(Stores, JobStoreTest,
+                         ::testing::Values(Backend::kSqlite, Backend::kPostgres),
+                         [](const ::testing::TestParamInfo<Backend>& info) {
+                           return info.param == Backend::kSqlite ? "sqlite" : "postgres";
+                         });
 
 TEST(JobState, NamesRoundTrip) {
   for (JobState s : {JobState::kQueued, JobState::kRunning, JobState::kSucceeded, JobState::kFailed,

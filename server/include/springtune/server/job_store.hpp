@@ -7,6 +7,7 @@
 // neither parses nor validates them (proto/ does, before Submit).
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -127,5 +128,39 @@ class JobStore {
 // a power cut as well as a kill -9. Safe to call from several threads (one connection behind a
 // mutex). Throws std::runtime_error when the file cannot be opened or created.
 std::unique_ptr<JobStore> OpenSqliteJobStore(const std::string& path);
+
+// The shared store of several daemons (issue 7): one PostgreSQL database whose queue every
+// daemon claims from. A running job is held by a lease: the store instance that claimed it
+// renews it from a background thread every lease/3 while the instance lives; a daemon that
+// dies (or loses the database) for longer than `lease` has its jobs taken by another.
+struct PostgresStoreOptions {
+  // A libpq connection URL (postgres://USER[:PASSWORD]@HOST[:PORT]/DB?...) or key=value string.
+  std::string conninfo;
+  std::chrono::milliseconds lease{10'000};
+  // Claims of a job whose lease expired count as attempts; past this many it fails instead.
+  int max_attempts = 3;
+  // This instance's identity in the leases; empty (the default): 128 random bits. Two live
+  // instances must never share one, so set it only to play a dead instance in tests.
+  std::string owner;
+};
+
+// Opens (and creates, under an advisory lock, when missing) the schema. Throws
+// std::invalid_argument on bad options and std::runtime_error with the server's message when
+// the database cannot be reached. How it differs from the SQLite store, call by call:
+// - Timestamps come from the PostgreSQL server's clock: one clock for daemons on several hosts.
+// - ClaimNext also takes a running job whose lease expired (attempts + 1); one that had
+//   max_attempts attempts fails with code "interrupted" instead, as RecoverInterrupted does.
+// - UpdateProgress, Finish and Requeue act only on jobs this instance holds the lease of (false
+//   otherwise): a daemon presumed dead cannot overwrite the outcome of the one that took over.
+// - RecoverInterrupted requeues only jobs whose lease expired (and this instance's leftovers),
+//   never the running jobs of a live daemon; AbortUnfinishedExecutions likewise aborts only
+//   this instance's executions and those of daemons whose heartbeat stopped (the lease thread
+//   also aborts the latter as it notices them).
+// - Reads (Get, List, Count, ...) are retried once on a fresh connection when it broke; a write
+//   whose fate is unknown is not resent: it throws, and the next call reconnects.
+std::unique_ptr<JobStore> OpenPostgresJobStore(const PostgresStoreOptions& options);
+
+// The connection string with any password replaced by "***", for logs and error messages.
+std::string RedactedConninfo(const std::string& conninfo);
 
 }  // namespace springtune::server

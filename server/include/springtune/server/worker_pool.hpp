@@ -4,7 +4,11 @@
 // and turns the worker's lines into store updates and job events (state, per-iteration
 // progress). A worker that dies or passes the job's time limit fails only that job, with the
 // reason, and is replaced; a cancelled job's worker is told to stop and is killed if it has not
-// within `cancel_grace`. Slot threads block on pipes and the store, never on I/O threads.
+// within `cancel_grace`. While a job runs its slot re-reads it from the store about once a
+// second, so that a cancel made through another daemon on a shared store (issue 7) stops the
+// solve where it runs, and so does losing the job to another daemon (its lease ran out).
+// Slot threads block on pipes and the store, never on I/O threads; a store call that throws
+// is logged, never the end of the daemon.
 #pragma once
 
 #include <atomic>
@@ -33,6 +37,7 @@ struct WorkerPoolOptions {
   double time_limit_grace_s = 10.0;  // allowed past an optimize task's solver.time_limit
   std::chrono::milliseconds cancel_grace{500};
   std::chrono::milliseconds progress_store_interval{250};  // progress reaches the store this often
+  std::chrono::milliseconds store_check_interval{1000};    // a running job is re-read this often
 };
 
 class WorkerPool {
@@ -65,6 +70,9 @@ class WorkerPool {
   void RunSlot(Slot& slot);
   // Runs one claimed job on the slot's worker; resets `worker` when the process had to go.
   void RunJob(Slot& slot, std::unique_ptr<WorkerProcess>& worker, const JobRecord& job);
+  // Re-reads the running job; asks the slot to stop it when it was cancelled (through any
+  // daemon) or is no longer this daemon's.
+  void CheckStillOurs(Slot& slot, const JobRecord& job);
   // Takes a cancel that arrived before the slot knew its job id.
   bool TakeEarlyCancel(const std::string& id);
 
