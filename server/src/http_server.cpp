@@ -61,11 +61,24 @@ struct HttpServer::Impl {
 
 namespace {
 
-bool IsFinalStateEvent(const std::string& event, const std::string& data) {
-  if (event != "state") return false;
+// The `status` of a state event's data, the `iteration` of a progress event's (empty, -1 when
+// the data has none).
+std::string StatusOf(const std::string& data) {
   const auto doc = nlohmann::json::parse(data, nullptr, false);
-  if (!doc.is_object() || !doc.contains("status") || !doc["status"].is_string()) return false;
-  const auto state = JobStateFromString(doc["status"].get<std::string>());
+  if (!doc.is_object() || !doc.contains("status") || !doc["status"].is_string()) return "";
+  return doc["status"].get<std::string>();
+}
+
+long IterationOf(const std::string& data) {
+  const auto doc = nlohmann::json::parse(data, nullptr, false);
+  if (!doc.is_object() || !doc.contains("iteration") || !doc["iteration"].is_number_integer()) {
+    return -1;
+  }
+  return doc["iteration"].get<long>();
+}
+
+bool IsFinalStatus(const std::string& status) {
+  const auto state = JobStateFromString(status);
   return state && IsFinal(*state);
 }
 
@@ -79,7 +92,8 @@ class Session : public std::enable_shared_from_this<Session> {
       : stream_(std::move(socket)),
         server_(server),
         over_capacity_(over_capacity),
-        keepalive_(stream_.get_executor()) {
+        keepalive_(stream_.get_executor()),
+        poll_(stream_.get_executor()) {
     ++server_->connections;
   }
   ~Session() { --server_->connections; }
@@ -237,6 +251,7 @@ class Session : public std::enable_shared_from_this<Session> {
   void Close() {
     beast::error_code ignored;
     keepalive_.cancel();
+    poll_.cancel();
     subscription_.reset();
     stream_.socket().shutdown(tcp::socket::shutdown_both, ignored);
     stream_.socket().close(ignored);
@@ -276,10 +291,11 @@ class Session : public std::enable_shared_from_this<Session> {
     stream_.expires_never();
     writing_ = true;
     http::async_write_header(stream_, *sse_serializer_,
-                             [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                             [self = shared_from_this(), job](beast::error_code ec, std::size_t) {
                                self->writing_ = false;
                                if (ec) return self->Close();
                                self->ScheduleKeepAlive();
+                               if (!self->all_jobs_) self->SchedulePoll(job);
                                self->WriteNext();
                              });
     Push(all_jobs_ ? "ready" : "state", *snapshot);
@@ -287,9 +303,40 @@ class Session : public std::enable_shared_from_this<Session> {
 
   void Push(const std::string& event, const std::string& data) {
     if (ending_) return;  // the final state went out: later duplicates are dropped
+    if (!all_jobs_ && event == "state") {
+      // The same change may come twice, from this daemon's events and from the store's poll.
+      const std::string status = StatusOf(data);
+      if (status == last_status_) return;
+      last_status_ = status;
+      if (IsFinalStatus(status)) ending_ = true;
+    }
+    if (!all_jobs_ && event == "progress")
+      last_iteration_ = std::max(last_iteration_, IterationOf(data));
     outbox_.push_back(SseFrame(event, data));
-    if (!all_jobs_ && IsFinalStateEvent(event, data)) ending_ = true;
     WriteNext();
+  }
+
+  // A job's stream hears this daemon's events at once; once a second it also reads the stored
+  // job, so that a job another daemon solves (a shared PostgreSQL store) is followed to its end,
+  // its stored progress included (stored every 250 ms there, so only when it moved forward).
+  void SchedulePoll(const std::string& job) {
+    poll_.expires_after(std::chrono::seconds(1));
+    poll_.async_wait([self = shared_from_this(), job](beast::error_code ec) {
+      if (ec || self->ending_ || self->closed_) return;
+      std::optional<Router::StoredJob> stored;
+      try {
+        stored = self->server_->router.StoredJobOf(job);
+      } catch (const std::exception& e) {
+        spdlog::warn("event stream of job {}: the store failed: {}", job, e.what());
+      }
+      if (stored) {
+        if (stored->status == "running" && IterationOf(stored->progress) > self->last_iteration_) {
+          self->Push("progress", stored->progress);
+        }
+        self->Push("state", stored->state_event);
+      }
+      self->SchedulePoll(job);
+    });
   }
 
   void WriteNext() {
@@ -298,6 +345,7 @@ class Session : public std::enable_shared_from_this<Session> {
       if (!ending_) return;
       closed_ = true;
       keepalive_.cancel();
+      poll_.cancel();
       subscription_.reset();
       writing_ = true;
       net::async_write(stream_, http::make_chunk_last(),
@@ -342,6 +390,9 @@ class Session : public std::enable_shared_from_this<Session> {
   std::size_t drained_ = 0;
 
   net::steady_timer keepalive_;
+  net::steady_timer poll_;
+  std::string last_status_;   // of the last state event sent (job streams)
+  long last_iteration_ = -1;  // of the last progress event sent (job streams)
   std::shared_ptr<void> subscription_;
   std::optional<http::response<http::empty_body>> sse_response_;
   std::optional<http::response_serializer<http::empty_body>> sse_serializer_;

@@ -374,11 +374,18 @@ HttpResponse Router::GetExecution(const std::string& id, bool telemetry) {
 }
 
 std::optional<std::string> Router::StateEventOf(const std::string& id) {
+  const auto stored = StoredJobOf(id);
+  if (!stored) return std::nullopt;
+  return stored->state_event;
+}
+
+std::optional<Router::StoredJob> Router::StoredJobOf(const std::string& id) {
   const auto job = store_.Get(id);
   if (!job) return std::nullopt;
   json data = {{"id", id}, {"status", ToString(job->state)}};
   if (job->state == JobState::kFailed) data["error"] = ErrorOf(*job);
-  return data.dump(-1, ' ', false, json::error_handler_t::replace);
+  return StoredJob{ToString(job->state), data.dump(-1, ' ', false, json::error_handler_t::replace),
+                   job->progress.empty() ? "{}" : job->progress};
 }
 
 HttpResponse Router::WhoAmI(const HttpRequest& request) const {

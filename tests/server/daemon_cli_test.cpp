@@ -4,11 +4,15 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
 #include <sstream>
 
 #include "daemon_process.hpp"
@@ -122,6 +126,44 @@ TEST_F(DaemonCliTest, NoDaemonIsATransportErrorNamingTheServer) {
   const CliRun r = Cli("status abc");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("127.0.0.1:1"), std::string::npos) << r.err;
+}
+
+// The README's configuration reference has a row for every flag of `springtuned --help`, with
+// its variable, and no row for a flag the daemon does not take.
+TEST(ConfigurationReferenceTest, TheReadmeListsEveryFlagOfTheDaemonAndNoOther) {
+  FILE* pipe = popen((std::string(SPRINGTUNED) + " --help").c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string help;
+  std::array<char, 4096> buffer{};
+  while (const std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) {
+    help.append(buffer.data(), n);
+  }
+  ASSERT_EQ(pclose(pipe), 0);
+  std::set<std::string> flags;
+  const std::regex flag_line(R"(^  --([a-z-]+) )");
+  std::istringstream lines(help);
+  for (std::string line; std::getline(lines, line);) {
+    std::smatch m;
+    if (std::regex_search(line, m, flag_line)) flags.insert(m[1]);
+  }
+  ASSERT_GE(flags.size(), 15u) << help;
+
+  std::ifstream in(std::string(SPRINGTUNE_SOURCE_DIR) + "/README.md");
+  std::string readme((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t begin = readme.find("## Configuration reference");
+  ASSERT_NE(begin, std::string::npos);
+  const std::string section = readme.substr(begin, readme.find("\n## ", begin + 1) - begin);
+  std::set<std::string> rows;
+  const std::regex row(R"(\| `--([a-z-]+)[^`]*` \| `([A-Z_]+)` \|)");
+  for (auto it = std::sregex_iterator(section.begin(), section.end(), row);
+       it != std::sregex_iterator(); ++it) {
+    std::string variable = "SPRINGTUNED_" + (*it)[1].str();
+    std::transform(variable.begin(), variable.end(), variable.begin(),
+                   [](unsigned char c) { return c == '-' ? '_' : std::toupper(c); });
+    EXPECT_EQ((*it)[2].str(), variable) << "the row of --" << (*it)[1];
+    rows.insert((*it)[1]);
+  }
+  EXPECT_EQ(rows, flags);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -178,6 +179,28 @@ TEST_F(PostgresDaemonTest, ACancelThroughOneDaemonStopsTheSolveOnTheOther) {
   EXPECT_EQ(cb.Result(slow)->status, "cancelled");
   EXPECT_NE(daemon(b).Log().find("job " + slow + " cancelled through another daemon"),
             std::string::npos);
+}
+
+TEST_F(PostgresDaemonTest, AJobSolvedByTheOtherDaemonIsFollowedToItsEndThroughThisOne) {
+  const std::size_t a = Start("0");  // a only serves
+  Start("1");                        // the other daemon solves
+  auto ca = Connect(daemon(a).url());
+  const std::string id = ca.Submit(SlowTask(3))->id;
+  std::vector<std::string> states;
+  int progress = 0;
+  // a hears nothing of the other's solve: what it streams comes from the store, polled once a second.
+  const auto w = ca.Watch(id, [&](const std::string& event, const json& data) {
+    if (event == "state") states.push_back(data["status"]);
+    if (event == "progress") ++progress;
+    return true;
+  });
+  ASSERT_TRUE(w) << w.error().message;
+  EXPECT_TRUE(w->finished());
+  ASSERT_FALSE(states.empty());
+  EXPECT_EQ(states.back(), "succeeded");
+  EXPECT_GE(progress, 1);  // b stores its progress every 250 ms: a 3 s solve shows some
+  EXPECT_EQ(std::set<std::string>(states.begin(), states.end()).size(), states.size())
+      << "a state came twice";
 }
 
 // No server needed: neither URL gets as far as a working connection.

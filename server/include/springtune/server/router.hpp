@@ -83,6 +83,15 @@ class Router {
   HttpResponse Route(const HttpRequest& request);  // thread-safe
   // The data of an SSE `state` event with the job's stored state; nothing for an unknown job.
   std::optional<std::string> StateEventOf(const std::string& id);
+  // What a job's event stream can learn from the store alone: its status, that status as a
+  // `state` event's data, and its last stored progress ("{}" before any). A stream polls it,
+  // so that a job solved by another daemon on a shared store (PostgreSQL) is followed too.
+  struct StoredJob {
+    std::string status;
+    std::string state_event;
+    std::string progress;
+  };
+  std::optional<StoredJob> StoredJobOf(const std::string& id);
   // While draining (SIGTERM) the daemon takes no new jobs: /healthz and POST answer 503.
   void SetDraining(bool draining) { draining_ = draining; }
 

@@ -159,6 +159,9 @@ export function mount(root, params, ctx) {
       const cell = tr.querySelector('.job-created');
       if (job && cell) cell.textContent = fmt.ago(job.created_ms);
     }
+    // The stream tells of what this daemon changes; on a shared store (several daemons) another
+    // may run a listed job, so unfinished rows are re-read now and then as well.
+    if ([...jobs.values()].some((j) => !FINAL.has(j.status))) scheduleRefresh();
   }, 10000);
 
   return () => {
