@@ -88,7 +88,8 @@ std::string Dechunk(const std::string& body) {
 }
 
 // A GET over loopback (HTTP/1.1, Connection: close), enough to wait for the daemon.
-HttpAnswer HttpGet(const std::string& url, const std::string& target, const std::string& token = "") {
+HttpAnswer HttpGet(const std::string& url, const std::string& target,
+                   const std::string& token = "") {
   HttpAnswer answer;
   const std::string prefix = "http://";
   const std::string hostport = url.substr(url.find(prefix) == 0 ? prefix.size() : 0);
@@ -119,7 +120,8 @@ HttpAnswer HttpGet(const std::string& url, const std::string& target, const std:
   std::string request = "GET " + target + " HTTP/1.1\r\nHost: " + hostport + "\r\n";
   if (!token.empty()) request += "Authorization: Bearer " + token + "\r\n";
   request += "Connection: close\r\n\r\n";
-  if (send(fd, request.data(), request.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(request.size())) {
+  if (send(fd, request.data(), request.size(), MSG_NOSIGNAL) !=
+      static_cast<ssize_t>(request.size())) {
     close(fd);
     answer.error = "send failed";
     return answer;
@@ -141,7 +143,8 @@ HttpAnswer HttpGet(const std::string& url, const std::string& target, const std:
   std::string head = raw.substr(0, head_end);
   for (auto& c : head) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   answer.body = raw.substr(head_end + 4);
-  if (head.find("transfer-encoding: chunked") != std::string::npos) answer.body = Dechunk(answer.body);
+  if (head.find("transfer-encoding: chunked") != std::string::npos)
+    answer.body = Dechunk(answer.body);
   return answer;
 }
 
@@ -233,20 +236,22 @@ class DashboardBrowserTest : public ::testing::Test {
       if (health.status == 200) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
-    ASSERT_EQ(health.status, 200) << "springtuned at " << url_ << " never answered GET /healthz 200: "
-                                  << health.error << health.body;
+    ASSERT_EQ(health.status, 200) << "springtuned at " << url_
+                                  << " never answered GET /healthz 200: " << health.error
+                                  << health.body;
     const HttpAnswer index = HttpGet(url_, "/");
-    ASSERT_EQ(index.status, 200) << "springtuned does not serve the dashboard from " << DASHBOARD_DIR
-                                 << " at GET /: " << index.error << index.body.substr(0, 500);
+    ASSERT_EQ(index.status, 200) << "springtuned does not serve the dashboard from "
+                                 << DASHBOARD_DIR << " at GET /: " << index.error
+                                 << index.body.substr(0, 500);
   }
 
   void StartArm(const std::string& name) {
     arm_ = std::make_unique<SimArmProcess>(
         root_ + "/sim-arm.log",
-        std::vector<std::string>{"--server", url_, "--name", name, "--arm",
-                                 std::string(SPRINGTUNE_SOURCE_DIR) +
-                                     "/examples/table3_sea_j2_optimize.json",
-                                 "--token", kDriverToken});
+        std::vector<std::string>{
+            "--server", url_, "--name", name, "--arm",
+            std::string(SPRINGTUNE_SOURCE_DIR) + "/examples/table3_sea_j2_optimize.json", "--token",
+            kDriverToken});
     const auto deadline = Clock::now() + std::chrono::seconds(20);
     std::string last;
     while (Clock::now() < deadline) {
@@ -329,7 +334,8 @@ class DashboardBrowserTest : public ::testing::Test {
     std::string output;
     const int code = RunNode(node, name, &output);
     EXPECT_EQ(code, 0) << "the browser scenario " << name << " failed (screenshots in "
-                       << ARTIFACTS_DIR << "):\n" << output;
+                       << ARTIFACTS_DIR << "):\n"
+                       << output;
     if (!arm.empty()) {
       EXPECT_TRUE(arm_->Running()) << "springtune-sim-arm ended during the scenario";
     }
@@ -340,9 +346,13 @@ class DashboardBrowserTest : public ::testing::Test {
   std::unique_ptr<SimArmProcess> arm_;
 };
 
-TEST_F(DashboardBrowserTest, SubmitTableIIIThroughTheForm) { Scenario("SubmitTableIIIThroughTheForm"); }
+TEST_F(DashboardBrowserTest, SubmitTableIIIThroughTheForm) {
+  Scenario("SubmitTableIIIThroughTheForm");
+}
 
-TEST_F(DashboardBrowserTest, BadFieldShowsItsErrorBesideIt) { Scenario("BadFieldShowsItsErrorBesideIt"); }
+TEST_F(DashboardBrowserTest, BadFieldShowsItsErrorBesideIt) {
+  Scenario("BadFieldShowsItsErrorBesideIt");
+}
 
 TEST_F(DashboardBrowserTest, ReadTokenHidesTheControls) { Scenario("ReadTokenHidesTheControls"); }
 
