@@ -188,7 +188,8 @@ TEST_F(PostgresDaemonTest, AJobSolvedByTheOtherDaemonIsFollowedToItsEndThroughTh
   const std::string id = ca.Submit(SlowTask(3))->id;
   std::vector<std::string> states;
   int progress = 0;
-  // a hears nothing of the other's solve: what it streams comes from the store, polled once a second.
+  // a hears nothing of the other's solve: what it streams comes from the store, polled once a
+  // second.
   const auto w = ca.Watch(id, [&](const std::string& event, const json& data) {
     if (event == "state") states.push_back(data["status"]);
     if (event == "progress") ++progress;
