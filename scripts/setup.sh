@@ -10,6 +10,7 @@ packages=(
   libsqlite3-dev libgtest-dev clang-tidy clang-format git python3 python3-scipy curl wrk
   postgresql libpq-dev
   chromium
+  podman runc debootstrap systemd python3-yaml
 )
 # Node.js and npm build the dashboard's assets; Debian's packages unless a Node.js is already
 # there (NodeSource's bundles npm, and Debian's npm would conflict with it).

@@ -23,3 +23,5 @@ add_subdirectory(install)
 if(SPRINGTUNE_DASHBOARD)
   add_subdirectory(dashboard)
 endif()
+# The container image, compose files and systemd unit (deploy/), built and run with podman.
+add_subdirectory(deploy)
