@@ -10,6 +10,8 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
+#include <unordered_set>
 
 #include "springtune/server/job_store.hpp"
 
@@ -34,15 +36,67 @@ std::string NewId() {
   return id;
 }
 
-// A prepared statement, finalised on scope exit.
+// The store's prepared statements, kept for the life of the connection: preparing the SQL
+// again on every call was a fifth of the daemon's CPU on a stream of GETs (bench/README.md).
+// Used under the store's mutex only. A statement still in use when the same SQL is asked for
+// again (none of the store's calls nests one in itself) is prepared afresh and finalised after.
+class StatementCache {
+ public:
+  explicit StatementCache(sqlite3*& db) : db_(db) {}
+  ~StatementCache() { Clear(); }
+  StatementCache(const StatementCache&) = delete;
+  StatementCache& operator=(const StatementCache&) = delete;
+
+  // A statement of `sql`, reset, with no bindings; `cached` says whether to Give it back.
+  sqlite3_stmt* Take(const std::string& sql, bool* cached) {
+    auto it = idle_.find(sql);
+    if (it != idle_.end()) {
+      sqlite3_stmt* stmt = it->second;
+      idle_.erase(it);
+      in_use_.insert(sql);
+      *cached = true;
+      return stmt;
+    }
+    sqlite3_stmt* stmt = nullptr;
+    if (sqlite3_prepare_v3(db_, sql.c_str(), -1, SQLITE_PREPARE_PERSISTENT, &stmt, nullptr) !=
+        SQLITE_OK) {
+      sqlite3_finalize(stmt);
+      throw std::runtime_error(std::string("job store: ") + sqlite3_errmsg(db_));
+    }
+    *cached = in_use_.insert(sql).second;
+    return stmt;
+  }
+  void Give(const std::string& sql, sqlite3_stmt* stmt) {
+    sqlite3_reset(stmt);
+    sqlite3_clear_bindings(stmt);
+    in_use_.erase(sql);
+    idle_.emplace(sql, stmt);
+  }
+  // Finalises every idle statement: before the connection closes.
+  void Clear() {
+    for (auto& [sql, stmt] : idle_) sqlite3_finalize(stmt);
+    idle_.clear();
+  }
+  sqlite3* db() const { return db_; }
+
+ private:
+  sqlite3*& db_;
+  std::unordered_map<std::string, sqlite3_stmt*> idle_;
+  std::unordered_set<std::string> in_use_;  // taken from the cache's SQL, not yet given back
+};
+
+// A statement of the cache for one call, handed back (reset) on scope exit.
 class Statement {
  public:
-  Statement(sqlite3* db, const char* sql) : db_(db) {
-    if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK) {
-      throw std::runtime_error(std::string("job store: ") + sqlite3_errmsg(db));
+  Statement(StatementCache& cache, const std::string& sql)
+      : cache_(cache), sql_(sql), db_(cache.db()), stmt_(cache.Take(sql_, &cached_)) {}
+  ~Statement() {
+    if (cached_) {
+      cache_.Give(sql_, stmt_);
+    } else {
+      sqlite3_finalize(stmt_);
     }
   }
-  ~Statement() { sqlite3_finalize(stmt_); }
   Statement(const Statement&) = delete;
   Statement& operator=(const Statement&) = delete;
 
@@ -72,6 +126,9 @@ class Statement {
   }
 
  private:
+  StatementCache& cache_;
+  std::string sql_;
+  bool cached_ = false;
   sqlite3* db_;
   sqlite3_stmt* stmt_ = nullptr;
 };
@@ -189,15 +246,17 @@ class SqliteJobStore : public JobStore {
     Exec("CREATE INDEX IF NOT EXISTS telemetry_execution ON telemetry(execution, seq)");
   }
 
-  ~SqliteJobStore() override { sqlite3_close(db_); }
+  ~SqliteJobStore() override {
+    statements_.Clear();
+    sqlite3_close(db_);
+  }
 
   SubmitOutcome Submit(const std::string& task, const std::string& key) override {
     std::lock_guard<std::mutex> lock(mutex_);
     SubmitOutcome out;
     if (!key.empty()) {
-      Statement s(
-          db_,
-          (std::string("SELECT ") + kColumns + " FROM jobs WHERE idempotency_key = ?1").c_str());
+      Statement s(statements_,
+                  (std::string("SELECT ") + kColumns + " FROM jobs WHERE idempotency_key = ?1"));
       s.Bind(1, key);
       if (s.Step()) {
         out.job = ReadRecord(s);
@@ -211,7 +270,7 @@ class SqliteJobStore : public JobStore {
     r.progress = "{}";
     r.idempotency_key = key;
     r.created_ms = NowMs();
-    Statement s(db_,
+    Statement s(statements_,
                 "INSERT INTO jobs (id, state, task, idempotency_key, created_ms)"
                 " VALUES (?1, 'queued', ?2, ?3, ?4)");
     s.Bind(1, r.id).Bind(2, task).Bind(3, key).Bind(4, r.created_ms).Step();
@@ -221,7 +280,7 @@ class SqliteJobStore : public JobStore {
 
   std::optional<JobRecord> Get(const std::string& id) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(db_, (std::string("SELECT ") + kColumns + " FROM jobs WHERE id = ?1").c_str());
+    Statement s(statements_, (std::string("SELECT ") + kColumns + " FROM jobs WHERE id = ?1"));
     s.Bind(1, id);
     if (!s.Step()) return std::nullopt;
     return ReadRecord(s);
@@ -232,9 +291,8 @@ class SqliteJobStore : public JobStore {
     std::vector<JobSummary> out;
     const std::string cut =
         before.empty() ? "" : " WHERE seq < (SELECT seq FROM jobs WHERE id = ?2)";
-    Statement s(db_,
-                (std::string(kSummaryColumns) + " FROM jobs" + cut + " ORDER BY seq DESC LIMIT ?1")
-                    .c_str());
+    Statement s(statements_, (std::string(kSummaryColumns) + " FROM jobs" + cut +
+                              " ORDER BY seq DESC LIMIT ?1"));
     s.Bind(1, static_cast<std::int64_t>(limit));
     if (!before.empty()) s.Bind(2, before);
     while (s.Step()) {
@@ -260,17 +318,18 @@ class SqliteJobStore : public JobStore {
     std::lock_guard<std::mutex> lock(mutex_);
     Exec("BEGIN IMMEDIATE");
     try {
-      Statement pick(db_, "SELECT id FROM jobs WHERE state = 'queued' ORDER BY seq LIMIT 1");
+      Statement pick(statements_,
+                     "SELECT id FROM jobs WHERE state = 'queued' ORDER BY seq LIMIT 1");
       if (!pick.Step()) {
         Exec("COMMIT");
         return std::nullopt;
       }
       const std::string id = pick.Text(0);
-      Statement claim(db_,
+      Statement claim(statements_,
                       "UPDATE jobs SET state = 'running', attempts = attempts + 1,"
                       " started_ms = ?2 WHERE id = ?1");
       claim.Bind(1, id).Bind(2, NowMs()).Step();
-      Statement read(db_, (std::string("SELECT ") + kColumns + " FROM jobs WHERE id = ?1").c_str());
+      Statement read(statements_, (std::string("SELECT ") + kColumns + " FROM jobs WHERE id = ?1"));
       read.Bind(1, id);
       read.Step();
       JobRecord r = ReadRecord(read);
@@ -284,7 +343,7 @@ class SqliteJobStore : public JobStore {
 
   bool UpdateProgress(const std::string& id, const std::string& progress) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(db_, "UPDATE jobs SET progress = ?2 WHERE id = ?1 AND state = 'running'");
+    Statement s(statements_, "UPDATE jobs SET progress = ?2 WHERE id = ?1 AND state = 'running'");
     s.Bind(1, id).Bind(2, progress).Step();
     return sqlite3_changes(db_) > 0;
   }
@@ -295,7 +354,7 @@ class SqliteJobStore : public JobStore {
       throw std::invalid_argument("job store: Finish takes succeeded or failed");
     }
     std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(db_,
+    Statement s(statements_,
                 "UPDATE jobs SET state = ?2, result = ?3, error = ?4, finished_ms = ?5"
                 " WHERE id = ?1 AND state = 'running'");
     s.Bind(1, id).Bind(2, std::string(ToString(state))).Bind(3, result).Bind(4, error);
@@ -305,7 +364,7 @@ class SqliteJobStore : public JobStore {
 
   bool Cancel(const std::string& id) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(db_,
+    Statement s(statements_,
                 "UPDATE jobs SET state = 'cancelled', finished_ms = ?2"
                 " WHERE id = ?1 AND state IN ('queued', 'running')");
     s.Bind(1, id).Bind(2, NowMs()).Step();
@@ -314,7 +373,7 @@ class SqliteJobStore : public JobStore {
 
   bool Requeue(const std::string& id) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(db_,
+    Statement s(statements_,
                 "UPDATE jobs SET state = 'queued', started_ms = 0, progress = '{}',"
                 " attempts = MAX(attempts - 1, 0) WHERE id = ?1 AND state = 'running'");
     s.Bind(1, id).Step();
@@ -325,13 +384,13 @@ class SqliteJobStore : public JobStore {
     std::lock_guard<std::mutex> lock(mutex_);
     Exec("BEGIN IMMEDIATE");
     try {
-      Statement fail(db_,
+      Statement fail(statements_,
                      "UPDATE jobs SET state = 'failed', finished_ms = ?2, error ="
                      " '{\"error\": {\"code\": \"interrupted\", \"message\": \"the daemon "
                      "stopped during this job too many times\"}}'"
                      " WHERE state = 'running' AND attempts >= ?1");
       fail.Bind(1, static_cast<std::int64_t>(max_attempts)).Bind(2, NowMs()).Step();
-      Statement requeue(db_,
+      Statement requeue(statements_,
                         "UPDATE jobs SET state = 'queued', started_ms = 0 WHERE state = 'running'");
       requeue.Step();
       const int requeued = sqlite3_changes(db_);
@@ -352,7 +411,7 @@ class SqliteJobStore : public JobStore {
     e.driver = driver;
     e.cycles = cycles;
     e.created_ms = NowMs();
-    Statement s(db_,
+    Statement s(statements_,
                 "INSERT INTO executions (id, job, driver, state, cycles, created_ms)"
                 " VALUES (?1, ?2, ?3, 'dispatched', ?4, ?5)");
     s.Bind(1, e.id).Bind(2, job).Bind(3, driver).Bind(4, static_cast<std::int64_t>(cycles));
@@ -362,9 +421,8 @@ class SqliteJobStore : public JobStore {
 
   std::optional<ExecutionRecord> GetExecution(const std::string& id) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(
-        db_,
-        (std::string("SELECT ") + kExecutionColumns + " FROM executions WHERE id = ?1").c_str());
+    Statement s(statements_,
+                (std::string("SELECT ") + kExecutionColumns + " FROM executions WHERE id = ?1"));
     s.Bind(1, id);
     if (!s.Step()) return std::nullopt;
     return ReadExecution(s);
@@ -372,9 +430,8 @@ class SqliteJobStore : public JobStore {
 
   std::vector<ExecutionRecord> ExecutionsOf(const std::string& job) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(db_, (std::string("SELECT ") + kExecutionColumns +
-                      " FROM executions WHERE job = ?1 ORDER BY seq")
-                         .c_str());
+    Statement s(statements_, (std::string("SELECT ") + kExecutionColumns +
+                              " FROM executions WHERE job = ?1 ORDER BY seq"));
     s.Bind(1, job);
     std::vector<ExecutionRecord> out;
     while (s.Step()) out.push_back(ReadExecution(s));
@@ -384,7 +441,7 @@ class SqliteJobStore : public JobStore {
   bool UpdateExecution(const std::string& id, ExecutionState state, const std::string& reason,
                        const std::string& report) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(db_,
+    Statement s(statements_,
                 "UPDATE executions SET state = ?2, reason = ?3, report = ?4, finished_ms = ?5"
                 " WHERE id = ?1 AND state IN ('dispatched', 'running')");
     s.Bind(1, id).Bind(2, std::string(ToString(state))).Bind(3, reason).Bind(4, report);
@@ -397,13 +454,13 @@ class SqliteJobStore : public JobStore {
     std::lock_guard<std::mutex> lock(mutex_);
     Exec("BEGIN IMMEDIATE");
     try {
-      Statement grow(db_,
+      Statement grow(statements_,
                      "UPDATE executions SET telemetry_samples = telemetry_samples + ?2"
                      " WHERE id = ?1 AND telemetry_samples + ?2 <= ?3");
       grow.Bind(1, id).Bind(2, samples).Bind(3, max_samples).Step();
       const bool room = sqlite3_changes(db_) > 0;
       if (room) {
-        Statement add(db_, "INSERT INTO telemetry (execution, batch) VALUES (?1, ?2)");
+        Statement add(statements_, "INSERT INTO telemetry (execution, batch) VALUES (?1, ?2)");
         add.Bind(1, id).Bind(2, batch).Step();
       }
       Exec("COMMIT");
@@ -416,7 +473,7 @@ class SqliteJobStore : public JobStore {
 
   std::vector<std::string> Telemetry(const std::string& id) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(db_, "SELECT batch FROM telemetry WHERE execution = ?1 ORDER BY seq");
+    Statement s(statements_, "SELECT batch FROM telemetry WHERE execution = ?1 ORDER BY seq");
     s.Bind(1, id);
     std::vector<std::string> out;
     while (s.Step()) out.push_back(s.Text(0));
@@ -425,7 +482,7 @@ class SqliteJobStore : public JobStore {
 
   int AbortUnfinishedExecutions(const std::string& reason) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(db_,
+    Statement s(statements_,
                 "UPDATE executions SET state = 'aborted', reason = ?1, finished_ms = ?2"
                 " WHERE state IN ('dispatched', 'running')");
     s.Bind(1, reason).Bind(2, NowMs()).Step();
@@ -434,7 +491,7 @@ class SqliteJobStore : public JobStore {
 
   int Count(JobState state) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(db_, "SELECT COUNT(*) FROM jobs WHERE state = ?1");
+    Statement s(statements_, "SELECT COUNT(*) FROM jobs WHERE state = ?1");
     s.Bind(1, std::string(ToString(state)));
     s.Step();
     return static_cast<int>(s.Int(0));
@@ -452,6 +509,7 @@ class SqliteJobStore : public JobStore {
 
   std::mutex mutex_;
   sqlite3* db_ = nullptr;
+  StatementCache statements_{db_};
 };
 
 }  // namespace
