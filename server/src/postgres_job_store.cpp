@@ -31,6 +31,7 @@
 #include <thread>
 #include <vector>
 
+#include "random_id.hpp"
 #include "springtune/server/job_store.hpp"
 
 namespace springtune::server {
@@ -81,17 +82,7 @@ constexpr const char* kInterrupted =
   "owner <> $1 AND NOT EXISTS (SELECT 1 FROM daemons d" \
   " WHERE d.owner = executions.owner AND d.expires_ms >= " ST_NOW ")"
 
-// 128 random bits as 32 hex digits, as the SQLite store makes them.
-std::string NewId() {
-  static thread_local std::random_device device;
-  std::string id;
-  char part[9];
-  for (int i = 0; i < 4; ++i) {
-    std::snprintf(part, sizeof part, "%08x", static_cast<unsigned>(device()));
-    id += part;
-  }
-  return id;
-}
+using detail::NewId;
 
 std::string StoreError(std::string text) {
   while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();

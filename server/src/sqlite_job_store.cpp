@@ -13,6 +13,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "random_id.hpp"
 #include "springtune/server/job_store.hpp"
 
 namespace springtune::server {
@@ -24,17 +25,7 @@ std::int64_t NowMs() {
       .count();
 }
 
-// 128 random bits as 32 hex digits: ids that no two daemons (or restarts) share.
-std::string NewId() {
-  static thread_local std::random_device device;
-  std::string id;
-  char part[9];
-  for (int i = 0; i < 4; ++i) {
-    std::snprintf(part, sizeof part, "%08x", static_cast<unsigned>(device()));
-    id += part;
-  }
-  return id;
-}
+using detail::NewId;
 
 // The store's prepared statements, kept for the life of the connection: preparing the SQL
 // again on every call was a fifth of the daemon's CPU on a stream of GETs (bench/README.md).

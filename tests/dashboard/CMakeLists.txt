@@ -6,7 +6,8 @@
 # fail, saying so.
 springtune_add_test(dashboard_browser_test SOURCES dashboard_browser_test.cpp
   LIBS nlohmann_json::nlohmann_json)
-target_include_directories(dashboard_browser_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
+target_include_directories(dashboard_browser_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/server
+  ${PROJECT_SOURCE_DIR}/tests/drivers)
 target_compile_definitions(dashboard_browser_test PRIVATE
   SPRINGTUNED="$<TARGET_FILE:springtuned>"
   SPRINGTUNE_SIM_ARM="$<TARGET_FILE:springtune-sim-arm>"

@@ -29,12 +29,14 @@
 #include <vector>
 
 #include "daemon_process.hpp"
+#include "sim_arm_process.hpp"
 
 namespace springtune {
 namespace {
 
 using springtune::testing::DaemonProcess;
 using springtune::testing::MakeTempDir;
+using springtune::testing::SimArmProcess;
 using Clock = std::chrono::steady_clock;
 
 constexpr const char* kChromium = "/usr/bin/chromium";
@@ -148,48 +150,6 @@ HttpAnswer HttpGet(const std::string& url, const std::string& target,
   return answer;
 }
 
-// springtune-sim-arm as a child process; its output goes to a file.
-class SimArmProcess {
- public:
-  SimArmProcess(const std::string& log, std::vector<std::string> args) : log_(log) {
-    args.insert(args.begin(), SPRINGTUNE_SIM_ARM);
-    pid_ = fork();
-    if (pid_ == 0) {
-      const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-      dup2(fd, 1);
-      dup2(fd, 2);
-      std::vector<char*> raw;
-      for (auto& a : args) raw.push_back(a.data());
-      raw.push_back(nullptr);
-      execv(raw[0], raw.data());
-      _exit(127);
-    }
-  }
-  ~SimArmProcess() { Stop(); }
-  bool Running() const { return pid_ > 0 && springtune::testing::IsAlive(pid_); }
-  // SIGTERM, then SIGKILL when it has not ended within 3 s.
-  void Stop() {
-    if (pid_ <= 0) return;
-    kill(pid_, SIGTERM);
-    const auto deadline = Clock::now() + std::chrono::seconds(3);
-    int status = 0;
-    while (waitpid(pid_, &status, WNOHANG) == 0) {
-      if (Clock::now() > deadline) {
-        kill(pid_, SIGKILL);
-        waitpid(pid_, &status, 0);
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    pid_ = -1;
-  }
-  std::string Log() const { return ReadFile(log_); }
-
- private:
-  std::string log_;
-  pid_t pid_ = -1;
-};
-
 class DashboardBrowserTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -207,6 +167,7 @@ class DashboardBrowserTest : public ::testing::Test {
       std::cerr << "--- springtuned log ---\n" << daemon_->Log();
       if (arm_) std::cerr << "--- springtune-sim-arm log ---\n" << arm_->Log();
     }
+    if (arm_) arm_->Stop();
     arm_.reset();
     daemon_.reset();
     std::filesystem::remove_all(root_);

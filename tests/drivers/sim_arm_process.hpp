@@ -1,5 +1,6 @@
 // Test helper: springtune-sim-arm as a child process, its stdout and stderr in a log file
-// (printed when a test fails). Needs the SPRINGTUNE_SIM_ARM macro (the binary's path).
+// (printed when a test fails). Needs the SPRINGTUNE_SIM_ARM macro (the binary's path) and
+// tests/server/daemon_process.hpp included before it.
 #pragma once
 
 #include <fcntl.h>
@@ -36,6 +37,24 @@ class SimArmProcess {
   SimArmProcess(const SimArmProcess&) = delete;
   SimArmProcess& operator=(const SimArmProcess&) = delete;
 
+  // Whether it still runs (a zombie does not); needs daemon_process.hpp's IsAlive.
+  bool Running() const { return pid_ > 0 && IsAlive(pid_); }
+  // SIGTERM, then SIGKILL when it has not ended within 3 s.
+  void Stop() {
+    if (pid_ <= 0) return;
+    kill(pid_, SIGTERM);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+    int status = 0;
+    while (waitpid(pid_, &status, WNOHANG) == 0) {
+      if (std::chrono::steady_clock::now() > deadline) {
+        kill(pid_, SIGKILL);
+        waitpid(pid_, &status, 0);
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    pid_ = -1;
+  }
   int Kill(int sig) {
     if (pid_ <= 0) return -1;
     kill(pid_, sig);

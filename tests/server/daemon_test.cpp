@@ -17,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include "daemon_client.hpp"
 #include "daemon_process.hpp"
 #include "springtune/client/client.hpp"
 #include "springtune/proto/solve.hpp"
@@ -26,20 +27,14 @@ namespace springtune {
 namespace {
 
 using nlohmann::json;
+using springtune::testing::Connect;
 using springtune::testing::DaemonProcess;
+using springtune::testing::Example;
 using springtune::testing::MakeTempDir;
+using springtune::testing::SlowTask;
+using springtune::testing::WaitFinished;
+using springtune::testing::WaitForProgress;
 using Clock = std::chrono::steady_clock;
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-std::string Example(const std::string& name) {
-  return ReadFile(std::string(SPRINGTUNE_SOURCE_DIR) + "/examples/" + name);
-}
 
 // The result without the wall-clock fields, which differ from run to run.
 json WithoutTimes(json result) {
@@ -67,49 +62,6 @@ json SolveWithCli(const std::string& example) {
   while (const std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
   EXPECT_EQ(pclose(pipe), 0) << command;
   return WithoutTimes(json::parse(out));
-}
-
-// A three-link J1 optimisation with 12 harmonics: about 13 iterations a second for its whole
-// `time_limit`, so it is surely running when a test acts on it.
-std::string SlowTask(double time_limit_s) {
-  json task = json::parse(Example("three_link_optimize.json"));
-  json& optimize = task["trajectory"]["optimize"];
-  optimize.erase("max_harmonics");
-  optimize["harmonics"] = 12;
-  optimize["solver"] = {
-      {"tolerance", 1e-12}, {"max_iterations", 100000}, {"time_limit", time_limit_s}};
-  task["index"] = "J1";
-  return task.dump();
-}
-
-client::Client Connect(const std::string& url, const std::string& token = "") {
-  client::ClientOptions options;
-  options.server = url;
-  options.token = token;
-  auto made = client::Client::Create(options);
-  if (!made) throw std::runtime_error("client: " + made.error().message);
-  return std::move(made.value());
-}
-
-client::JobResult WaitFinished(client::Client& c, const std::string& id,
-                               std::chrono::seconds timeout = std::chrono::seconds(120)) {
-  const auto deadline = Clock::now() + timeout;
-  while (true) {
-    auto r = c.Result(id);
-    if (!r) throw std::runtime_error("result: " + r.error().message);
-    if (r->finished() || Clock::now() > deadline) return std::move(r.value());
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-}
-
-// Waits until the job reports a solver iteration (it is running in a worker).
-bool WaitForProgress(client::Client& c, const std::string& id) {
-  bool seen = false;
-  const auto w = c.Watch(id, [&](const std::string& event, const json&) {
-    seen = event == "progress";
-    return !seen;
-  });
-  return w.ok() && seen;
 }
 
 class DaemonTest : public ::testing::Test {

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "daemon_client.hpp"
 #include "daemon_process.hpp"
 #include "postgres_cluster.hpp"
 #include "springtune/client/client.hpp"
@@ -23,56 +24,14 @@ namespace springtune {
 namespace {
 
 using nlohmann::json;
+using springtune::testing::Connect;
 using springtune::testing::DaemonProcess;
+using springtune::testing::Example;
 using springtune::testing::MakeTempDir;
+using springtune::testing::SlowTask;
+using springtune::testing::WaitFinished;
+using springtune::testing::WaitForProgress;
 using Clock = std::chrono::steady_clock;
-
-std::string Example(const std::string& name) {
-  std::ifstream in(std::string(SPRINGTUNE_SOURCE_DIR) + "/examples/" + name);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// As in daemon_test.cpp: an optimisation that iterates for its whole `time_limit`.
-std::string SlowTask(double time_limit_s) {
-  json task = json::parse(Example("three_link_optimize.json"));
-  json& optimize = task["trajectory"]["optimize"];
-  optimize.erase("max_harmonics");
-  optimize["harmonics"] = 12;
-  optimize["solver"] = {
-      {"tolerance", 1e-12}, {"max_iterations", 100000}, {"time_limit", time_limit_s}};
-  task["index"] = "J1";
-  return task.dump();
-}
-
-client::Client Connect(const std::string& url) {
-  client::ClientOptions options;
-  options.server = url;
-  auto made = client::Client::Create(options);
-  if (!made) throw std::runtime_error("client: " + made.error().message);
-  return std::move(made.value());
-}
-
-client::JobResult WaitFinished(client::Client& c, const std::string& id,
-                               std::chrono::seconds timeout = std::chrono::seconds(60)) {
-  const auto deadline = Clock::now() + timeout;
-  while (true) {
-    auto r = c.Result(id);
-    if (!r) throw std::runtime_error("result: " + r.error().message);
-    if (r->finished() || Clock::now() > deadline) return std::move(r.value());
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-}
-
-bool WaitForProgress(client::Client& c, const std::string& id) {
-  bool seen = false;
-  const auto w = c.Watch(id, [&](const std::string& event, const json&) {
-    seen = event == "progress";
-    return !seen;
-  });
-  return w.ok() && seen;
-}
 
 // How many times a daemon's log says it started `id`.
 int Starts(const std::string& log, const std::string& id) {
@@ -124,7 +83,7 @@ TEST_F(PostgresDaemonTest, TwoDaemonsSolveAHundredJobsEachExactlyOnce) {
     ids.push_back(s->id);
   }
   for (const std::string& id : ids) {
-    const auto done = WaitFinished(ca, id);
+    const auto done = WaitFinished(ca, id, std::chrono::seconds(60));
     ASSERT_EQ(done.status, "succeeded") << done.document.dump();
     const auto there = cb.Result(id);  // the same outcome through the other daemon
     ASSERT_TRUE(there);
@@ -154,7 +113,7 @@ TEST_F(PostgresDaemonTest, ADaemonKilledMidSolveHasItsJobFinishedByTheOther) {
   daemon(a).Kill(SIGKILL);
   auto cb = Connect(daemon(b).url());
   const auto t0 = Clock::now();
-  const auto done = WaitFinished(cb, id);
+  const auto done = WaitFinished(cb, id, std::chrono::seconds(60));
   EXPECT_EQ(done.status, "succeeded") << done.document.dump();
   EXPECT_EQ(cb.GetJob(id)->at("attempts"), 2);
   EXPECT_EQ(Starts(daemon(b).Log(), id), 1);
@@ -174,7 +133,7 @@ TEST_F(PostgresDaemonTest, ACancelThroughOneDaemonStopsTheSolveOnTheOther) {
   // b's one worker is free again within about a second: the next job runs there.
   const auto t0 = Clock::now();
   const std::string quick = ca.Submit(Example("table2_sea_j2.json"))->id;
-  EXPECT_EQ(WaitFinished(ca, quick).status, "succeeded");
+  EXPECT_EQ(WaitFinished(ca, quick, std::chrono::seconds(60)).status, "succeeded");
   EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 5.0);
   EXPECT_EQ(cb.Result(slow)->status, "cancelled");
   EXPECT_NE(daemon(b).Log().find("job " + slow + " cancelled through another daemon"),
