@@ -3,6 +3,9 @@
 add_library(springtune_core
   src/model.cpp
   src/dynamics.cpp
+  src/robot_model.cpp
+  src/rnea.cpp
+  src/kinematics.cpp
   src/trajectory.cpp
   src/actuation.cpp
   src/indices.cpp

@@ -5,12 +5,12 @@
 #include <stdexcept>
 #include <string>
 
-#include "springtune/core/dynamics.hpp"
+#include "springtune/core/rnea.hpp"
 #include "springtune/core/taylor.hpp"
 
 namespace springtune {
 
-LoadProfile ComputeLoad(const ArmModel& model, const Kinematics& kin) {
+LoadProfile ComputeLoad(const RobotModel& model, const Kinematics& kin) {
   const int n = model.dof();
   if (kin.dof() != n) {
     throw std::invalid_argument("ComputeLoad: expected kinematics of " + std::to_string(n) +
@@ -59,7 +59,7 @@ JointSignals ExtractJoint(const Kinematics& kin, const LoadProfile& load, int jo
   return s;
 }
 
-std::vector<JointSignals> ComputeJointSignals(const ArmModel& model, const Actuation& actuation,
+std::vector<JointSignals> ComputeJointSignals(const RobotModel& model, const Actuation& actuation,
                                               const FourierTrajectory& trajectory, int samples) {
   if (trajectory.dof() != model.dof() || static_cast<int>(actuation.joints.size()) != model.dof()) {
     throw std::invalid_argument("ComputeJointSignals: arm has " + std::to_string(model.dof()) +

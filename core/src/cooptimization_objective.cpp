@@ -7,8 +7,8 @@
 
 #include "scalar_minimize.hpp"
 #include "springtune/core/dual.hpp"
-#include "springtune/core/dynamics.hpp"
 #include "springtune/core/optimal_spring.hpp"
+#include "springtune/core/rnea.hpp"
 #include "springtune/core/taylor.hpp"
 
 namespace springtune::internal {
@@ -30,7 +30,7 @@ double SmoothLossCurvature(double x, double eta, double eps) {
 
 }  // namespace
 
-CoOptimizationObjective::CoOptimizationObjective(const ArmModel& arm, const Actuation& actuation,
+CoOptimizationObjective::CoOptimizationObjective(const RobotModel& arm, const Actuation& actuation,
                                                  CostIndex index, double period, int harmonics,
                                                  int samples)
     : arm_(arm),

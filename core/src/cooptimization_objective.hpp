@@ -26,7 +26,7 @@ namespace springtune::internal {
 
 class CoOptimizationObjective {
  public:
-  CoOptimizationObjective(const ArmModel& arm, const Actuation& actuation, CostIndex index,
+  CoOptimizationObjective(const RobotModel& arm, const Actuation& actuation, CostIndex index,
                           double period, int harmonics, int samples);
 
   int dof() const { return arm_.dof(); }
@@ -85,7 +85,7 @@ class CoOptimizationObjective {
   Kinematics KinematicsOf(const Eigen::VectorXd& x) const;
   void DynamicsJacobian(const Kinematics& kin, Eigen::MatrixXd* dyn) const;
 
-  ArmModel arm_;
+  RobotModel arm_;
   Actuation actuation_;
   CostIndex index_;
   double period_;

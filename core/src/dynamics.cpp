@@ -1,25 +1,9 @@
-// Non-template parts of dynamics.hpp: the mass matrix, forward and inverse kinematics.
+// Non-template parts of dynamics.hpp: the planar arm's forward and inverse kinematics.
 #include "springtune/core/dynamics.hpp"
 
 #include <cmath>
 
 namespace springtune {
-
-std::vector<double> MassMatrix(const ArmModel& model, const std::vector<double>& q) {
-  ArmModel inertial = model;
-  inertial.plane = Plane::kHorizontal;
-  for (Link& l : inertial.links) l.damping = 0.0;
-  const int n = model.dof();
-  DynamicsData<double> data(inertial);
-  std::vector<double> zero(n, 0.0), e(n, 0.0), column(n), m(static_cast<std::size_t>(n) * n);
-  for (int i = 0; i < n; ++i) {
-    e.assign(n, 0.0);
-    e[i] = 1.0;
-    InverseDynamics(inertial, data, q.data(), zero.data(), e.data(), column.data());
-    for (int r = 0; r < n; ++r) m[r * n + i] = column[r];
-  }
-  return m;
-}
 
 std::array<double, 2> ForwardKinematics(const ArmModel& model, const double* q) {
   double phi = 0.0;

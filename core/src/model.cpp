@@ -21,7 +21,7 @@ void ArmModel::Validate() const {
   Require(!links.empty(), "arm: expected at least one link, got none");
   for (std::size_t j = 0; j < links.size(); ++j) {
     const Link& l = links[j];
-    const std::string at = "link " + std::to_string(j) + ": ";
+    const std::string at = "link " + std::to_string(j + 1) + ": ";
     Require(std::isfinite(l.length) && l.length > 0.0,
             at + "length must be positive and finite, got " + std::to_string(l.length));
     Require(NonNegative(l.mass), at + "mass must be >= 0, got " + std::to_string(l.mass));

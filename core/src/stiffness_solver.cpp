@@ -112,7 +112,7 @@ std::string StiffnessOptions::Validate() const {
   return "";
 }
 
-StiffnessSolution SolveStiffnessAt(const ArmModel& arm, const Actuation& act, CostIndex index,
+StiffnessSolution SolveStiffnessAt(const RobotModel& arm, const Actuation& act, CostIndex index,
                                    const FourierTrajectory& trajectory, int samples,
                                    int sweep_points) {
   arm.Validate();
@@ -185,7 +185,7 @@ StiffnessSolution SolveStiffnessAt(const ArmModel& arm, const Actuation& act, Co
   return sol;
 }
 
-StiffnessSolution SolveStiffness(const ArmModel& arm, const Actuation& act, CostIndex index,
+StiffnessSolution SolveStiffness(const RobotModel& arm, const Actuation& act, CostIndex index,
                                  const FourierTrajectory& trajectory,
                                  const StiffnessOptions& options) {
   const std::string problem = options.Validate();
@@ -224,7 +224,7 @@ StiffnessSolution SolveStiffness(const ArmModel& arm, const Actuation& act, Cost
   }
 }
 
-TrajectorySamples SampleSolution(const ArmModel& arm, const Actuation& act,
+TrajectorySamples SampleSolution(const RobotModel& arm, const Actuation& act,
                                  const FourierTrajectory& trajectory,
                                  const std::vector<SpringSetting>& springs, int samples) {
   const std::vector<JointSignals> signals = ComputeJointSignals(arm, act, trajectory, samples);

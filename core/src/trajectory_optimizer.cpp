@@ -1,6 +1,8 @@
 // The trajectory and spring co-optimisation (trajectory_optimizer.hpp).
 #include "springtune/core/trajectory_optimizer.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <chrono>
@@ -10,6 +12,7 @@
 
 #include "cooptimization_objective.hpp"
 #include "ipopt_adapter.hpp"
+#include "springtune/core/kinematics.hpp"
 
 namespace springtune {
 namespace {
@@ -67,10 +70,10 @@ void LinearEqualities(const CoOptimizationObjective& obj, const std::vector<Wayp
 }
 
 // The problem Ipopt sees: y ↦ x = x0 + Z y (the waypoint equalities hold for every y), with
-// the joint limits on the grid and, for arms with n > 2, the Cartesian waypoints.
+// the joint limits on the grid and the Cartesian waypoints left after ResolveWaypoints.
 class CoOptimizationNlp : public NlpProblem {
  public:
-  CoOptimizationNlp(const CoOptimizationObjective& obj, const ArmModel& arm,
+  CoOptimizationNlp(const CoOptimizationObjective& obj, const RobotModel& arm,
                     const TrajectoryTask& task, const std::vector<Waypoint>& wps,
                     Eigen::VectorXd x0, Eigen::MatrixXd Z)
       : obj_(obj), arm_(arm), wps_(wps), x0_(std::move(x0)), Z_(std::move(Z)) {
@@ -113,7 +116,8 @@ class CoOptimizationNlp : public NlpProblem {
 
   int num_variables() const override { return static_cast<int>(Z_.cols()); }
   int num_constraints() const override {
-    return static_cast<int>(L_.rows()) + 2 * static_cast<int>(cartesian_.size()) +
+    return static_cast<int>(L_.rows()) +
+           arm_.point_dimension() * static_cast<int>(cartesian_.size()) +
            static_cast<int>(motor_rows_.size()) * obj_.samples();
   }
 
@@ -178,33 +182,24 @@ class CoOptimizationNlp : public NlpProblem {
     if (cartesian_.empty()) return;
     const int n = obj_.dof();
     const int P = obj_.coefficients_per_joint();
+    const int dims = arm_.point_dimension();
     Eigen::Index r = L_.rows();
     for (int i : cartesian_) {
       const Waypoint& w = wps_[i];
       const Eigen::RowVectorXd b0 = obj_.Basis(w.time, 0);
-      Eigen::VectorXd q(n);
-      for (int j = 0; j < n; ++j) q(j) = b0.dot(x.segment(j * P, P));
-      const std::array<double, 2> p = ForwardKinematics(arm_, q.data());
-      (*g)(r) = p[0] - (*w.point)[0];
-      (*g)(r + 1) = p[1] - (*w.point)[1];
+      const Eigen::VectorXd q = JointsAt(x, b0);
+      const Eigen::Vector3d p = TipPosition(arm_, q);
+      g->segment(r, dims) = (p - *w.point).head(dims);
       if (jac) {
-        // ∂p/∂q_j = Σ_{i>=j} l_i (−sin φ_i, cos φ_i).
-        Eigen::MatrixXd dpdx = Eigen::MatrixXd::Zero(2, obj_.num_coefficients());
-        std::vector<double> phi(n);
-        double acc = 0.0;
-        for (int j = 0; j < n; ++j) phi[j] = (acc += q(j));
+        // ∂p/∂x = ∂p/∂q · ∂q/∂x, and q_j is b0 · (joint j's coefficients).
+        const Eigen::MatrixXd J = TipJacobian(arm_, q);
+        Eigen::MatrixXd dpdx = Eigen::MatrixXd::Zero(dims, obj_.num_coefficients());
         for (int j = 0; j < n; ++j) {
-          double dx = 0.0, dy = 0.0;
-          for (int k = j; k < n; ++k) {
-            dx -= arm_.links[k].length * std::sin(phi[k]);
-            dy += arm_.links[k].length * std::cos(phi[k]);
-          }
-          dpdx.block(0, j * P, 1, P) = dx * b0;
-          dpdx.block(1, j * P, 1, P) = dy * b0;
+          for (int c = 0; c < dims; ++c) dpdx.block(c, j * P, 1, P) = J(c, j) * b0;
         }
-        jac->middleRows(r, 2) = dpdx * Z_;
+        jac->middleRows(r, dims) = dpdx * Z_;
       }
-      r += 2;
+      r += dims;
     }
   }
 
@@ -219,29 +214,31 @@ class CoOptimizationNlp : public NlpProblem {
     const Eigen::VectorXd x = x0_ + Z_ * y;
     Derivatives(y);
     Eigen::MatrixXd Hx = sigma * hess_cache_;
-    // The Cartesian equalities: ∂²p/∂q_a∂q_b = −Σ_{i >= max(a, b)} l_i (cos φ_i, sin φ_i).
+    // The Cartesian equalities: Σ_c λ_c ∂²p_c/∂q∂q (kinematics.hpp), through q = b0 · x_j.
     const int n = obj_.dof();
     const int P = obj_.coefficients_per_joint();
+    const int dims = arm_.point_dimension();
     Eigen::Index r = L_.rows();
     for (int i : cartesian_) {
-      const double lx = lambda(r), ly = lambda(r + 1);
-      r += 2;
+      Eigen::Vector3d weights = Eigen::Vector3d::Zero();
+      weights.head(dims) = lambda.segment(r, dims);
+      r += dims;
       const Eigen::RowVectorXd b0 = obj_.Basis(wps_[i].time, 0);
       const Eigen::MatrixXd outer = b0.transpose() * b0;
-      std::vector<double> phi(n);
-      double acc = 0.0;
-      for (int j = 0; j < n; ++j) phi[j] = (acc += b0.dot(x.segment(j * P, P)));
+      const Eigen::MatrixXd Hq = TipHessian(arm_, JointsAt(x, b0), weights);
       for (int a = 0; a < n; ++a) {
-        for (int b = 0; b < n; ++b) {
-          double hab = 0.0;
-          for (int k = std::max(a, b); k < n; ++k) {
-            hab -= arm_.links[k].length * (lx * std::cos(phi[k]) + ly * std::sin(phi[k]));
-          }
-          Hx.block(a * P, b * P, P, P) += hab * outer;
-        }
+        for (int b = 0; b < n; ++b) Hx.block(a * P, b * P, P, P) += Hq(a, b) * outer;
       }
     }
     *h = Z_.transpose() * Hx * Z_;
+  }
+
+  // The joint angles at the time whose basis row is b0.
+  Eigen::VectorXd JointsAt(const Eigen::VectorXd& x, const Eigen::RowVectorXd& b0) const {
+    const int P = obj_.coefficients_per_joint();
+    Eigen::VectorXd q(obj_.dof());
+    for (int j = 0; j < obj_.dof(); ++j) q(j) = b0.dot(x.segment(j * P, P));
+    return q;
   }
 
   double MaxViolation(const Eigen::VectorXd& y) {
@@ -258,7 +255,7 @@ class CoOptimizationNlp : public NlpProblem {
 
  private:
   const CoOptimizationObjective& obj_;
-  const ArmModel& arm_;
+  const RobotModel& arm_;
   const std::vector<Waypoint>& wps_;
   Eigen::VectorXd x0_;
   Eigen::MatrixXd Z_;
@@ -328,8 +325,9 @@ constexpr double kFeasibilityTolerance = 1e-6;
 
 class Optimizer {
  public:
-  Optimizer(const ArmModel& arm, const Actuation& act, CostIndex index, const TrajectoryTask& task,
-            std::vector<Waypoint> wps, const OptimizeOptions& options, Clock::time_point deadline)
+  Optimizer(const RobotModel& arm, const Actuation& act, CostIndex index,
+            const TrajectoryTask& task, std::vector<Waypoint> wps, const OptimizeOptions& options,
+            Clock::time_point deadline)
       : arm_(arm),
         act_(act),
         index_(index),
@@ -378,6 +376,8 @@ class Optimizer {
     Eigen::VectorXd y0 = Eigen::VectorXd::Zero(Z.cols());
     if (start && Z.cols() > 0) {
       y0 = Z.colPivHouseholderQr().solve(obj.FromTrajectory(*start) - x0);
+    } else if (Z.cols() > 0) {
+      y0 = CartesianSeed(obj, x0, Z);
     }
     if (epsilon_ == 0.0 && index_ == CostIndex::kJT) {
       // 1 % of the peak mechanical power at the start: the smoothing's bias is a fraction of
@@ -452,6 +452,57 @@ class Optimizer {
     return st;
   }
 
+  // Without a warm start, Cartesian waypoints would start from q = 0, far from every one of
+  // them (measured on the UR5 example: 740 iterations, 234 s, at the iteration limit). Seed
+  // instead with the trajectory nearest (least squares, within the linear equalities) to a
+  // configuration that reaches each point: damped least-squares inverse kinematics from the
+  // middle of the joint limits. The point stays an equality of the NLP, so a redundant arm
+  // still chooses its own configuration there.
+  Eigen::VectorXd CartesianSeed(const CoOptimizationObjective& obj, const Eigen::VectorXd& x0,
+                                const Eigen::MatrixXd& Z) const {
+    const int n = obj.dof();
+    const int P = obj.coefficients_per_joint();
+    const int dims = arm_.point_dimension();
+    std::vector<Eigen::RowVectorXd> rows;
+    std::vector<double> rhs;
+    Eigen::VectorXd start = Eigen::VectorXd::Zero(n);
+    for (int j = 0; j < n && j < static_cast<int>(task_.joint_limits.size()); ++j) {
+      const JointLimit& l = task_.joint_limits[j];
+      if (std::isfinite(l.min) && std::isfinite(l.max)) start(j) = 0.5 * (l.min + l.max);
+    }
+    for (const Waypoint& w : wps_) {
+      if (!w.point || w.q) continue;
+      Eigen::VectorXd q = start;
+      for (int iter = 0; iter < 100; ++iter) {
+        const Eigen::VectorXd e = (*w.point - TipPosition(arm_, q)).head(dims);
+        if (e.norm() < 1e-10) break;
+        const Eigen::MatrixXd J = TipJacobian(arm_, q).topRows(dims);
+        const double lambda = 1e-4 + e.squaredNorm();
+        const Eigen::MatrixXd JJt =
+            J * J.transpose() + lambda * Eigen::MatrixXd::Identity(dims, dims);
+        q += J.transpose() * JJt.ldlt().solve(e);
+        for (int j = 0; j < n && j < static_cast<int>(task_.joint_limits.size()); ++j) {
+          q(j) = std::clamp(q(j), task_.joint_limits[j].min, task_.joint_limits[j].max);
+        }
+      }
+      const Eigen::RowVectorXd b0 = obj.Basis(w.time, 0);
+      for (int j = 0; j < n; ++j) {
+        Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(obj.num_coefficients());
+        row.segment(j * P, P) = b0;
+        rows.push_back(row);
+        rhs.push_back(q(j));
+      }
+    }
+    if (rows.empty()) return Eigen::VectorXd::Zero(Z.cols());
+    Eigen::MatrixXd A(static_cast<Eigen::Index>(rows.size()), obj.num_coefficients());
+    Eigen::VectorXd b(A.rows());
+    for (Eigen::Index r = 0; r < A.rows(); ++r) {
+      A.row(r) = rows[static_cast<std::size_t>(r)];
+      b(r) = rhs[static_cast<std::size_t>(r)];
+    }
+    return (A * Z).completeOrthogonalDecomposition().solve(b - A * x0);
+  }
+
   int total_iterations_ = 0;
   double scaling_power_ = 2.0;
   bool derivative_test_ = false;
@@ -459,7 +510,7 @@ class Optimizer {
   std::vector<IterationInfo> history_;
 
  private:
-  const ArmModel& arm_;
+  const RobotModel& arm_;
   const Actuation& act_;
   CostIndex index_;
   const TrajectoryTask& task_;
@@ -517,17 +568,21 @@ std::string OptimizeSummary::BriefReport() const {
   return s.str();
 }
 
-std::string ResolveWaypoints(const ArmModel& arm, const TrajectoryTask& task,
+std::string ResolveWaypoints(const RobotModel& arm, const TrajectoryTask& task,
                              std::vector<Waypoint>* out) {
   const int n = arm.dof();
+  const int dims = arm.point_dimension();
   out->clear();
-  const double reach = [&] {
-    double r = 0.0;
-    for (const Link& l : arm.links) r += l.length;
-    return r;
-  }();
+  const double reach = arm.reach();
+  // The tip's distance is measured from joint 1's origin, which does not move.
+  const Eigen::Vector3d base = ForwardPoses(arm, Eigen::VectorXd::Zero(n)).origin[0];
+  auto point_text = [&](const Eigen::Vector3d& p) {
+    std::string t = "(" + Num(p.x()) + ", " + Num(p.y());
+    if (dims == 3) t += ", " + Num(p.z());
+    return t + ") m";
+  };
   for (std::size_t i = 0; i < task.waypoints.size(); ++i) {
-    const std::string at = "waypoint " + std::to_string(i) + ": ";
+    const std::string at = "waypoint " + std::to_string(i + 1) + ": ";
     Waypoint w = task.waypoints[i];
     if (!(w.time >= 0.0 && w.time < task.period)) {
       return at + "time " + Num(w.time) + " s is outside one period [0, " + Num(task.period) + ")";
@@ -538,16 +593,21 @@ std::string ResolveWaypoints(const ArmModel& arm, const TrajectoryTask& task,
              " joints";
     }
     if (w.point) {
-      const double x = (*w.point)[0], y = (*w.point)[1];
-      const double r = std::hypot(x, y);
-      if (n == 1) return at + "a single joint has no inverse kinematics; give q";
-      if (n == 2) {
+      if (!w.point->allFinite()) return at + "the point must be finite";
+      if (dims == 2) (*w.point)(2) = 0.0;
+      const double r = (*w.point - base).head(dims).norm();
+      if (arm.is_planar() && n == 1) return at + "a single joint has no inverse kinematics; give q";
+      if (!arm.is_planar() && n < 3) {
+        return at + "a spatial robot with fewer than 3 joints cannot be placed at a point in " +
+               "general; give q";
+      }
+      if (arm.is_planar() && n == 2) {
         std::array<double, 2> q;
-        if (!InverseKinematics2(arm, *w.point, w.elbow, &q)) {
-          const double lo = std::fabs(arm.links[0].length - arm.links[1].length);
-          return at + "the point (" + Num(x) + ", " + Num(y) +
-                 ") m is out of reach: its distance " + Num(r) +
-                 " m is outside the arm's annulus [" + Num(lo) + ", " + Num(reach) + "] m";
+        if (!InverseKinematics2(*arm.planar, {(*w.point)(0), (*w.point)(1)}, w.elbow, &q)) {
+          const ArmModel& planar = *arm.planar;
+          const double lo = std::fabs(planar.links[0].length - planar.links[1].length);
+          return at + "the point " + point_text(*w.point) + " is out of reach: its distance " +
+                 Num(r) + " m is outside the arm's annulus [" + Num(lo) + ", " + Num(reach) + "] m";
         }
         // The angle representative: the principal value that inverse kinematics gives (the
         // elbow then moves through the stretched arm, not through the folded one), shifted by
@@ -565,16 +625,16 @@ std::string ResolveWaypoints(const ArmModel& arm, const TrajectoryTask& task,
         }
         w.q = Eigen::Vector2d(q[0], q[1]);
         w.point.reset();
-      } else if (r > reach) {
-        return at + "the point (" + Num(x) + ", " + Num(y) + ") m is out of reach: its distance " +
-               Num(r) + " m exceeds the arm's length " + Num(reach) + " m";
+      } else if (r > reach * (1.0 + 1e-12)) {
+        return at + "the point " + point_text(*w.point) + " is out of reach: its distance " +
+               Num(r) + " m from joint 1 exceeds the arm's reach " + Num(reach) + " m";
       }
     }
     if (w.q && !task.joint_limits.empty()) {
       for (int j = 0; j < n; ++j) {
         const JointLimit& l = task.joint_limits[j];
         if ((*w.q)(j) < l.min || (*w.q)(j) > l.max) {
-          return at + "joint " + std::to_string(j) + " at " + Num((*w.q)(j)) +
+          return at + JointLabel(arm, j) + " at " + Num((*w.q)(j)) +
                  " rad is outside its limits [" + Num(l.min) + ", " + Num(l.max) +
                  "]: every trajectory through it violates them";
         }
@@ -583,16 +643,15 @@ std::string ResolveWaypoints(const ArmModel& arm, const TrajectoryTask& task,
     for (std::size_t k = 0; k < out->size(); ++k) {
       const Waypoint& o = (*out)[k];
       if (std::fabs(o.time - w.time) > 1e-12 * task.period) continue;
-      auto position = [&](const Waypoint& p) -> std::array<double, 2> {
+      auto position = [&](const Waypoint& p) -> Eigen::Vector3d {
         if (p.point) return *p.point;
-        return ForwardKinematics(arm, p.q->data());
+        return TipPosition(arm, *p.q);
       };
       const bool same = (o.q && w.q) ? (*o.q - *w.q).cwiseAbs().maxCoeff() <= 1e-12
-                                     : std::hypot(position(o)[0] - position(w)[0],
-                                                  position(o)[1] - position(w)[1]) <= 1e-9;
+                                     : (position(o) - position(w)).head(dims).norm() <= 1e-9;
       if (!same) {
-        return at + "contradicts waypoint " + std::to_string(k) + ": the same time " + Num(w.time) +
-               " s with a different position";
+        return at + "contradicts waypoint " + std::to_string(k + 1) + ": the same time " +
+               Num(w.time) + " s with a different position";
       }
     }
     out->push_back(w);
@@ -600,7 +659,7 @@ std::string ResolveWaypoints(const ArmModel& arm, const TrajectoryTask& task,
   return "";
 }
 
-OptimizeResult OptimizeTrajectory(const ArmModel& arm, const Actuation& act, CostIndex index,
+OptimizeResult OptimizeTrajectory(const RobotModel& arm, const Actuation& act, CostIndex index,
                                   const TrajectoryTask& task, const OptimizeOptions& options) {
   const auto t0 = Clock::now();
   arm.Validate();

@@ -2,6 +2,7 @@
 // formulation for three links; ḟ and f̈ along a trajectory against central differences;
 // kinematics.
 #include "springtune/core/dynamics.hpp"
+#include "springtune/core/rnea.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,6 +19,7 @@ namespace springtune {
 namespace {
 
 using testing::PaperArm;
+using testing::SpatialOnly;
 using testing::ThreeLinkArm;
 
 // physics.md §1, n = 2, written out literally.
@@ -49,14 +51,18 @@ TEST(InverseDynamics, MatchesPaperFormulasForTwoLinks) {
     arm.links[1].mass = 0.35;  // unequal links catch swapped indices
     arm.links[1].com = 0.07;
     arm.links[0].damping = 0.02;
-    DynamicsData<double> data(arm);
-    for (int trial = 0; trial < 200; ++trial) {
-      double q[2] = {u(rng), u(rng)}, dq[2] = {u(rng), u(rng)}, ddq[2] = {u(rng), u(rng)};
-      double tau[2];
-      InverseDynamics(arm, data, q, dq, ddq, tau);
-      const auto ref = PaperFormula(arm, q, dq, ddq);
-      for (int j = 0; j < 2; ++j) {
-        EXPECT_NEAR(tau[j], ref[j], 1e-14 * (1.0 + std::fabs(ref[j]))) << "joint " << j;
+    // The planar fast path and the spatial kernel on the same arm.
+    for (const RobotModel& robot : {RobotModel(arm), SpatialOnly(arm)}) {
+      DynamicsData<double> data(robot);
+      for (int trial = 0; trial < 200; ++trial) {
+        double q[2] = {u(rng), u(rng)}, dq[2] = {u(rng), u(rng)}, ddq[2] = {u(rng), u(rng)};
+        double tau[2];
+        InverseDynamics(robot, data, q, dq, ddq, tau);
+        const auto ref = PaperFormula(arm, q, dq, ddq);
+        for (int j = 0; j < 2; ++j) {
+          EXPECT_NEAR(tau[j], ref[j], 1e-13 * (1.0 + std::fabs(ref[j])))
+              << "joint " << j << (robot.is_planar() ? " planar" : " spatial");
+        }
       }
     }
   }
@@ -128,22 +134,23 @@ TEST(InverseDynamics, ThreeLinksMatchLagrangianFormulation) {
   for (Plane plane : {Plane::kHorizontal, Plane::kVertical}) {
     const ArmModel arm = ThreeLinkArm(plane);
     const Lagrangian lagrange{arm};
-    DynamicsData<double> data(arm);
-    for (int trial = 0; trial < 50; ++trial) {
-      Eigen::Vector3d q(u(rng), u(rng), u(rng)), dq(u(rng), u(rng), u(rng)),
-          ddq(u(rng), u(rng), u(rng));
-      Eigen::Vector3d tau;
-      InverseDynamics(arm, data, q.data(), dq.data(), ddq.data(), tau.data());
-      const Eigen::VectorXd ref = lagrange.Forces(q, dq, ddq);
-      for (int j = 0; j < 3; ++j) EXPECT_NEAR(tau(j), ref(j), 1e-7 * (1 + std::fabs(ref(j))));
+    for (const RobotModel& robot : {RobotModel(arm), SpatialOnly(arm)}) {
+      DynamicsData<double> data(robot);
+      for (int trial = 0; trial < 50; ++trial) {
+        Eigen::Vector3d q(u(rng), u(rng), u(rng)), dq(u(rng), u(rng), u(rng)),
+            ddq(u(rng), u(rng), u(rng));
+        Eigen::Vector3d tau;
+        InverseDynamics(robot, data, q.data(), dq.data(), ddq.data(), tau.data());
+        const Eigen::VectorXd ref = lagrange.Forces(q, dq, ddq);
+        for (int j = 0; j < 3; ++j) EXPECT_NEAR(tau(j), ref(j), 1e-7 * (1 + std::fabs(ref(j))));
+      }
     }
   }
 }
 
 TEST(InverseDynamics, MassMatrixIsSymmetricPositiveDefinite) {
   const ArmModel arm = ThreeLinkArm();
-  const std::vector<double> M = MassMatrix(arm, {0.3, -1.1, 0.7});
-  Eigen::Map<const Eigen::Matrix3d> m(M.data());
+  const Eigen::Matrix3d m = MassMatrix(arm, Eigen::Vector3d(0.3, -1.1, 0.7));
   EXPECT_NEAR((m - m.transpose()).norm(), 0.0, 1e-15);
   EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m).eigenvalues().minCoeff(), 0.0);
   const Lagrangian lagrange{arm};
@@ -153,9 +160,10 @@ TEST(InverseDynamics, MassMatrixIsSymmetricPositiveDefinite) {
 // f(t) along the trajectory by plain double evaluations, for the finite-difference reference.
 Eigen::VectorXd LoadAt(const ArmModel& arm, const FourierTrajectory& traj, double t) {
   const Eigen::MatrixXd x = EvaluateAt(traj, t);
-  DynamicsData<double> data(arm);
+  const RobotModel robot(arm);
+  DynamicsData<double> data(robot);
   Eigen::VectorXd q = x.col(0), dq = x.col(1), ddq = x.col(2), f(arm.dof());
-  InverseDynamics(arm, data, q.data(), dq.data(), ddq.data(), f.data());
+  InverseDynamics(robot, data, q.data(), dq.data(), ddq.data(), f.data());
   return f;
 }
 

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "springtune/core/model.hpp"
+#include "springtune/core/robot_model.hpp"
 #include "springtune/core/trajectory.hpp"
 
 namespace springtune::testing {
@@ -22,6 +23,14 @@ inline ArmModel ThreeLinkArm(Plane plane = Plane::kVertical) {
   arm.links = {Link{0.30, 1.5, 0.12, 0.012, 0.05}, Link{0.25, 0.9, 0.10, 0.006, 0.03},
                Link{0.15, 0.4, 0.08, 0.001, 0.02}};
   return arm;
+}
+
+// The planar arm as a robot that the spatial Newton–Euler kernel computes (its planar fast
+// path switched off): the two kernels must agree.
+inline RobotModel SpatialOnly(const ArmModel& arm) {
+  RobotModel robot(arm);
+  robot.planar.reset();
+  return robot;
 }
 
 inline MotorModel PaperMotor(double recovery = 0.0) {

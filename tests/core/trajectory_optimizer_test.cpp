@@ -1,6 +1,7 @@
 // The co-optimisation: the paper's Table III task, a Cartesian pick-and-place, a three-link
 // arm, a vertical PEA, JT with a high gear ratio; the infeasible cases with their messages;
-// progress and cancellation; Ipopt's derivative checker on the exact gradients.
+// progress and cancellation; Ipopt's derivative checker on the exact gradients; a spatial
+// chain (a robot from URDF) through Cartesian [x, y, z] waypoints.
 #include "springtune/core/trajectory_optimizer.hpp"
 
 #include <gtest/gtest.h>
@@ -8,8 +9,10 @@
 #include <chrono>
 #include <cmath>
 
+#include "springtune/core/kinematics.hpp"
 #include "springtune/core/stiffness_solver.hpp"
 #include "test_arms.hpp"
+#include "test_robots.hpp"
 
 namespace springtune {
 namespace {
@@ -27,7 +30,7 @@ Waypoint JointWaypoint(double t, Eigen::VectorXd q, bool rest = true) {
 Waypoint PointWaypoint(double t, double x, double y, Elbow elbow = Elbow::kUp) {
   Waypoint w;
   w.time = t;
-  w.point = std::array<double, 2>{x, y};
+  w.point = Eigen::Vector3d(x, y, 0.0);
   w.elbow = elbow;
   w.rest = true;
   return w;
@@ -174,7 +177,7 @@ TEST(OptimizeTrajectory, InfeasibleTasksSaySo) {
   {
     TrajectoryTask t = TableIII();
     t.waypoints.push_back(JointWaypoint(0.0, Eigen::Vector2d(0.0, 0.0)));
-    cases.push_back({t, "contradicts waypoint 0"});
+    cases.push_back({t, "waypoint 3: contradicts waypoint 1"});
   }
   {
     TrajectoryTask t = TableIII();
@@ -309,6 +312,50 @@ TEST(OptimizeTrajectory, IpoptDerivativeCheckerFindsNoError) {
       EXPECT_EQ(r.summary.derivative_errors, 0)
           << ToString(type) << " " << ToString(index) << " " << r.summary.BriefReport();
     }
+  }
+}
+
+// A spatial chain through two tip points [x, y, z] at rest: three equality constraints each,
+// with the exact Jacobian and Hessian of the tip (kinematics.hpp). The points are the tip at
+// two configurations, so they are reachable; the optimum meets them and is at rest there.
+TEST(OptimizeTrajectory, SpatialChainThroughCartesianPoints) {
+  const RobotModel robot = testing::TiltedThreeLink();
+  const Actuation act = testing::SeaActuation(3, 1.0, 500.0, 0.02);
+  TrajectoryTask task;
+  task.period = 2.0;
+  for (const auto& [t, q] : {std::pair{0.0, Eigen::Vector3d(0.3, 0.4, -0.5)},
+                             std::pair{1.0, Eigen::Vector3d(-0.4, 0.8, 0.2)}}) {
+    Waypoint w;
+    w.time = t;
+    w.point = TipPosition(robot, q);
+    w.rest = true;
+    task.waypoints.push_back(w);
+  }
+  OptimizeOptions options;
+  options.max_harmonics = 3;
+  const OptimizeResult r = OptimizeTrajectory(robot, act, CostIndex::kJ2, task, options);
+  ASSERT_TRUE(r.summary.usable()) << r.summary.BriefReport();
+  EXPECT_TRUE(r.summary.status == OptimizeStatus::kSolved ||
+              r.summary.status == OptimizeStatus::kAcceptable)
+      << r.summary.BriefReport();
+  EXPECT_LE(r.summary.objective, r.summary.sinusoid_objective);
+  for (const Waypoint& w : task.waypoints) {
+    const Eigen::MatrixXd at = EvaluateAt(r.trajectory, w.time);
+    EXPECT_LE((TipPosition(robot, at.col(0)) - *w.point).norm(), 1e-6);
+    EXPECT_LE(at.col(1).cwiseAbs().maxCoeff(), 1e-6);
+  }
+  // Ipopt's own derivative checker on the spatial objective and the Cartesian constraints. J1 is
+  // left to the planar test above: its inner minimum over K is the global one of a quartic,
+  // whose minimiser can jump between an interior root and a bound, and Ipopt's forward
+  // difference (step 1e-8) flags such points of this chain's start (seen: one entry of 15,
+  // 5e-4 relative) while the exact gradient is the envelope theorem's.
+  for (CostIndex index : {CostIndex::kJ2, CostIndex::kJT}) {
+    OptimizeOptions check;
+    check.harmonics = 2;
+    check.max_iterations = 3;
+    check.check_derivatives = true;
+    const OptimizeResult c = OptimizeTrajectory(robot, act, index, task, check);
+    EXPECT_EQ(c.summary.derivative_errors, 0) << ToString(index) << " " << c.summary.BriefReport();
   }
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "springtune/core/model.hpp"
+#include "springtune/core/robot_model.hpp"
 #include "springtune/core/trajectory.hpp"
 
 namespace springtune {
@@ -20,7 +21,7 @@ struct LoadProfile {
   Eigen::MatrixXd f, df, ddf;
 };
 
-LoadProfile ComputeLoad(const ArmModel& model, const Kinematics& kinematics);
+LoadProfile ComputeLoad(const RobotModel& model, const Kinematics& kinematics);
 
 // One joint's signals on the uniform grid of one period; weight = T / M is the weight of the
 // periodic trapezoidal rule, which is spectrally accurate for smooth periodic integrands.
@@ -38,7 +39,7 @@ JointSignals ExtractJoint(const Kinematics& kinematics, const LoadProfile& load,
                           double motor_inertia);
 
 // Signals of every joint of the arm along the trajectory sampled at M points.
-std::vector<JointSignals> ComputeJointSignals(const ArmModel& model, const Actuation& actuation,
+std::vector<JointSignals> ComputeJointSignals(const RobotModel& model, const Actuation& actuation,
                                               const FourierTrajectory& trajectory, int samples);
 
 // τ, ω and θ of one joint for a spring setting.

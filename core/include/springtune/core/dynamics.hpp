@@ -20,8 +20,8 @@ namespace springtune {
 
 // Preallocated workspace of the Newton–Euler passes (Pinocchio's Data).
 template <typename S>
-struct DynamicsData {
-  explicit DynamicsData(const ArmModel& model)
+struct PlanarDynamicsData {
+  explicit PlanarDynamicsData(const ArmModel& model)
       : n(model.dof()), sin_phi(n), cos_phi(n), omega(n), alpha(n), acx(n), acy(n) {}
   int n;
   std::vector<S> sin_phi, cos_phi;  // absolute link angle φ_j = Σ_{i<=j} q_i
@@ -30,9 +30,10 @@ struct DynamicsData {
 };
 
 // tau[j] = f_j(q, dq, ddq). Arrays of model.dof() entries; data must come from the same model.
+// The fast path of InverseDynamics (rnea.hpp) for a planar robot.
 template <typename S>
-void InverseDynamics(const ArmModel& model, DynamicsData<S>& data, const S* q, const S* dq,
-                     const S* ddq, S* tau) {
+void PlanarInverseDynamics(const ArmModel& model, PlanarDynamicsData<S>& data, const S* q,
+                           const S* dq, const S* ddq, S* tau) {
   using std::cos;
   using std::sin;
   const int n = data.n;
@@ -82,11 +83,8 @@ void InverseDynamics(const ArmModel& model, DynamicsData<S>& data, const S* q, c
   }
 }
 
-// Joint-space inertia matrix M(q) (row-major n × n), by the columns of f(q, 0, e_i) − f(q, 0, 0)
-// with gravity and damping left out: used by the simulated arm and by tests.
-std::vector<double> MassMatrix(const ArmModel& model, const std::vector<double>& q);
-
-// End-effector position p(q) = Σ_j l_j (cos Σ_{i<=j} q_i, sin Σ_{i<=j} q_i).
+// End-effector position p(q) = Σ_j l_j (cos Σ_{i<=j} q_i, sin Σ_{i<=j} q_i) (physics.md §1;
+// TipPosition of kinematics.hpp is the general form).
 std::array<double, 2> ForwardKinematics(const ArmModel& model, const double* q);
 
 enum class Elbow { kUp, kDown };

@@ -10,6 +10,7 @@
 
 #include "springtune/core/actuation.hpp"
 #include "springtune/core/model.hpp"
+#include "springtune/core/robot_model.hpp"
 #include "springtune/core/trajectory.hpp"
 
 namespace springtune {
@@ -54,14 +55,14 @@ struct StiffnessSolution {
 
 // Throws std::invalid_argument when the inputs disagree (joint counts, invalid model, JT
 // without motors): the caller validates user input before, this is the last line.
-StiffnessSolution SolveStiffness(const ArmModel& arm, const Actuation& actuation, CostIndex index,
+StiffnessSolution SolveStiffness(const RobotModel& arm, const Actuation& actuation, CostIndex index,
                                  const FourierTrajectory& trajectory,
                                  const StiffnessOptions& options = {});
 
 // Evaluate every configuration for one sample count (no doubling).
-StiffnessSolution SolveStiffnessAt(const ArmModel& arm, const Actuation& actuation, CostIndex index,
-                                   const FourierTrajectory& trajectory, int samples,
-                                   int sweep_points);
+StiffnessSolution SolveStiffnessAt(const RobotModel& arm, const Actuation& actuation,
+                                   CostIndex index, const FourierTrajectory& trajectory,
+                                   int samples, int sweep_points);
 
 // Uniform samples of one period of the solution (result document's `trajectory`).
 struct TrajectorySamples {
@@ -70,7 +71,7 @@ struct TrajectorySamples {
   Eigen::MatrixXd q, dq, ddq, theta, tau, omega;  // joints × N
 };
 
-TrajectorySamples SampleSolution(const ArmModel& arm, const Actuation& actuation,
+TrajectorySamples SampleSolution(const RobotModel& arm, const Actuation& actuation,
                                  const FourierTrajectory& trajectory,
                                  const std::vector<SpringSetting>& springs, int samples);
 

@@ -5,8 +5,8 @@
 // objective: the optimiser sees only the trajectory's Fourier coefficients. The waypoint
 // equalities are linear in the coefficients, so they are eliminated exactly (a particular
 // solution plus a null-space basis); Ipopt then works on the free directions, with joint
-// limits and motor torque/speed limits on the grid and the Cartesian equalities of arms with
-// n > 2 as constraints. Gradients
+// limits and motor torque/speed limits on the grid and the Cartesian equalities (of spatial
+// robots, and of planar arms with n > 2) as constraints. Gradients
 // are exact: the envelope theorem gives d/dq min_K J = ∂J/∂q at K̂, and ∂f, ∂ḟ, ∂f̈ come from
 // forward-mode dual numbers over the Taylor-mode dynamics.
 //
@@ -24,16 +24,18 @@
 
 #include "springtune/core/dynamics.hpp"
 #include "springtune/core/model.hpp"
+#include "springtune/core/robot_model.hpp"
 #include "springtune/core/trajectory.hpp"
 
 namespace springtune {
 
 struct Waypoint {
   double time = 0.0;
-  std::optional<Eigen::VectorXd> q;            // joint space, one value per joint
-  std::optional<std::array<double, 2>> point;  // Cartesian end-effector position
-  Elbow elbow = Elbow::kUp;                    // branch of a two-link arm's inverse kinematics
-  bool rest = false;                           // zero joint velocity there
+  std::optional<Eigen::VectorXd> q;  // joint space, one value per joint
+  // The tip's Cartesian position in the root frame: (x, y, 0) for a planar arm.
+  std::optional<Eigen::Vector3d> point;
+  Elbow elbow = Elbow::kUp;  // branch of a planar two-link arm's inverse kinematics
+  bool rest = false;         // zero joint velocity there
 };
 
 struct JointLimit {
@@ -116,15 +118,17 @@ struct OptimizeResult {
   bool has_sinusoid = false;     // false when no sinusoid meets the waypoints
 };
 
-// Joint-space waypoints of the task (inverse kinematics for the two-link Cartesian ones).
+// Joint-space waypoints of the task (inverse kinematics for the planar two-link Cartesian
+// ones; the others stay Cartesian and become equality constraints).
 // Returns an empty string on success, else a message naming the waypoint that cannot be met
 // (unreachable point, contradictory waypoints, a waypoint outside the joint limits).
-std::string ResolveWaypoints(const ArmModel& arm, const TrajectoryTask& task,
+std::string ResolveWaypoints(const RobotModel& arm, const TrajectoryTask& task,
                              std::vector<Waypoint>* joint_waypoints);
 
 // Throws std::invalid_argument for inputs that disagree (sizes, invalid model); infeasible
 // tasks come back as summary.status == kInfeasible with a message.
-OptimizeResult OptimizeTrajectory(const ArmModel& arm, const Actuation& actuation, CostIndex index,
-                                  const TrajectoryTask& task, const OptimizeOptions& options = {});
+OptimizeResult OptimizeTrajectory(const RobotModel& arm, const Actuation& actuation,
+                                  CostIndex index, const TrajectoryTask& task,
+                                  const OptimizeOptions& options = {});
 
 }  // namespace springtune
