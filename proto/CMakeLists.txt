@@ -43,6 +43,8 @@ add_library(springtune_proto
   src/driver_protocol.cpp
   src/result.cpp
   src/solve.cpp
+  src/urdf_robot.cpp
+  src/task_file.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/openapi.cpp
 )
 add_library(springtune::proto ALIAS springtune_proto)
@@ -50,7 +52,13 @@ set_target_properties(springtune_proto PROPERTIES OUTPUT_NAME springtune_proto E
 target_include_directories(springtune_proto PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(springtune_proto PUBLIC springtune::core nlohmann_json::nlohmann_json)
+# URDF robots (src/urdf_robot.cpp): urdfdom parses, tinyxml (urdfdom's own XML parser) is used
+# directly for what urdfdom does not check. Private: no proto header includes them.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
+target_link_libraries(springtune_proto PUBLIC springtune::core nlohmann_json::nlohmann_json
+  PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML)
 
 install(TARGETS springtune_proto EXPORT springtuneTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

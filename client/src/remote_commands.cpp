@@ -114,9 +114,9 @@ Outcome<json> Follow(Client& client, const std::string& id, ProgressDisplay& dis
 }
 
 int Submit(Client& client, const RemoteArgs& args, const RemoteIo& io) {
-  std::string why;
-  const std::optional<std::string> task = ReadTaskText(args.operand, io.input, &why);
-  if (!task) return ReportError(io.err, kExitInvalid, "io_error", why);
+  proto::Error error;
+  const std::optional<std::string> task = ReadTaskText(args.operand, io.input, &error);
+  if (!task) return ReportError(io.err, kExitInvalid, error.code, error.message, error.path);
   const Outcome<JobRef> job = client.Submit(*task, args.idempotency_key);
   if (!job) return Report(io.err, job.error());
   if (!args.wait) {

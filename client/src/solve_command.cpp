@@ -12,6 +12,7 @@
 #include "springtune/proto/error.hpp"
 #include "springtune/proto/solve.hpp"
 #include "springtune/proto/task.hpp"
+#include "springtune/proto/task_file.hpp"
 
 namespace springtune::client {
 namespace {
@@ -45,7 +46,7 @@ std::optional<std::string> ReadAll(std::FILE* file, std::string* why) {
 }  // namespace
 
 std::optional<std::string> ReadTaskText(const std::string& source, std::FILE* input,
-                                        std::string* why) {
+                                        proto::Error* error) {
   std::string reason;
   std::optional<std::string> text;
   if (source == "-") {
@@ -61,16 +62,24 @@ std::optional<std::string> ReadTaskText(const std::string& source, std::FILE* in
   }
   if (!text) {
     const std::string name = source == "-" ? std::string("standard input") : source;
-    *why = "cannot read " + name + ": " + reason;
+    *error = {"io_error", "cannot read " + name + ": " + reason, ""};
+    return text;
+  }
+  const std::size_t slash = source.rfind('/');
+  const std::string folder =
+      source == "-" || slash == std::string::npos ? "" : source.substr(0, slash == 0 ? 1 : slash);
+  if (std::optional<proto::Error> bad = proto::InlineUrdfFile(&*text, folder)) {
+    *error = std::move(*bad);
+    return std::nullopt;
   }
   return text;
 }
 
 int RunSolve(const std::string& source, std::FILE* input, std::ostream& out, std::ostream& err,
              const SolveFlags& flags) {
-  std::string why;
-  const std::optional<std::string> text = ReadTaskText(source, input, &why);
-  if (!text) return Report(err, kExitInvalid, {"io_error", why, ""});
+  proto::Error error;
+  const std::optional<std::string> text = ReadTaskText(source, input, &error);
+  if (!text) return Report(err, kExitInvalid, error);
 
   proto::ParsedTask parsed = proto::ParseTask(*text);
   if (!parsed.ok()) return Report(err, kExitInvalid, *parsed.error);

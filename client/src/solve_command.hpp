@@ -10,6 +10,8 @@
 #include <ostream>
 #include <string>
 
+#include "springtune/proto/error.hpp"
+
 namespace springtune::client {
 
 inline constexpr int kExitOk = 0;
@@ -26,8 +28,10 @@ int RunSolve(const std::string& source, std::FILE* input, std::ostream& out, std
              const SolveFlags& flags = {});
 
 // The text of the task file `source`, or of `input` for "-" (`springtune submit` reads its
-// task the same way); nullopt with *why ("cannot read NAME: REASON") when it cannot be read.
+// task the same way), with a robot's "urdf_file" inlined (relative to the task file's folder);
+// nullopt with *error set (io_error "cannot read NAME: REASON", or the urdf_file's problem at
+// /robot/urdf_file) when it cannot be read.
 std::optional<std::string> ReadTaskText(const std::string& source, std::FILE* input,
-                                        std::string* why);
+                                        proto::Error* error);
 
 }  // namespace springtune::client

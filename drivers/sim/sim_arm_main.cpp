@@ -24,6 +24,7 @@
 #include "springtune/drivers/sim_arm.hpp"
 #include "springtune/drivers/sim_arm_model.hpp"
 #include "springtune/proto/task.hpp"
+#include "springtune/proto/task_file.hpp"
 
 #ifndef SPRINGTUNE_VERSION
 #define SPRINGTUNE_VERSION "unknown"
@@ -78,7 +79,7 @@ class SimulatedArm : public springtune::drivers::Arm {
         options_(std::move(options)),
         pace_(pace) {
     if (fixed_.empty()) {  // adjustable: starts rigid until a dispatch sets them
-      installed_.assign(static_cast<std::size_t>(task_.arm.dof()), driver::InstalledSpring{});
+      installed_.assign(static_cast<std::size_t>(task_.robot.dof()), driver::InstalledSpring{});
       for (auto& s : installed_) s.rigid = true;
     } else {
       installed_ = fixed_;
@@ -87,7 +88,7 @@ class SimulatedArm : public springtune::drivers::Arm {
 
   driver::Hello Describe() override {
     driver::Hello h;
-    h.joints = task_.arm.dof();
+    h.joints = task_.robot.dof();
     h.actuator = task_.actuation.type == springtune::ActuatorType::kPea ? "pea" : "sea";
     h.springs = installed_;
     h.adjustable_springs = fixed_.empty();
@@ -105,7 +106,7 @@ class SimulatedArm : public springtune::drivers::Arm {
   ExecutionReport Run(const driver::Dispatch& d, TelemetrySink& sink,
                       const std::atomic<bool>& stop) override {
     using springtune::drivers::SimulateArm;
-    const int n = task_.arm.dof();
+    const int n = task_.robot.dof();
     const auto samples = static_cast<Eigen::Index>(d.theta.front().size());
     Eigen::MatrixXd q(n, samples), theta(n, samples), tau(n, samples);
     for (int j = 0; j < n; ++j) {
@@ -118,7 +119,9 @@ class SimulatedArm : public springtune::drivers::Arm {
       }
     }
     auto reference = springtune::drivers::ReferenceFromSamples(d.period, q, theta, tau);
-    for (const auto& w : d.waypoints) reference.waypoints.push_back({w.time, {w.x, w.y}});
+    for (const auto& w : d.waypoints) {
+      reference.waypoints.push_back({w.time, Eigen::Vector3d(w.x, w.y, w.z)});
+    }
     // The springs as installed, in the core's terms (rigid: K = ∞ for a SEA, 0 for a PEA).
     std::vector<springtune::SpringSetting> springs;
     const bool pea = task_.actuation.type == springtune::ActuatorType::kPea;
@@ -128,7 +131,7 @@ class SimulatedArm : public springtune::drivers::Arm {
       setting.preload = s.preload.value_or(0.0);
       springs.push_back(setting);
     }
-    const auto model = springtune::drivers::MakeSimArmModel(task_.arm, task_.actuation, springs);
+    const auto model = springtune::drivers::MakeSimArmModel(task_.robot, task_.actuation, springs);
     springtune::drivers::SimArmOptions options = options_;
     options.cycles = d.cycles + 1;  // one warm-up period before the measured ones
     options.warmup_cycles = 1;
@@ -230,11 +233,19 @@ int main(int argc, char** argv) {
   if (!in) Die("--arm " + v["arm"] + ": cannot read the file");
   std::stringstream text;
   text << in.rdbuf();
-  auto parsed = springtune::proto::ParseTask(text.str());
+  std::string task_text = text.str();
+  // A URDF robot may name its file relative to the task's folder, as `springtune solve` reads it.
+  const std::string& arm_file = v["arm"];
+  const std::size_t slash = arm_file.rfind('/');
+  const std::string folder = slash == std::string::npos ? "" : arm_file.substr(0, slash + 1);
+  if (auto bad = springtune::proto::InlineUrdfFile(&task_text, folder)) {
+    Die("--arm " + arm_file + ": " + bad->message);
+  }
+  auto parsed = springtune::proto::ParseTask(task_text);
   if (!parsed.ok()) {
     Die("--arm " + v["arm"] + ": " + parsed.error->message + " (at " + parsed.error->path + ")");
   }
-  const int dof = parsed.task->arm.dof();
+  const int dof = parsed.task->robot.dof();
 
   std::vector<driver::InstalledSpring> fixed;
   if (!v["springs"].empty()) {

@@ -20,7 +20,7 @@ ArmPlant MakeArmPlant(const SimArmModel& model, double stiffness_error,
                                 std::to_string(stiffness_error));
   }
   ArmPlant plant;
-  plant.arm = model.arm;
+  plant.robot = model.robot;
   plant.friction_velocity = friction_velocity;
   plant.coulomb = coulomb.empty() ? std::vector<double>(n, 0.0) : coulomb;
   for (int j = 0; j < n; ++j) {
@@ -37,8 +37,7 @@ ArmPlant MakeArmPlant(const SimArmModel& model, double stiffness_error,
 }
 
 PlantData::PlantData(const ArmPlant& plant)
-    : inertial(plant.arm),
-      dynamics(plant.arm),
+    : dynamics(plant.robot),
       zero(Eigen::VectorXd::Zero(plant.dof())),
       unit(Eigen::VectorXd::Zero(plant.dof())),
       column(plant.dof()),
@@ -46,10 +45,7 @@ PlantData::PlantData(const ArmPlant& plant)
       link_torque(plant.dof()),
       ddq(plant.dof()),
       mass(plant.dof(), plant.dof()),
-      llt(plant.dof()) {
-  inertial.plane = Plane::kHorizontal;
-  for (Link& link : inertial.links) link.damping = 0.0;
-}
+      llt(plant.dof()) {}
 
 bool PlantDerivative(const ArmPlant& plant, PlantData& data, const Eigen::VectorXd& x,
                      const Eigen::VectorXd& tau_m, Eigen::VectorXd* dx) {
@@ -59,12 +55,12 @@ bool PlantDerivative(const ArmPlant& plant, PlantData& data, const Eigen::Vector
   const double* dq = x.data() + n;
   dx->resize(plant.state_size());
   // f(q, q̇, 0): Coriolis, damping and gravity, and M(q) column by column.
-  InverseDynamics(plant.arm, data.dynamics, q, dq, data.zero.data(), data.bias.data());
+  InverseDynamics(plant.robot, data.dynamics, q, dq, data.zero.data(), data.bias.data());
   for (int i = 0; i < n; ++i) {
     data.unit.setZero();
     data.unit(i) = 1.0;
-    InverseDynamics(data.inertial, data.dynamics, q, data.zero.data(), data.unit.data(),
-                    data.column.data());
+    SpatialInverseDynamics(plant.robot, data.dynamics, q, data.zero.data(), data.unit.data(),
+                           data.column.data(), false);
     data.mass.col(i) = data.column;
   }
   for (int j = 0; j < n; ++j) {

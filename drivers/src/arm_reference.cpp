@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "springtune/core/dynamics.hpp"
+#include "springtune/core/kinematics.hpp"
 
 namespace springtune::drivers {
 namespace {
@@ -79,7 +79,7 @@ void ArmReference::Validate() const {
       throw std::invalid_argument(where + ".time: expected 0 <= time < " + std::to_string(period) +
                                   " s, got " + std::to_string(w.time));
     }
-    if (!(std::isfinite(w.point[0]) && std::isfinite(w.point[1]))) {
+    if (!w.point.allFinite()) {
       throw std::invalid_argument(where + ".point: must be finite");
     }
   }
@@ -110,7 +110,7 @@ ArmReference ReferenceFromSolution(const TrajectorySamples& samples) {
   return ReferenceFromSamples(samples.period, samples.q, samples.theta, samples.tau);
 }
 
-ArmReference PlanReference(const ArmModel& arm, const Actuation& actuation,
+ArmReference PlanReference(const RobotModel& arm, const Actuation& actuation,
                            const FourierTrajectory& trajectory,
                            const std::vector<SpringSetting>& springs, int samples) {
   if (samples < 3) {
@@ -120,14 +120,14 @@ ArmReference PlanReference(const ArmModel& arm, const Actuation& actuation,
   return ReferenceFromSolution(SampleSolution(arm, actuation, trajectory, springs, samples));
 }
 
-CartesianWaypoint WaypointFromJoints(const ArmModel& arm, double time, const Eigen::VectorXd& q) {
+CartesianWaypoint WaypointFromJoints(const RobotModel& arm, double time, const Eigen::VectorXd& q) {
   if (q.size() != arm.dof()) {
     throw std::invalid_argument("WaypointFromJoints: expected " + std::to_string(arm.dof()) +
                                 " joint angles, got " + std::to_string(q.size()));
   }
   CartesianWaypoint w;
   w.time = time;
-  w.point = ForwardKinematics(arm, q.data());
+  w.point = TipPosition(arm, q);
   return w;
 }
 

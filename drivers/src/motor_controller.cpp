@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "springtune/core/dynamics.hpp"
+#include "springtune/core/rnea.hpp"
 
 namespace springtune::drivers {
 
@@ -18,14 +18,13 @@ ControllerGains DefaultGains(const SimArmModel& model, const ArmReference& refer
                                 " joints, reference " + std::to_string(reference.dof()));
   }
   const Eigen::VectorXd q0 = EvaluateAt(reference.q, 0.0).col(0);
-  const std::vector<double> mass =
-      MassMatrix(model.arm, std::vector<double>(q0.data(), q0.data() + n));
+  const Eigen::MatrixXd mass = MassMatrix(model.robot, q0);
   const double fundamental = 6.283185307179586476925286766559 / reference.period;
   ControllerGains gains;
   for (int j = 0; j < n; ++j) {
     const SimJoint& joint = model.joints[j];
     const bool series = model.series(j);
-    const double J = joint.motor_inertia + (series ? 0.0 : mass[j * n + j]);
+    const double J = joint.motor_inertia + (series ? 0.0 : mass(j, j));
     const bool sprung = series || model.type == ActuatorType::kPea;
     const double K = sprung ? joint.spring.stiffness : 0.0;
     const double wc = bandwidth > 0.0

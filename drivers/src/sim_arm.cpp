@@ -11,7 +11,7 @@
 #include <string>
 
 #include "closed_loop.hpp"
-#include "springtune/core/dynamics.hpp"
+#include "springtune/core/kinematics.hpp"
 #include "springtune/drivers/arm_plant.hpp"
 #include "springtune/drivers/motor_controller.hpp"
 
@@ -137,9 +137,8 @@ SimArmSummary SimulateArm(const SimArmModel& model, const ArmReference& referenc
              ++next_waypoint) {
           const WaypointEvent& w = waypoint_events[next_waypoint];
           if (!loop.Step(t, x, k1, w.offset, &event)) continue;
-          const std::array<double, 2> p = ForwardKinematics(plant.arm, event.data());
-          const std::array<double, 2>& goal = reference.waypoints[w.index].point;
-          cycle_distance[w.index] = std::hypot(p[0] - goal[0], p[1] - goal[1]);
+          const Eigen::Vector3d p = TipPosition(plant.robot, event.head(plant.dof()));
+          cycle_distance[w.index] = (p - reference.waypoints[w.index].point).norm();
         }
       }
       while (streaming) {

@@ -47,7 +47,7 @@ std::string ReadMatrix(const json& doc, const std::string& path, int n, Eigen::M
 
 std::string ReadSprings(const proto::Task& task, const json& result,
                         std::vector<SpringSetting>* springs) {
-  const int n = task.arm.dof();
+  const int n = task.robot.dof();
   const bool pea = task.actuation.type == ActuatorType::kPea;
   const json* stiffness =
       result.is_object() && result.contains("stiffness") ? &result["stiffness"] : nullptr;
@@ -80,7 +80,7 @@ std::string ReadReference(const proto::Task& task, const json& result, ArmRefere
   if (!block.contains("period") || !ReadNumber(block["period"], false, &period) || period <= 0.0) {
     return "/trajectory/period: expected a positive number";
   }
-  const int n = task.arm.dof();
+  const int n = task.robot.dof();
   Eigen::MatrixXd q, theta, tau;
   const char* names[] = {"q", "theta", "tau"};
   Eigen::MatrixXd* targets[] = {&q, &theta, &tau};
@@ -120,11 +120,11 @@ SimSetupOutcome SimSetupFromResult(const proto::Task& task, const json& result) 
         if (w.point) {
           setup.reference.waypoints.push_back({w.time, *w.point});
         } else if (w.q) {
-          setup.reference.waypoints.push_back(WaypointFromJoints(task.arm, w.time, *w.q));
+          setup.reference.waypoints.push_back(WaypointFromJoints(task.robot, w.time, *w.q));
         }
       }
     }
-    setup.model = MakeSimArmModel(task.arm, task.actuation, springs);
+    setup.model = MakeSimArmModel(task.robot, task.actuation, springs);
     setup.model.Validate();
     setup.reference.Validate();
     out.setup = std::move(setup);

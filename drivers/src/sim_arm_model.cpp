@@ -40,7 +40,7 @@ bool SimArmModel::series(int joint) const {
 }
 
 void SimArmModel::Validate() const {
-  arm.Validate();
+  robot.Validate();
   if (static_cast<int>(joints.size()) != dof()) {
     throw std::invalid_argument("sim arm: expected one joint per link (" + std::to_string(dof()) +
                                 "), got " + std::to_string(joints.size()));
@@ -78,16 +78,16 @@ void SimArmModel::Validate() const {
   }
 }
 
-SimArmModel MakeSimArmModel(const ArmModel& arm, const Actuation& actuation,
+SimArmModel MakeSimArmModel(const RobotModel& robot, const Actuation& actuation,
                             const std::vector<SpringSetting>& springs) {
-  const std::size_t n = arm.links.size();
+  const std::size_t n = static_cast<std::size_t>(robot.dof());
   if (actuation.joints.size() != n || springs.size() != n) {
-    throw std::invalid_argument("MakeSimArmModel: arm has " + std::to_string(n) +
-                                " links, actuation " + std::to_string(actuation.joints.size()) +
+    throw std::invalid_argument("MakeSimArmModel: the robot has " + std::to_string(n) +
+                                " joints, actuation " + std::to_string(actuation.joints.size()) +
                                 " joints, springs " + std::to_string(springs.size()));
   }
   SimArmModel model;
-  model.arm = arm;
+  model.robot = robot;
   model.type = actuation.type;
   model.joints.resize(n);
   for (std::size_t j = 0; j < n; ++j) {

@@ -21,8 +21,10 @@
 
 #include "json_reader.hpp"
 #include "json_text.hpp"
-#include "springtune/core/dynamics.hpp"
+#include "springtune/core/kinematics.hpp"
 #include "springtune/core/model.hpp"
+#include "springtune/proto/task.hpp"
+#include "urdf_robot.hpp"
 
 namespace springtune::proto::driver {
 namespace {
@@ -297,8 +299,18 @@ JointLimits ReadJointLimits(const json& value, const std::string& path) {
   return l;
 }
 
-// The task's robot block (proto/README.md), with as many links as the reference has joints.
+// The task's robot block (proto/README.md), with as many joints as the reference has: a planar
+// arm's links, or a URDF chain read by the task parser's own reader.
 void CheckRobot(const json& value, const std::string& path, int joints, const std::string& from) {
+  if (detail::IsUrdfRobot(value)) {
+    const RobotModel robot = detail::ReadUrdfRobot(value);
+    if (robot.dof() != joints) {
+      Fail("mismatch", Child(path, "urdf"),
+           Child(path, "urdf") + ": the URDF chain has " + Plural(robot.dof(), "joint", "joints") +
+               ", " + from + " " + std::to_string(joints));
+    }
+    return;
+  }
   const ObjectReader robot(value, path, {"plane", "links"});
   ReadChoice(robot.Require("plane"), robot.PathOf("plane"), {"horizontal", "vertical"});
   const std::string links_path = robot.PathOf("links");
@@ -352,9 +364,12 @@ std::vector<Waypoint> ReadWaypoints(const json& value, const std::string& path, 
            "a time in [0, period) = [0, " + FormatNumber(period) + ") s", FormatNumber(w.time));
     const std::string pp = r.PathOf("point");
     const json& point = ReadArray(r.Require("point"), pp);
-    Expect(point.size() == 2, pp, "an end-effector point [x, y] of 2 numbers (m)", Describe(point));
+    Expect(point.size() == 2 || point.size() == 3, pp,
+           "a tip point [x, y] (planar) or [x, y, z] of numbers (m)", Describe(point));
     w.x = ReadNumber(point[0], Child(pp, 0), "m");
     w.y = ReadNumber(point[1], Child(pp, 1), "m");
+    w.spatial = point.size() == 3;
+    if (w.spatial) w.z = ReadNumber(point[2], Child(pp, 2), "m");
     waypoints.push_back(w);
   }
   return waypoints;
@@ -734,7 +749,8 @@ json ToJson(const Dispatch& m) {
   if (!m.waypoints.empty()) {
     json waypoints = json::array();
     for (const Waypoint& w : m.waypoints) {
-      waypoints.push_back({{"time", w.time}, {"point", {w.x, w.y}}});
+      json point = w.spatial ? json{w.x, w.y, w.z} : json{w.x, w.y};
+      waypoints.push_back({{"time", w.time}, {"point", std::move(point)}});
     }
     out["waypoints"] = std::move(waypoints);
   }
@@ -784,37 +800,19 @@ const json* OptionalMember(const json& object, std::string_view key) {
   return it == object.end() ? nullptr : &*it;
 }
 
-// The task's waypoints as end-effector points: a `point` as it is, a `q` through the forward
-// kinematics of the task's links (physics.md §1).
-std::vector<Waypoint> TaskWaypoints(const json& trajectory, const ArmModel& arm) {
-  const json* optimize = OptionalMember(trajectory, "optimize");
-  if (optimize == nullptr) return {};
-  const std::string path = "/task/trajectory/optimize/waypoints";
-  const json& list = ReadArray(Member(*optimize, "/task/trajectory/optimize", "waypoints"), path);
+// The task's waypoints as points of the tip: a `point` as it is, a `q` through the forward
+// kinematics of the task's robot.
+std::vector<Waypoint> TaskWaypoints(const Task& task) {
   std::vector<Waypoint> waypoints;
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string wp = Child(path, i);
+  if (task.kind != Task::Kind::kOptimize) return waypoints;
+  for (const springtune::Waypoint& tw : task.optimize_task.waypoints) {
+    const Eigen::Vector3d p = tw.point ? *tw.point : TipPosition(task.robot, *tw.q);
     Waypoint w;
-    w.time = ReadNumber(Member(list[i], wp, "time"), Child(wp, "time"), "s");
-    if (const json* point = OptionalMember(list[i], "point")) {
-      const std::string pp = Child(wp, "point");
-      ReadArray(*point, pp);
-      Expect(point->size() == 2, pp, "an end-effector point [x, y] of 2 numbers (m)",
-             Describe(*point));
-      w.x = ReadNumber((*point)[0], Child(pp, 0), "m");
-      w.y = ReadNumber((*point)[1], Child(pp, 1), "m");
-    } else {
-      const std::string qp = Child(wp, "q");
-      const json& q = ReadArray(Member(list[i], wp, "q"), qp);
-      CheckJoints(q, qp, arm.dof(), "/task/robot/links");
-      std::vector<double> angles;
-      for (std::size_t j = 0; j < q.size(); ++j) {
-        angles.push_back(ReadNumber(q[j], Child(qp, j), "rad"));
-      }
-      const std::array<double, 2> p = ForwardKinematics(arm, angles.data());
-      w.x = p[0];
-      w.y = p[1];
-    }
+    w.time = tw.time;
+    w.x = p.x();
+    w.y = p.y();
+    w.z = p.z();
+    w.spatial = !task.robot.is_planar();
     waypoints.push_back(w);
   }
   return waypoints;
@@ -829,39 +827,36 @@ Dispatch BuildDispatch(const json& task, const json& result, const std::string& 
   d.job = job;
   d.cycles = cycles;
 
-  // The task: the arm, the actuators, the waypoints.
-  const json& robot = Member(task, "/task", "robot");
-  const std::string links_path = "/task/robot/links";
-  const json& links = ReadArray(Member(robot, "/task/robot", "links"), links_path);
-  Expect(!links.empty(), links_path, "at least 1 link", "an empty array");
-  if (links.size() > static_cast<std::size_t>(kMaxJoints)) {
-    FailTooLarge(links_path, kMaxJoints, "links (the most joints a driver may have)", links.size());
+  // The task, read by the task parser (the one reading of the document): the robot, the
+  // actuators, the waypoints.
+  const ParsedTask parsed = ParseTaskJson(task);
+  if (!parsed.ok()) {
+    Error e = *parsed.error;
+    const std::string message = !e.path.empty() && e.message.compare(0, e.path.size(), e.path) == 0
+                                    ? e.message.substr(e.path.size())
+                                    : ": " + e.message;
+    e.path = "/task" + e.path;
+    e.message = e.path + message;
+    throw Failure{std::move(e)};
   }
-  const int joints = static_cast<int>(links.size());
-  ArmModel arm;
-  for (std::size_t j = 0; j < links.size(); ++j) {
-    const std::string lp = Child(links_path, j);
-    Link link;
-    link.length = ReadNumber(Member(links[j], lp, "length"), Child(lp, "length"), "m");
-    arm.links.push_back(link);
+  const Task& t = *parsed.task;
+  const int joints = t.robot.dof();
+  const std::string links_path = t.robot.is_planar() ? "/task/robot/links" : "/task/robot/urdf";
+  if (joints > kMaxJoints) {
+    FailTooLarge(links_path, kMaxJoints, "joints (the most a driver may have)",
+                 static_cast<std::size_t>(joints));
   }
-  d.robot = robot;
-  const json& actuator = Member(task, "/task", "actuator");
-  const bool pea = ReadChoice(Member(actuator, "/task/actuator", "type"), "/task/actuator/type",
-                              {"sea", "pea"}) == 1;
+  d.robot = task.at("robot");
+  const bool pea = t.actuation.type == ActuatorType::kPea;
   d.actuator = pea ? "pea" : "sea";
-  const std::string joints_path = "/task/actuator/joints";
-  const json& actuators = ReadArray(Member(actuator, "/task/actuator", "joints"), joints_path);
-  CheckJoints(actuators, joints_path, joints, links_path);
   d.motors = json::array();
-  for (std::size_t j = 0; j < actuators.size(); ++j) {
-    const std::string jp = Child(joints_path, j);
-    d.motor_inertia.push_back(
-        ReadNumber(Member(actuators[j], jp, "motor_inertia"), Child(jp, "motor_inertia"), "kg·m²"));
+  const json& actuators = task.at("actuator").at("joints");
+  for (int j = 0; j < joints; ++j) {
+    d.motor_inertia.push_back(t.actuation.joints[j].motor_inertia);
     const json* motor = OptionalMember(actuators[j], "motor");
     d.motors.push_back(motor != nullptr ? *motor : json(nullptr));
   }
-  d.waypoints = TaskWaypoints(Member(task, "/task", "trajectory"), arm);
+  d.waypoints = TaskWaypoints(t);
 
   // The result: the reference, the springs, the predictions.
   if (const json* type = OptionalMember(result, "actuator")) {

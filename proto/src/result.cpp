@@ -165,7 +165,8 @@ void AddOptimizeOutcome(const Task& task, const StiffnessSolution& solution,
   (*doc)["fourier"] = FourierDocument(result.trajectory);
 }
 
-// The waypoint a core message is about: the number after the first "waypoint " in it.
+// The waypoint a core message is about: the number after the first "waypoint " in it, which
+// counts from 1 (messages are for people); the index returned counts from 0.
 std::optional<std::size_t> NamedWaypoint(const std::string& message) {
   const std::string word = "waypoint ";
   for (std::size_t at = message.find(word); at != std::string::npos;
@@ -179,7 +180,7 @@ std::optional<std::size_t> NamedWaypoint(const std::string& message) {
       digits = true;
       ++end;
     }
-    if (digits) return index;
+    if (digits && index >= 1) return index - 1;
   }
   return std::nullopt;
 }
@@ -207,6 +208,8 @@ json ResultDocument(const Task& task, const StiffnessSolution& solution,
   if (!task.name.empty()) doc["name"] = detail::SanitizeUtf8(task.name);
   doc["index"] = ToString(task.index);
   doc["actuator"] = ToString(task.actuation.type);
+  doc["joint_names"] = task.robot.joint_names();
+  doc["warnings"] = task.warnings;
   doc["stiffness"] = Stiffnesses(solution.springs);
   doc["preload"] = pea ? Preloads(solution.springs) : json(nullptr);
   doc["indices"] = IndicesDocument(solution.indices);

@@ -17,9 +17,9 @@ double MillisecondsSince(std::chrono::steady_clock::time_point start) {
 
 SolveOutcome SolveGiven(const Task& task) {
   const auto start = std::chrono::steady_clock::now();
-  const StiffnessSolution solution =
-      SolveStiffness(task.arm, task.actuation, task.index, task.trajectory, task.stiffness_options);
-  const TrajectorySamples samples = SampleSolution(task.arm, task.actuation, task.trajectory,
+  const StiffnessSolution solution = SolveStiffness(task.robot, task.actuation, task.index,
+                                                    task.trajectory, task.stiffness_options);
+  const TrajectorySamples samples = SampleSolution(task.robot, task.actuation, task.trajectory,
                                                    solution.springs, task.output_samples);
   SolveOutcome out;
   out.result = ResultDocument(task, solution, samples, MillisecondsSince(start));
@@ -33,21 +33,21 @@ SolveOutcome SolveOptimize(const Task& task,
   OptimizeOptions options = task.optimize_options;
   options.on_iteration = on_iteration;
   const OptimizeResult result =
-      OptimizeTrajectory(task.arm, task.actuation, task.index, task.optimize_task, options);
+      OptimizeTrajectory(task.robot, task.actuation, task.index, task.optimize_task, options);
   SolveOutcome out;
   if (!result.summary.usable()) {
     out.error = OptimizeError(task, result.summary);
     out.task_at_fault = out.error->code == "infeasible";
     return out;
   }
-  const StiffnessSolution solution = SolveStiffness(task.arm, task.actuation, task.index,
+  const StiffnessSolution solution = SolveStiffness(task.robot, task.actuation, task.index,
                                                     result.trajectory, task.stiffness_options);
   std::optional<StiffnessSolution> sinusoid;
   if (result.has_sinusoid) {
-    sinusoid = SolveStiffness(task.arm, task.actuation, task.index, result.sinusoid,
+    sinusoid = SolveStiffness(task.robot, task.actuation, task.index, result.sinusoid,
                               task.stiffness_options);
   }
-  const TrajectorySamples samples = SampleSolution(task.arm, task.actuation, result.trajectory,
+  const TrajectorySamples samples = SampleSolution(task.robot, task.actuation, result.trajectory,
                                                    solution.springs, task.output_samples);
   const OptimizeOutcome outcome{&result, sinusoid ? &*sinusoid : nullptr};
   out.result = ResultDocument(task, solution, samples, MillisecondsSince(start), outcome);

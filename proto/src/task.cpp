@@ -21,6 +21,8 @@
 #include "json_reader.hpp"
 #include "json_text.hpp"
 #include "springtune/core/dynamics.hpp"
+#include "springtune/core/kinematics.hpp"
+#include "urdf_robot.hpp"
 
 namespace springtune::proto {
 namespace {
@@ -50,7 +52,7 @@ int IntegerIn(const ObjectReader& r, const char* key, std::int64_t lo, std::int6
 
 // ---- robot ---------------------------------------------------------------------------------
 
-ArmModel ParseRobot(const json& value) {
+ArmModel ParsePlanarRobot(const json& value) {
   const ObjectReader robot(value, "/robot", {"plane", "links"});
   ArmModel arm;
   arm.plane =
@@ -83,6 +85,18 @@ ArmModel ParseRobot(const json& value) {
     arm.links.push_back(link);
   }
   return arm;
+}
+
+// A planar arm ("plane" + "links") or a spatial chain in URDF ("urdf", urdf_robot.hpp).
+RobotModel ParseRobot(const json& value, std::vector<std::string>* warnings) {
+  if (detail::IsUrdfRobot(value)) return detail::ReadUrdfRobot(value, warnings);
+  return RobotModel(ParsePlanarRobot(value));
+}
+
+// What a per-joint array must match, for messages.
+std::string JointsOf(const RobotModel& robot) {
+  return robot.is_planar() ? "one per link of /robot/links"
+                           : "one per actuated joint of the URDF chain";
 }
 
 // ---- actuator ------------------------------------------------------------------------------
@@ -162,7 +176,7 @@ Actuation ParseActuator(const json& value, int dof) {
   if (joints.size() != static_cast<std::size_t>(dof)) {
     Fail("mismatch", joints_path,
          joints_path + ": expected " + Plural(dof, "joint", "joints") +
-             " (one per link of /robot/links), got " + std::to_string(joints.size()));
+             " (one per joint of the robot), got " + std::to_string(joints.size()));
   }
   for (std::size_t j = 0; j < joints.size(); ++j) {
     const ObjectReader r(joints[j], Child(joints_path, j),
@@ -228,7 +242,7 @@ FourierTrajectory ParseFourier(const json& value, const std::string& path, int d
   if (joints.size() != static_cast<std::size_t>(dof)) {
     Fail("mismatch", joints_path,
          joints_path + ": expected " + Plural(dof, "joint", "joints") +
-             " (one per link of /robot/links), got " + std::to_string(joints.size()));
+             " (one per joint of the robot), got " + std::to_string(joints.size()));
   }
   std::vector<double> offsets;
   std::vector<std::vector<double>> cosines, sines;
@@ -270,7 +284,7 @@ FourierTrajectory ParseSamples(const json& value, const std::string& path, int d
   if (q.size() != static_cast<std::size_t>(dof)) {
     Fail("mismatch", q_path,
          q_path + ": expected " + Plural(dof, "sample array", "sample arrays") +
-             " (one per link of /robot/links), got " + std::to_string(q.size()));
+             " (one per joint of the robot), got " + std::to_string(q.size()));
   }
   // Sizes first: a wrong count is reported before a million numbers are read.
   std::size_t n = 0;
@@ -357,13 +371,15 @@ std::string Values(const Eigen::VectorXd& v) {
   return Values(v.data(), static_cast<int>(v.size()), "rad");
 }
 
-std::string Values(const std::array<double, 2>& p) { return Values(p.data(), 2, "m"); }
+std::string Values(const Eigen::Vector3d& p, int dims) { return Values(p.data(), dims, "m"); }
 
 // {"time", "q" | "point" (+ "elbow"), "rest"}.
-Waypoint ParseWaypoint(const json& value, const std::string& path, const ArmModel& arm,
+Waypoint ParseWaypoint(const json& value, const std::string& path, const RobotModel& robot,
                        double period) {
   const ObjectReader r(value, path, {"time", "q", "point", "elbow", "rest"});
-  const int dof = arm.dof();
+  const int dof = robot.dof();
+  const int dims = robot.point_dimension();
+  const bool two_link = robot.is_planar() && dof == 2;
   Waypoint w;
   w.time = r.RequireNumber("time", "s");
   Expect(w.time >= 0.0 && w.time < period, r.PathOf("time"),
@@ -374,7 +390,8 @@ Waypoint ParseWaypoint(const json& value, const std::string& path, const ArmMode
     Fail("missing_field", path,
          path +
              ": expected exactly one of \"q\" (the joint angles, rad) and \"point\" (the "
-             "end effector's [x, y], m), got none");
+             "end effector's " +
+             (dims == 2 ? std::string("[x, y]") : std::string("[x, y, z]")) + ", m), got none");
   }
   if (q != nullptr && point != nullptr) {
     Fail("invalid_value", path, path + ": expected exactly one of \"q\" and \"point\", got both");
@@ -384,24 +401,37 @@ Waypoint ParseWaypoint(const json& value, const std::string& path, const ArmMode
     ReadArray(*q, qp);
     if (q->size() != static_cast<std::size_t>(dof)) {
       Fail("mismatch", qp,
-           qp + ": expected " + Plural(dof, "joint angle", "joint angles") +
-               " (one per link of /robot/links), got " + std::to_string(q->size()));
+           qp + ": expected " + Plural(dof, "joint angle", "joint angles") + " (" +
+               JointsOf(robot) + "), got " + std::to_string(q->size()));
     }
     Eigen::VectorXd angles(dof);
     for (int j = 0; j < dof; ++j) angles(j) = ReadNumber((*q)[j], Child(qp, j), "rad");
     w.q = std::move(angles);
   } else {
     const std::string pp = r.PathOf("point");
-    if (dof == 1) {
+    if (robot.is_planar() && dof == 1) {
       Fail("invalid_value", pp,
            pp + ": a one-link arm has no inverse kinematics (its end effector can only move on "
                 "a circle); give the joint angle as \"q\" instead");
     }
+    if (!robot.is_planar() && dof < 3) {
+      Fail("invalid_value", pp,
+           pp + ": a spatial chain of " + Plural(dof, "joint", "joints") +
+               " cannot be placed at an arbitrary point [x, y, z]; give the joint angles as "
+               "\"q\" instead");
+    }
     ReadArray(*point, pp);
-    Expect(point->size() == 2, pp, "an end-effector point [x, y] of 2 numbers (m)",
-           Describe(*point));
-    w.point = std::array<double, 2>{ReadNumber((*point)[0], Child(pp, 0), "m"),
-                                    ReadNumber((*point)[1], Child(pp, 1), "m")};
+    if (dims == 2) {
+      Expect(point->size() == 2, pp, "an end-effector point [x, y] of 2 numbers (m)",
+             Describe(*point));
+    } else {
+      Expect(point->size() == 3, pp,
+             "a tip point [x, y, z] of 3 numbers (m, the tip frame's origin in the root frame)",
+             Describe(*point));
+    }
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    for (int c = 0; c < dims; ++c) p(c) = ReadNumber((*point)[c], Child(pp, c), "m");
+    w.point = p;
   }
   const std::string ep = r.PathOf("elbow");
   if (const json* elbow = r.Find("elbow")) {
@@ -410,16 +440,17 @@ Waypoint ParseWaypoint(const json& value, const std::string& path, const ArmMode
            ep + ": \"elbow\" chooses the inverse kinematics of a \"point\" waypoint; this "
                 "waypoint gives its joint angles \"q\"");
     }
-    if (dof != 2) {
+    if (!two_link) {
       Fail("invalid_value", ep,
            ep +
-               ": \"elbow\" applies to two-link arms only (their closed-form inverse "
-               "kinematics has two branches); this arm has " +
-               Plural(dof, "link", "links") +
-               (dof > 2 ? ", whose \"point\" waypoints are constraints of the optimisation" : ""));
+               ": \"elbow\" applies to planar two-link arms only (their closed-form inverse "
+               "kinematics has two branches); this " +
+               (robot.is_planar() ? "arm has " + Plural(dof, "link", "links") + ", whose"
+                                  : std::string("URDF robot's")) +
+               " \"point\" waypoints are constraints of the optimisation");
     }
     w.elbow = ReadChoice(*elbow, ep, {"up", "down"}) == 0 ? Elbow::kUp : Elbow::kDown;
-  } else if (point != nullptr && dof == 2) {
+  } else if (point != nullptr && two_link) {
     Fail("missing_field", ep,
          ep + ": a \"point\" waypoint of a two-link arm needs its elbow branch, \"up\" or "
               "\"down\" (the arm reaches the point in two configurations)");
@@ -432,9 +463,9 @@ Waypoint ParseWaypoint(const json& value, const std::string& path, const ArmMode
                                     double time, const std::string& why) {
   const std::string tp = Child(Child(path, second), "time");
   Fail("invalid_value", tp,
-       tp + ": contradictory waypoints: waypoints " + std::to_string(first) + " and " +
-           std::to_string(second) + " are both at t = " + FormatNumber(time) + " s but ask for " +
-           why);
+       tp + ": contradictory waypoints: waypoints " + std::to_string(first + 1) + " and " +
+           std::to_string(second + 1) + " are both at t = " + FormatNumber(time) +
+           " s but ask for " + why);
 }
 
 // Two waypoints at the same time must ask for the same configuration. Joint angles are compared
@@ -442,7 +473,8 @@ Waypoint ParseWaypoint(const json& value, const std::string& path, const ArmMode
 // forward kinematics (to 1 nm). What needs inverse kinematics or the joint limits to see is
 // left to the core's ResolveWaypoints (error "infeasible").
 void CheckContradictions(const std::vector<Waypoint>& waypoints, const std::string& path,
-                         const ArmModel& arm) {
+                         const RobotModel& robot) {
+  const int dims = robot.point_dimension();
   constexpr double kPointTolerance = 1e-9;  // m
   for (std::size_t i = 1; i < waypoints.size(); ++i) {
     const Waypoint& b = waypoints[i];
@@ -454,18 +486,18 @@ void CheckContradictions(const std::vector<Waypoint>& waypoints, const std::stri
         if (*a.q != *b.q) why = "q " + Values(*a.q) + " and q " + Values(*b.q);
       } else if (a.point && b.point) {
         if (*a.point != *b.point) {
-          why = "point " + Values(*a.point) + " and point " + Values(*b.point);
-        } else if (arm.dof() == 2 && a.elbow != b.elbow) {
+          why = "point " + Values(*a.point, dims) + " and point " + Values(*b.point, dims);
+        } else if (robot.is_planar() && robot.dof() == 2 && a.elbow != b.elbow) {
           why = "the same point with elbow \"up\" and elbow \"down\"";
         }
       } else {
         const Waypoint& joint = a.q ? a : b;
         const Waypoint& cartesian = a.q ? b : a;
-        const std::array<double, 2> p = ForwardKinematics(arm, joint.q->data());
-        const std::array<double, 2>& target = *cartesian.point;
-        if (std::hypot(p[0] - target[0], p[1] - target[1]) > kPointTolerance) {
-          why = "q " + Values(*joint.q) + " (end effector at " + Values(p) + ") and point " +
-                Values(target);
+        const Eigen::Vector3d p = TipPosition(robot, *joint.q);
+        const Eigen::Vector3d& target = *cartesian.point;
+        if ((p - target).head(dims).norm() > kPointTolerance) {
+          why = "q " + Values(*joint.q) + " (end effector at " + Values(p, dims) + ") and point " +
+                Values(target, dims);
         }
       }
       if (!why.empty()) FailContradiction(path, k, i, b.time, why);
@@ -478,7 +510,7 @@ std::vector<JointLimit> ParseJointLimits(const json& value, const std::string& p
   if (value.size() != static_cast<std::size_t>(dof)) {
     Fail("mismatch", path,
          path + ": expected " + Plural(dof, "joint limit", "joint limits") +
-             " (one per link of /robot/links), got " + std::to_string(value.size()));
+             " (one per joint of the robot), got " + std::to_string(value.size()));
   }
   std::vector<JointLimit> limits;
   for (std::size_t j = 0; j < value.size(); ++j) {
@@ -504,8 +536,7 @@ std::vector<double> ParseBounds(const ObjectReader& r, const char* key, const st
   if (value->size() != static_cast<std::size_t>(dof)) {
     Fail("mismatch", path,
          path + ": expected " + Plural(dof, "limit", "limits") +
-             " (one per link of /robot/links; null for none), got " +
-             std::to_string(value->size()));
+             " (one per joint of the robot; null for none), got " + std::to_string(value->size()));
   }
   std::vector<double> bounds;
   for (std::size_t j = 0; j < value->size(); ++j) {
@@ -555,7 +586,7 @@ void ParseSolver(const json& value, const std::string& path, OptimizeOptions* o)
   }
 }
 
-void ParseOptimize(const json& value, const std::string& path, const ArmModel& arm, Task* task) {
+void ParseOptimize(const json& value, const std::string& path, const RobotModel& arm, Task* task) {
   const ObjectReader r(value, path,
                        {"period", "waypoints", "joint_limits", "torque_limit", "speed_limit",
                         "harmonics", "max_harmonics", "samples", "solver"});
@@ -578,6 +609,14 @@ void ParseOptimize(const json& value, const std::string& path, const ArmModel& a
 
   if (const json* limits = r.Find("joint_limits")) {
     t.joint_limits = ParseJointLimits(*limits, r.PathOf("joint_limits"), dof);
+  } else if (!arm.is_planar()) {
+    // The URDF's position limits, unless the task gives its own.
+    bool any = false;
+    for (const RobotBody& b : arm.bodies) {
+      t.joint_limits.push_back({b.lower, b.upper});
+      any = any || std::isfinite(b.lower) || std::isfinite(b.upper);
+    }
+    if (!any) t.joint_limits.clear();
   }
   t.torque_limit = ParseBounds(r, "torque_limit", "a motor torque limit > 0 N·m", dof);
   t.speed_limit = ParseBounds(r, "speed_limit", "a motor speed limit > 0 rad/s", dof);
@@ -611,7 +650,7 @@ void ParseOptimize(const json& value, const std::string& path, const ArmModel& a
   if (!problem.empty()) Fail("invalid_value", path, path + ": " + problem);
 }
 
-void ParseTrajectory(const json& value, const ArmModel& arm, Task* task) {
+void ParseTrajectory(const json& value, const RobotModel& arm, Task* task) {
   const int dof = arm.dof();
   const ObjectReader r(value, "/trajectory", {"fourier", "samples", "optimize"});
   std::vector<std::string> given;
@@ -700,8 +739,8 @@ Task ParseDocument(const json& document) {
   const ObjectReader top(
       document, "", {"name", "robot", "actuator", "index", "trajectory", "output", "integration"});
   Task task;
-  task.arm = ParseRobot(top.Require("robot"));
-  const int dof = task.arm.dof();
+  task.robot = ParseRobot(top.Require("robot"), &task.warnings);
+  const int dof = task.robot.dof();
   task.actuation = ParseActuator(top.Require("actuator"), dof);
   const int index = ReadChoice(top.Require("index"), "/index", {"J1", "J2", "JT"});
   task.index = index == 0 ? CostIndex::kJ1 : index == 1 ? CostIndex::kJ2 : CostIndex::kJT;
@@ -712,12 +751,12 @@ Task ParseDocument(const json& document) {
         Fail("missing_field", p,
              p +
                  ": index \"JT\" (energy drawn from the supply) needs motor data on every joint "
-                 "(resistance, torque_constant, gear_ratio, recovery); joint " +
-                 std::to_string(j) + " has none");
+                 "(resistance, torque_constant, gear_ratio, recovery); " +
+                 JointLabel(task.robot, j) + " has none");
       }
     }
   }
-  ParseTrajectory(top.Require("trajectory"), task.arm, &task);
+  ParseTrajectory(top.Require("trajectory"), task.robot, &task);
   if (const json* output = top.Find("output")) ParseOutput(*output, &task);
   if (const json* integration = top.Find("integration")) ParseIntegration(*integration, &task);
   if (const json* name = top.Find("name")) {
@@ -730,7 +769,7 @@ Task ParseDocument(const json& document) {
     }
   }
 
-  CoreCheck("/robot", [&] { task.arm.Validate(); });
+  CoreCheck("/robot", [&] { task.robot.Validate(); });
   CoreCheck("/actuator", [&] { task.actuation.Validate(dof); });
   if (task.kind != Task::Kind::kOptimize) {
     CoreCheck("/trajectory", [&] {

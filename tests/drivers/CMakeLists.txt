@@ -14,7 +14,7 @@ springtune_add_test(drivers_sdk_test
   LIBS springtune::driver_sdk Boost::headers Threads::Threads)
 
 # The loop end to end: the real springtuned, springtune-sim-arm and the client over loopback.
-springtune_add_test(drivers_e2e_test SOURCES driver_e2e_test.cpp LIBS springtune::client)
+springtune_add_test(drivers_e2e_test SOURCES driver_e2e_test.cpp LIBS springtune::client springtune::proto)
 target_include_directories(drivers_e2e_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
 target_compile_definitions(drivers_e2e_test PRIVATE
   SPRINGTUNED="$<TARGET_FILE:springtuned>" SPRINGTUNE_SIM_ARM="$<TARGET_FILE:springtune-sim-arm>")

@@ -25,15 +25,15 @@ Eigen::VectorXd Random(int n, std::mt19937_64& rng, double scale) {
 // f(q, q̇, q̈) of the core for the plant's arm.
 Eigen::VectorXd Load(const ArmPlant& plant, const Eigen::VectorXd& x, const Eigen::VectorXd& dx) {
   const int n = plant.dof();
-  DynamicsData<double> data(plant.arm);
+  DynamicsData<double> data(plant.robot);
   Eigen::VectorXd f(n);
-  InverseDynamics(plant.arm, data, x.data(), x.data() + n, dx.data() + n, f.data());
+  InverseDynamics(plant.robot, data, x.data(), x.data() + n, dx.data() + n, f.data());
   return f;
 }
 
 TEST(ArmPlant, SeaForwardDynamicsInvertTheCoreInverseDynamics) {
   const proto::Task task = fixtures::LoadTask("table2_sea_j1.json");
-  const SimArmModel model = MakeSimArmModel(task.arm, task.actuation, {{0.2, 0.0}, {0.1, 0.0}});
+  const SimArmModel model = MakeSimArmModel(task.robot, task.actuation, {{0.2, 0.0}, {0.1, 0.0}});
   const std::vector<double> coulomb = {0.01, 0.002};
   const ArmPlant plant = MakeArmPlant(model, 0.0, coulomb, 0.05);
   ASSERT_EQ(plant.motors, 2);
@@ -59,7 +59,7 @@ TEST(ArmPlant, SeaForwardDynamicsInvertTheCoreInverseDynamics) {
 
 TEST(ArmPlant, PeaMotorDrivesTheLinkWithItsInertiaAdded) {
   const proto::Task task = fixtures::LoadTask("pea_vertical.json");
-  const SimArmModel model = MakeSimArmModel(task.arm, task.actuation, {{0.4, 1.5}, {0.1, 0.3}});
+  const SimArmModel model = MakeSimArmModel(task.robot, task.actuation, {{0.4, 1.5}, {0.1, 0.3}});
   const ArmPlant plant = MakeArmPlant(model, 0.0, {}, 0.05);
   ASSERT_EQ(plant.motors, 0);
   ASSERT_EQ(plant.state_size(), 4);
@@ -85,7 +85,7 @@ TEST(ArmPlant, PeaMotorDrivesTheLinkWithItsInertiaAdded) {
 TEST(ArmPlant, InstalledSpringsCarryTheStiffnessErrorAndRigidJointsAreDirect) {
   const proto::Task task = fixtures::LoadTask("table2_sea_j1.json");
   const SimArmModel model =
-      MakeSimArmModel(task.arm, task.actuation, {{0.2, 0.0}, {kInfinity, 0.0}});
+      MakeSimArmModel(task.robot, task.actuation, {{0.2, 0.0}, {kInfinity, 0.0}});
   const ArmPlant plant = MakeArmPlant(model, -0.2, {}, 0.05);
   EXPECT_DOUBLE_EQ(plant.stiffness[0], 0.8 * 0.2);
   EXPECT_EQ(plant.motor_slot[0], 0);

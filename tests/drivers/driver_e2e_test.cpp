@@ -16,6 +16,7 @@
 #include "daemon_process.hpp"
 #include "sim_arm_process.hpp"
 #include "springtune/client/client.hpp"
+#include "springtune/proto/task_file.hpp"
 
 namespace springtune {
 namespace {
@@ -136,6 +137,42 @@ TEST_F(DriverE2eTest, ADispatchedJobIsMeasuredWithinTwoPercentOfItsPrediction) {
     // Stored with the job.
     EXPECT_EQ((*c.GetJob(job))["executions"][0]["id"], execution);
   }
+}
+
+// A spatial robot from URDF through the whole loop: the daemon takes the task with its URDF
+// inline (and refuses a file name, which only the CLI can read), and a sim arm built from the
+// same URDF (its task file names the URDF file) measures what the job predicted.
+TEST_F(DriverE2eTest, AUrdfRobotsJobIsMeasuredWithinTwoPercentOnASimArmOfTheSameUrdf) {
+  url_ = daemon_->Start({"--workers", "1"});
+  auto c = Connect();
+  const std::string example = "urdf_three_dof_fourier.json";
+  std::string task = ReadFile(Example(example));
+  const auto refused = c.Submit(task);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().http_status, 400);
+  EXPECT_EQ(refused.error().path, "/robot/urdf_file");
+  ASSERT_FALSE(proto::InlineUrdfFile(&task, std::string(SPRINGTUNE_SOURCE_DIR) + "/examples"));
+
+  StartArm("arm-urdf", Example(example));
+  ASSERT_TRUE(WaitDriver(c, "arm-urdf"));
+  const std::string job = c.Submit(task)->id;
+  for (int i = 0; i < 1000 && c.Result(job)->status != "succeeded"; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  const auto result = c.Result(job);
+  ASSERT_EQ(result->status, "succeeded");
+  EXPECT_EQ(result->result["joint_names"], json::array({"base_yaw", "shoulder_pitch", "elbow"}));
+  const auto sent = c.Dispatch(job, "arm-urdf", 3);
+  ASSERT_TRUE(sent) << sent.error().message;
+  const json e = WaitExecution(c, (*sent)["execution"]);
+  ASSERT_EQ(e["status"], "completed") << e.dump();
+  const json& report = e["report"];
+  for (const char* index : {"J1", "J2", "JT"}) {
+    const double measured = report["measured"][index];
+    const double predicted = report["predicted"][index];
+    EXPECT_NEAR(measured, predicted, 0.02 * std::abs(predicted)) << index;
+  }
+  EXPECT_EQ(report["i_rms"].size(), 3u);
 }
 
 TEST_F(DriverE2eTest, TheDriverRefusesAJointCountMismatchAndSpringsOutOfTolerance) {

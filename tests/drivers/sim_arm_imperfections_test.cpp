@@ -41,7 +41,7 @@ void Print(const char* label, const SimArmSummary& s) {
 void AddPickAndPlace(const proto::Task& task, ArmReference* reference) {
   for (double t : {0.0, 0.5 * task.trajectory.period}) {
     reference->waypoints.push_back(
-        WaypointFromJoints(task.arm, t, EvaluateAt(task.trajectory, t).col(0)));
+        WaypointFromJoints(task.robot, t, EvaluateAt(task.trajectory, t).col(0)));
   }
 }
 
@@ -99,9 +99,9 @@ TEST(Imperfections, CoulombFrictionRaisesJ1WhereTheMotorDrivesTheLink) {
   const fixtures::SolvedExample pea = fixtures::SolveExample("pea_vertical.json");
   const fixtures::SolvedExample sea = fixtures::SolveExample("table2_sea_j1.json");
   const std::vector<SpringSetting> rigid(2, SpringSetting{kInfinity, 0.0});
-  const SimArmModel rigid_model = MakeSimArmModel(sea.task.arm, sea.task.actuation, rigid);
+  const SimArmModel rigid_model = MakeSimArmModel(sea.task.robot, sea.task.actuation, rigid);
   const ArmReference rigid_reference =
-      PlanReference(sea.task.arm, sea.task.actuation, sea.task.trajectory, rigid);
+      PlanReference(sea.task.robot, sea.task.actuation, sea.task.trajectory, rigid);
   struct Arm {
     const char* label;
     const SimArmModel& model;

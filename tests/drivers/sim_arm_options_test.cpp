@@ -111,7 +111,7 @@ TEST(SimArmModel, ValidateThrowsNamingTheJointAndField) {
   ExpectThrowNaming([&] { SimulateArm(m, ex.setup.reference); }, "one joint per link");
 
   ArmReference r = ex.setup.reference;
-  r.waypoints.push_back({r.period, {0.0, 0.0}});
+  r.waypoints.push_back({r.period, Eigen::Vector3d::Zero()});
   ExpectThrowNaming([&] { SimulateArm(ex.setup.model, r); }, "waypoints[0].time");
 }
 

@@ -83,9 +83,9 @@ TEST(StepHalving, ChangesTheIndicesByUnderOneTenthOfAPercent) {
   // Rigid transmissions: the motor drives the links directly, the fewest steps of the lot.
   const std::vector<SpringSetting> rigid(2, SpringSetting{kInfinity, 0.0});
   EXPECT_LT(
-      HalvingChange(MakeSimArmModel(sea.task.arm, sea.task.actuation, rigid),
-                    PlanReference(sea.task.arm, sea.task.actuation, sea.task.trajectory, rigid), {},
-                    "table2_sea_j1 rigid"),
+      HalvingChange(MakeSimArmModel(sea.task.robot, sea.task.actuation, rigid),
+                    PlanReference(sea.task.robot, sea.task.actuation, sea.task.trajectory, rigid),
+                    {}, "table2_sea_j1 rigid"),
       1e-3);
   const fixtures::SolvedExample pea = SolveExample("pea_vertical.json");
   EXPECT_LT(

@@ -29,7 +29,7 @@ struct Case {
 
 IndexSet Predicted(const proto::Task& task, const std::vector<SpringSetting>& springs) {
   const std::vector<JointSignals> signals =
-      ComputeJointSignals(task.arm, task.actuation, task.trajectory, 512);
+      ComputeJointSignals(task.robot, task.actuation, task.trajectory, 512);
   IndexSet total;
   for (std::size_t j = 0; j < signals.size(); ++j) {
     total += JointIndices(signals[j], task.actuation.type, task.actuation.joints[j], springs[j]);
@@ -52,8 +52,8 @@ TEST(TableIV, OptimalSpringsHaveTheLowestJ1AndCurrent) {
   const Eigen::MatrixXd q0 = EvaluateAt(task.trajectory, 0.0);
   const Eigen::MatrixXd q1 = EvaluateAt(task.trajectory, 0.5 * T);
   const std::vector<CartesianWaypoint> waypoints = {
-      WaypointFromJoints(task.arm, 0.0, q0.col(0)),
-      WaypointFromJoints(task.arm, 0.5 * T, q1.col(0))};
+      WaypointFromJoints(task.robot, 0.0, q0.col(0)),
+      WaypointFromJoints(task.robot, 0.5 * T, q1.col(0))};
 
   const std::vector<Case> cases = {
       {"optimal", 1.0}, {"softer 0.4x", 0.4}, {"stiffer 3x", 3.0}, {"rigid", kInfinity}};
@@ -63,10 +63,10 @@ TEST(TableIV, OptimalSpringsHaveTheLowestJ1AndCurrent) {
   for (const Case& c : cases) {
     std::vector<SpringSetting> springs;
     for (double k : optimal) springs.push_back({k * c.factor, 0.0});
-    ArmReference reference = PlanReference(task.arm, task.actuation, task.trajectory, springs);
+    ArmReference reference = PlanReference(task.robot, task.actuation, task.trajectory, springs);
     reference.waypoints = waypoints;
     const SimArmSummary s =
-        SimulateArm(MakeSimArmModel(task.arm, task.actuation, springs), reference);
+        SimulateArm(MakeSimArmModel(task.robot, task.actuation, springs), reference);
     ASSERT_TRUE(s.ok()) << c.label << ": " << s.BriefReport();
     const IndexSet predicted = Predicted(task, springs);
     std::printf("%-12s %10.5f %10.5f %10.4f %9.4g %9.4g %12.3g %12.3g\n", c.label.c_str(),

@@ -21,3 +21,9 @@ add_dependencies(cli_solve_test springtune)
 springtune_add_test(proto_driver_protocol_test
   SOURCES driver_protocol_test.cpp
   LIBS springtune::proto)
+
+springtune_add_test(proto_urdf_test
+  SOURCES urdf_robot_test.cpp
+  LIBS springtune::proto)
+target_compile_definitions(proto_urdf_test PRIVATE
+  SPRINGTUNE_ROBOTS_DIR="${CMAKE_SOURCE_DIR}/examples/robots")

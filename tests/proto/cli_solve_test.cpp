@@ -126,7 +126,7 @@ void ExpectWaypointsMet(const json& task, const json& result) {
   const double period = optimize["period"].get<double>();
   const json& traj = result["trajectory"];
   const std::size_t n = traj["t"].size();
-  const std::size_t dof = task["robot"]["links"].size();
+  const std::size_t dof = result["stiffness"].size();
   for (std::size_t i = 0; i < optimize["waypoints"].size(); ++i) {
     const json& w = optimize["waypoints"][i];
     const double at = w["time"].get<double>() / period * static_cast<double>(n);
@@ -137,7 +137,9 @@ void ExpectWaypointsMet(const json& task, const json& result) {
       for (std::size_t j = 0; j < dof; ++j) {
         EXPECT_NEAR(traj["q"][j][k].get<double>(), w["q"][j].get<double>(), 1e-6) << j;
       }
-    } else {
+    } else if (task["robot"].contains("links")) {
+      // A planar arm's end effector (physics.md §1); a URDF robot's tip is held to its point by
+      // the core's optimiser tests (TipPosition).
       double x = 0.0, y = 0.0, angle = 0.0;
       for (std::size_t j = 0; j < dof; ++j) {
         angle += traj["q"][j][k].get<double>();
@@ -158,7 +160,7 @@ void ExpectWaypointsMet(const json& task, const json& result) {
 
 // What an optimize task's result adds to the stiffness document.
 void ExpectOptimizeParts(const json& task, const json& result) {
-  const std::size_t dof = task["robot"]["links"].size();
+  const std::size_t dof = result["stiffness"].size();
   const std::string index = task["index"].get<std::string>();
   const json& solver = result["solver"];
   const std::string status = solver["status"].get<std::string>();
@@ -220,7 +222,7 @@ class ExampleTest : public ::testing::TestWithParam<std::string> {};
 TEST_P(ExampleTest, SolvesWithTheContractFields) {
   const std::string file = GetParam();
   const json task = ParseOrFail(ReadFile(file));
-  const std::size_t dof = task["robot"]["links"].size();
+  const std::size_t dof = task["actuator"]["joints"].size();
   const bool pea = task["actuator"]["type"] == "pea";
   bool motors = true;
   for (const json& joint : task["actuator"]["joints"]) motors = motors && joint.contains("motor");
@@ -235,6 +237,9 @@ TEST_P(ExampleTest, SolvesWithTheContractFields) {
 
   ASSERT_TRUE(result["stiffness"].is_array());
   EXPECT_EQ(result["stiffness"].size(), dof);
+  ASSERT_TRUE(result["joint_names"].is_array());
+  EXPECT_EQ(result["joint_names"].size(), dof);
+  EXPECT_TRUE(result["warnings"].is_array());
   if (pea) {
     ASSERT_TRUE(result["preload"].is_array());
     EXPECT_EQ(result["preload"].size(), dof);

@@ -577,8 +577,12 @@ const std::vector<InvalidCase>& Cases() {
       {"DispatchWaypointTimeAtPeriod", Side::kDaemon,
        Edit(SampleDispatch, [](json& m) { m["waypoints"][1]["time"] = m["period"]; }),
        "invalid_value", "/waypoints/1/time"},
-      {"DispatchWaypointPointThree", Side::kDaemon,
-       Edit(SampleDispatch, [](json& m) { m["waypoints"][0]["point"].push_back(0.0); }),
+      {"DispatchWaypointPointFour", Side::kDaemon,
+       Edit(SampleDispatch,
+            [](json& m) {
+              m["waypoints"][0]["point"].push_back(0.0);  // [x, y, z] is a URDF robot's
+              m["waypoints"][0]["point"].push_back(0.0);
+            }),
        "invalid_value", "/waypoints/0/point"},
       {"DispatchPredictedIsArray", Side::kDaemon,
        Edit(SampleDispatch, [](json& m) { m["predicted"] = json::array(); }), "type_error",

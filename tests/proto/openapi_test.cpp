@@ -26,6 +26,7 @@
 #include "springtune/proto/openapi.hpp"
 #include "springtune/proto/solve.hpp"
 #include "springtune/proto/task.hpp"
+#include "springtune/proto/task_file.hpp"
 #include "task_fixtures.hpp"
 
 namespace springtune::proto {
@@ -602,7 +603,8 @@ TEST(OpenApiTaskSchemaTest, EveryExampleValidates) {
   EXPECT_GE(files.size(), 5u);
   for (const auto& file : files) {
     SCOPED_TRACE(file.string());
-    const std::string text = ReadFile(file.string());
+    std::string text = ReadFile(file.string());
+    ASSERT_FALSE(InlineUrdfFile(&text, file.parent_path().string()).has_value());
     const ParsedTask parsed = ParseTask(text);
     EXPECT_TRUE(parsed.ok()) << (parsed.error ? parsed.error->message : "");
     EXPECT_EQ(checker.CheckComponent("Task", json::parse(text)), "");
@@ -756,8 +758,10 @@ std::vector<InvalidTask> InvalidTasks() {
        optimize([](json& t) { t["trajectory"]["optimize"]["waypoints"][0].erase("q"); })},
       {"waypoint with q and elbow", "invalid_value",
        optimize([](json& t) { t["trajectory"]["optimize"]["waypoints"][0]["elbow"] = "up"; })},
-      {"point of three numbers", "invalid_value", cartesian([](json& t) {
-         t["trajectory"]["optimize"]["waypoints"][0]["point"] = {0.1, 0.1, 0.0};
+      // Three numbers are a URDF robot's [x, y, z]: the schema cannot tie the count to the
+      // robot's kind, so its case is four (the parser refuses three on a planar arm too).
+      {"point of four numbers", "invalid_value", cartesian([](json& t) {
+         t["trajectory"]["optimize"]["waypoints"][0]["point"] = {0.1, 0.1, 0.0, 0.0};
        })},
       {"negative waypoint time", "invalid_value",
        optimize([](json& t) { t["trajectory"]["optimize"]["waypoints"][0]["time"] = -1.0; })},
@@ -848,7 +852,9 @@ TEST(OpenApiTaskSchemaTest, RejectsWhatTheParserRejects) {
 // --------------------------------------------------------------------------
 
 json SolvedResult(const std::string& example) {
-  const ParsedTask parsed = ParseTask(ReadFile(SourcePath("examples/" + example)));
+  std::string text = ReadFile(SourcePath("examples/" + example));
+  EXPECT_FALSE(InlineUrdfFile(&text, SourcePath("examples")).has_value());
+  const ParsedTask parsed = ParseTask(text);
   EXPECT_TRUE(parsed.ok()) << (parsed.error ? parsed.error->message : "");
   if (!parsed.ok()) return nullptr;
   const SolveOutcome outcome = SolveTask(*parsed.task);

@@ -283,7 +283,8 @@ TEST(OptimizeErrorTest, InfeasibleWaypointGetsItsPath) {
   const Task task = OptimizeTaskParsed();
   OptimizeSummary summary;
   summary.status = OptimizeStatus::kInfeasible;
-  summary.message = "waypoint 1: the point (0.3, 0) m is out of reach";
+  // Messages count waypoints from 1, pointers from 0.
+  summary.message = "waypoint 2: the point (0.3, 0) m is out of reach";
   const Error error = OptimizeError(task, summary);
   EXPECT_EQ(error.code, "infeasible");
   EXPECT_EQ(error.path, "/trajectory/optimize/waypoints/1");

@@ -531,7 +531,7 @@ TEST(InvalidTaskMessageTest, ContradictoryWaypointsNameBoth) {
   ASSERT_TRUE(parsed.error);
   const std::string& message = parsed.error->message;
   EXPECT_NE(message.find("contradictory waypoints"), std::string::npos) << message;
-  EXPECT_NE(message.find("waypoints 0 and 1"), std::string::npos) << message;
+  EXPECT_NE(message.find("waypoints 1 and 2"), std::string::npos) << message;  // from 1
   EXPECT_NE(message.find("[1.4, -1.7]"), std::string::npos) << message;
 }
 

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "springtune/proto/task.hpp"
+#include "springtune/proto/task_file.hpp"
 #include "task_fixtures.hpp"
 
 namespace springtune::proto {
@@ -37,9 +38,9 @@ Task ParseOk(const std::string& text) {
 TEST(ValidTaskTest, ContractExampleParsesWithItsValues) {
   const Task task = ParseOk(kContractExample);
   EXPECT_TRUE(task.name.empty());
-  EXPECT_EQ(task.arm.plane, Plane::kHorizontal);
-  ASSERT_EQ(task.arm.dof(), 2);
-  for (const Link& link : task.arm.links) {
+  EXPECT_EQ(task.robot.planar->plane, Plane::kHorizontal);
+  ASSERT_EQ(task.robot.dof(), 2);
+  for (const Link& link : task.robot.planar->links) {
     EXPECT_DOUBLE_EQ(link.length, 0.10);
     EXPECT_DOUBLE_EQ(link.mass, 0.2);
     EXPECT_DOUBLE_EQ(link.com, 0.05);
@@ -125,7 +126,7 @@ TEST(ValidTaskTest, PeaWithPreloadBounds) {
   doc["robot"]["plane"] = "vertical";
   doc["actuator"]["joints"][1]["preload"] = {{"min", -0.25}, {"max", 0.5}};
   const Task task = ParseOk(doc.dump());
-  EXPECT_EQ(task.arm.plane, Plane::kVertical);
+  EXPECT_EQ(task.robot.planar->plane, Plane::kVertical);
   EXPECT_EQ(task.actuation.type, ActuatorType::kPea);
   EXPECT_DOUBLE_EQ(task.actuation.joints[0].k_min, 0.0);
   EXPECT_DOUBLE_EQ(task.actuation.joints[0].k_max, 2.0);
@@ -240,7 +241,7 @@ TEST(ValidTaskTest, CartesianWaypointsOfATwoLinkArm) {
 
 TEST(ValidTaskTest, ThreeLinkArmWithPointWaypoints) {
   const Task task = ParseOk(ThreeLinkTask().dump());
-  EXPECT_EQ(task.arm.dof(), 3);
+  EXPECT_EQ(task.robot.dof(), 3);
   const TrajectoryTask& t = task.optimize_task;
   ASSERT_EQ(t.waypoints.size(), 2u);
   for (const Waypoint& w : t.waypoints) {
@@ -328,7 +329,7 @@ TEST(ValidTaskTest, NameLimitCountsCharactersNotBytes) {
 TEST(ValidTaskTest, ParseTaskJsonAgreesWithParseTask) {
   const ParsedTask parsed = ParseTaskJson(ContractTask());
   ASSERT_TRUE(parsed.ok());
-  EXPECT_EQ(parsed.task->arm.dof(), 2);
+  EXPECT_EQ(parsed.task->robot.dof(), 2);
 }
 
 // Every example must be a valid task (cli_solve_test also solves them).
@@ -341,7 +342,10 @@ TEST(ValidTaskTest, EveryExampleParses) {
     std::stringstream text;
     text << in.rdbuf();
     SCOPED_TRACE(entry.path().string());
-    const ParsedTask parsed = ParseTask(text.str());
+    // As the CLI reads it: a URDF robot's file inlined.
+    std::string task = text.str();
+    ASSERT_FALSE(InlineUrdfFile(&task, entry.path().parent_path().string()).has_value());
+    const ParsedTask parsed = ParseTask(task);
     EXPECT_TRUE(parsed.ok()) << (parsed.error ? parsed.error->message : "");
     ++count;
   }

@@ -1,5 +1,5 @@
-// The physics the simulated arm integrates: the links of physics.md §1 driven through the
-// actuators of §2, as a first-order system ẋ = F(x, τ_m) for the motor torques τ_m.
+// The physics the simulated arm integrates: the robot's links (planar or from URDF) driven through
+// the actuators of §2, as a first-order system ẋ = F(x, τ_m) for the motor torques τ_m.
 //
 // State x = [q; q̇; θ_s; θ̇_s], θ_s the motor angles of the series joints only (a SEA joint with a
 // finite spring). With the core's inverse dynamics f(q, q̇, q̈) = M(q) q̈ + C q̇ + D q̇ + g:
@@ -17,14 +17,15 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "springtune/core/dynamics.hpp"
 #include "springtune/core/model.hpp"
+#include "springtune/core/rnea.hpp"
+#include "springtune/core/robot_model.hpp"
 #include "springtune/drivers/sim_arm_model.hpp"
 
 namespace springtune::drivers {
 
 struct ArmPlant {
-  ArmModel arm;
+  RobotModel robot;
   std::vector<int> motor_slot;        // per joint: its index among θ_s, or −1 for direct drive
   std::vector<double> stiffness;      // K_j as really installed (series or PEA spring; 0: none)
   std::vector<double> preload;        // q_e,j (PEA)
@@ -33,7 +34,7 @@ struct ArmPlant {
   double friction_velocity = 0.05;    // v_c, rad/s
   int motors = 0;                     // series joints: the size of θ_s
 
-  int dof() const { return arm.dof(); }
+  int dof() const { return robot.dof(); }
   int state_size() const { return 2 * (dof() + motors); }
 };
 
@@ -46,7 +47,6 @@ ArmPlant MakeArmPlant(const SimArmModel& model, double stiffness_error,
 // Preallocated workspace of PlantDerivative (Pinocchio's Data).
 struct PlantData {
   explicit PlantData(const ArmPlant& plant);
-  ArmModel inertial;  // the arm without gravity and damping: M(q) by unit accelerations
   DynamicsData<double> dynamics;
   Eigen::VectorXd zero, unit, column, bias, link_torque, ddq;
   Eigen::MatrixXd mass;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "springtune/core/model.hpp"
+#include "springtune/core/robot_model.hpp"
 #include "springtune/core/stiffness_solver.hpp"
 #include "springtune/core/trajectory.hpp"
 
@@ -20,7 +21,7 @@ namespace springtune::drivers {
 // The end effector should be at `point` (m) at `time` (s, in [0, T)) of every period.
 struct CartesianWaypoint {
   double time = 0.0;
-  std::array<double, 2> point{0.0, 0.0};
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  // the tip in the root frame (z = 0: planar)
 };
 
 struct ArmReference {
@@ -49,12 +50,13 @@ ArmReference ReferenceFromSolution(const TrajectorySamples& samples);
 // The motor reference that makes the links follow `trajectory` with `springs` installed:
 // θ = q + f/K, τ = a + b/K for a SEA, θ = q for a PEA or rigid joint (physics.md §2). This is
 // how a lab re-plans the motor for a spring other than the optimal one (paper Table IV).
-ArmReference PlanReference(const ArmModel& arm, const Actuation& actuation,
+ArmReference PlanReference(const RobotModel& robot, const Actuation& actuation,
                            const FourierTrajectory& trajectory,
                            const std::vector<SpringSetting>& springs, int samples = 256);
 
-// A joint-space waypoint as the Cartesian point of its end effector (ForwardKinematics).
-CartesianWaypoint WaypointFromJoints(const ArmModel& arm, double time, const Eigen::VectorXd& q);
+// A joint-space waypoint as the Cartesian point of its tip (TipPosition).
+CartesianWaypoint WaypointFromJoints(const RobotModel& robot, double time,
+                                     const Eigen::VectorXd& q);
 
 // The reference at one time, with the velocities the controller needs.
 struct ReferencePoint {

@@ -90,9 +90,9 @@ struct JointReport {
 
 struct WaypointReport {
   double time = 0.0;
-  std::array<double, 2> point{0.0, 0.0};
-  double distance = 0.0;      // m, mean over the measured cycles
-  double max_distance = 0.0;  // m
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  // the goal (z = 0 for a planar arm)
+  double distance = 0.0;                            // m, mean over the measured cycles
+  double max_distance = 0.0;                        // m
 };
 
 struct SimArmSummary {

@@ -1,7 +1,7 @@
-// The simulated arm as it is built: the planar links of physics.md §1, one actuator per joint
-// (§2) with the spring installed in it, and the DC motor behind each gearbox (§3, paper eq.
-// 10–15). Plain data with a Validate() that throws naming the joint and field; the physics
-// that moves it is in arm_plant.hpp, the run in sim_arm.hpp.
+// The simulated arm as it is built: the robot's links (planar, physics.md §1, or from URDF), one
+// actuator per joint (§2) with the spring installed in it, and the DC motor behind each gearbox
+// (§3, paper eq. 10–15). Plain data with a Validate() that throws naming the joint and field; the
+// physics that moves it is in arm_plant.hpp, the run in sim_arm.hpp.
 //
 // A joint either has a motor angle of its own (a SEA with a finite spring: the spring
 // K (θ − q) sits between motor and link) or the motor drives the link directly (a PEA, whose
@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "springtune/core/model.hpp"
+#include "springtune/core/robot_model.hpp"
 
 namespace springtune::drivers {
 
@@ -23,11 +24,11 @@ struct SimJoint {
 };
 
 struct SimArmModel {
-  ArmModel arm;
+  RobotModel robot;
   ActuatorType type = ActuatorType::kSea;
   std::vector<SimJoint> joints;
 
-  int dof() const { return arm.dof(); }
+  int dof() const { return robot.dof(); }
   // Joint j has a motor angle θ_j of its own: a SEA joint with a finite spring.
   bool series(int joint) const;
   // Throws std::invalid_argument naming the offending joint and field.
@@ -37,7 +38,7 @@ struct SimArmModel {
 // The arm of a task's actuation (motor inertias and motors) with the given springs installed:
 // the optimal ones of a result, or any others (paper Table IV). Throws std::invalid_argument
 // when the counts disagree.
-SimArmModel MakeSimArmModel(const ArmModel& arm, const Actuation& actuation,
+SimArmModel MakeSimArmModel(const RobotModel& robot, const Actuation& actuation,
                             const std::vector<SpringSetting>& springs);
 
 }  // namespace springtune::drivers

@@ -88,8 +88,9 @@ struct Rejected {
 
 // On the wire {"time": t, "point": [x, y]}, as a task's Cartesian waypoint.
 struct Waypoint {
-  double time = 0.0;        // s in [0, period)
-  double x = 0.0, y = 0.0;  // end-effector point, m
+  double time = 0.0;                 // s in [0, period)
+  double x = 0.0, y = 0.0, z = 0.0;  // the tip's point in the root frame, m
+  bool spatial = false;              // [x, y, z] (a URDF robot) rather than [x, y] (planar)
 };
 
 // What a succeeded job asks the arm to run: one period of the motor reference, repeated.

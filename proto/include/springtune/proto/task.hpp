@@ -9,8 +9,10 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "springtune/core/model.hpp"
+#include "springtune/core/robot_model.hpp"
 #include "springtune/core/stiffness_solver.hpp"
 #include "springtune/core/trajectory.hpp"
 #include "springtune/core/trajectory_optimizer.hpp"
@@ -47,7 +49,7 @@ struct Task {
   enum class Kind { kFourier, kSamples, kOptimize };
 
   std::string name;
-  springtune::ArmModel arm;
+  springtune::RobotModel robot;  // a planar arm, or a spatial chain from URDF
   springtune::Actuation actuation;
   springtune::CostIndex index = springtune::CostIndex::kJ2;
   Kind kind = Kind::kFourier;
@@ -60,6 +62,8 @@ struct Task {
   // empty: the caller sets it).
   springtune::TrajectoryTask optimize_task;
   springtune::OptimizeOptions optimize_options;
+  // What looks implausible or was ignored in the task (the result's "warnings").
+  std::vector<std::string> warnings;
 };
 
 // Exactly one of the two is set.
