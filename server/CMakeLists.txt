@@ -54,7 +54,8 @@ if(SPRINGTUNE_DASHBOARD)
   endif()
   file(GLOB_RECURSE dashboard_sources CONFIGURE_DEPENDS
     "${CMAKE_CURRENT_SOURCE_DIR}/dashboard/src/*")
-  file(GLOB dashboard_examples CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/examples/*.json")
+  file(GLOB dashboard_examples CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/examples/*.json"
+    "${PROJECT_SOURCE_DIR}/examples/robots/*.urdf")
   set(dashboard_out "${CMAKE_CURRENT_BINARY_DIR}/dashboard")
   add_custom_command(
     OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/dashboard.stamp"

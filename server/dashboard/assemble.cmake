@@ -1,8 +1,9 @@
 # Assembles the dashboard (README.md "How it is built and served"): `cmake -DSRC=... -DOUT=...
 # -DUPLOT=... -DEXAMPLES=... -P assemble.cmake`. There is no bundler: the page is plain ES
 # modules, so assembling is copying the sources, uPlot's ESM build, CSS and licence, and the
-# repository's examples with an index of their names. OUT is rebuilt from scratch, so a file
-# removed from src/ does not linger in the build or the install.
+# repository's examples with an index of their names and the URDF files of examples/robots/.
+# OUT is rebuilt from scratch, so a file removed from src/ does not linger in the build or the
+# install.
 foreach(var SRC OUT UPLOT EXAMPLES)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "assemble.cmake needs -D${var}=...")
@@ -43,3 +44,11 @@ foreach(example IN LISTS examples)
   file(COPY "${example}" DESTINATION "${OUT}/assets/examples")
 endforeach()
 file(WRITE "${OUT}/assets/examples/index.json" "${index}\n")
+
+# The URDF files the examples name by "urdf_file" (relative to the example, e.g.
+# robots/ur5.urdf): the submit page fetches them from here and inlines them as "urdf", since the
+# daemon takes only inline URDF text.
+file(GLOB robots "${EXAMPLES}/robots/*.urdf")
+if(robots)
+  file(COPY ${robots} DESTINATION "${OUT}/assets/examples/robots")
+endif()

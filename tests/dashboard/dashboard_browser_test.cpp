@@ -323,5 +323,7 @@ TEST_F(DashboardBrowserTest, DispatchToASimArmShowsItsReport) {
 
 TEST_F(DashboardBrowserTest, TheJobListIsLive) { Scenario("TheJobListIsLive"); }
 
+TEST_F(DashboardBrowserTest, SubmitUrdfThroughTheForm) { Scenario("SubmitUrdfThroughTheForm"); }
+
 }  // namespace
 }  // namespace springtune

@@ -4,9 +4,14 @@
 // member); the editor (#task-json) shows JSON.stringify(task, null, 2), and editing it re-parses
 // and re-renders the form. The API's validation errors are placed next to the input their
 // `path` names (or the nearest input above it, or the editor).
+//
+// The robot is a planar arm ("links") or a URDF chain ("urdf", inline; loaded from a file through
+// #urdf-file). For a URDF robot the joints are the actuated joints on the path root → tip, found
+// by parsing the XML here (urdf.js); the per-joint rows are sized to them and labelled by name.
 
 import { h, replaceChildren } from './dom.js';
 import { getAt, setAt, removeAt, hasAt, parsePointer, toPointer, ptr } from './json_pointer.js';
+import { urdfChain } from './urdf.js';
 
 const KINDS = ['fourier', 'samples', 'optimize'];
 const clone = (v) => (v === undefined ? undefined : JSON.parse(JSON.stringify(v)));
@@ -19,9 +24,134 @@ export function trajectoryKind(task) {
   return kinds.length === 1 ? kinds[0] : '';
 }
 
+/** True when the task's robot is a URDF chain ("urdf" or "urdf_file"), not a planar arm. */
+export function isUrdfRobot(task) {
+  const r = task && task.robot;
+  return Boolean(r && typeof r === 'object' && !Array.isArray(r) &&
+    (Object.prototype.hasOwnProperty.call(r, 'urdf') || Object.prototype.hasOwnProperty.call(r, 'urdf_file')));
+}
+
+// The last chain read (the form re-renders on every edit; the XML only changes on a load).
+let chainCache = { key: null, chain: null };
+
+/** The URDF chain of a task's robot (urdf.js urdfChain), or null for a planar arm. */
+export function chainOf(task) {
+  if (!isUrdfRobot(task)) return null;
+  const r = task.robot;
+  const text = typeof r.urdf === 'string' ? r.urdf : '';
+  const root = typeof r.root === 'string' ? r.root : '';
+  const tip = typeof r.tip === 'string' ? r.tip : '';
+  const file = typeof r.urdf_file === 'string' ? r.urdf_file : '';
+  const key = `${root}\u0000${tip}\u0000${file}\u0000${text}`;
+  if (chainCache.key !== key) {
+    let chain;
+    try {
+      chain = urdfChain(text, { root, tip });
+    } catch (err) {
+      chain = { ok: false, links: [], joints: [], error: `cannot read the URDF: ${err.message}` };
+    }
+    if (!text && file) {
+      chain.error = `the URDF is named by "urdf_file" (${file}), which only the CLI reads: load the file here`;
+    }
+    chainCache = { key, chain };
+  }
+  return chainCache.chain;
+}
+
+/** The joint names of the task's robot (URDF: the chain's; planar: none), or null. */
+export function jointNames(task) {
+  const chain = chainOf(task);
+  return chain && chain.ok ? chain.joints.map((j) => j.name) : null;
+}
+
 function jointCount(task) {
+  if (isUrdfRobot(task)) {
+    const chain = chainOf(task);
+    if (chain && chain.ok) return chain.joints.length;
+    const joints = getAt(task, '/actuator/joints');
+    return Array.isArray(joints) ? joints.length : 0;
+  }
   const links = getAt(task, '/robot/links');
   return Array.isArray(links) ? links.length : 0;
+}
+
+/** One line on the task: its robot, actuator, trajectory kind and index. */
+export function taskSummary(task) {
+  if (!task || typeof task !== 'object') return '';
+  let robot = null;
+  if (isUrdfRobot(task)) {
+    const chain = chainOf(task);
+    robot = chain && chain.ok
+      ? `URDF${chain.robotName ? ` "${chain.robotName}"` : ''}, ${chain.joints.length} joint${chain.joints.length === 1 ? '' : 's'}`
+      : typeof task.robot.urdf === 'string' && task.robot.urdf !== ''
+        ? `URDF${chain && chain.robotName ? ` "${chain.robotName}"` : ''} (${chain && chain.needsTip ? 'a tip is required' : 'no chain found'})`
+        : 'URDF (not loaded)';
+  } else {
+    const links = task.robot && Array.isArray(task.robot.links) ? task.robot.links.length : 0;
+    robot = links ? `${links} link${links === 1 ? '' : 's'}` : null;
+  }
+  const kind = task.trajectory && typeof task.trajectory === 'object' ? Object.keys(task.trajectory).join('+') : '';
+  return [
+    robot,
+    task.actuator && typeof task.actuator.type === 'string' ? task.actuator.type.toUpperCase() : null,
+    kind || null,
+    task.index ? `for ${task.index}` : null,
+  ].filter(Boolean).join(' · ');
+}
+
+/** Sizes every per-joint array of the task (actuators, trajectory, limits) to n joints. */
+export function fitJoints(task, n) {
+  if (!(n > 0)) return;
+  const fit = (a, make) => {
+    if (!Array.isArray(a)) return;
+    while (a.length > n) a.pop();
+    while (a.length < n) a.push(make(a));
+  };
+  if (!Array.isArray(getAt(task, '/actuator/joints'))) setAt(task, '/actuator/joints', []);
+  fit(task.actuator.joints, (a) => clone(a[a.length - 1]) || { motor_inertia: 0.01, stiffness: { min: 0.01 } });
+  const kind = trajectoryKind(task);
+  const traj = kind ? task.trajectory[kind] : null;
+  if (!traj || typeof traj !== 'object') return;
+  if (kind === 'fourier') fit(traj.joints, () => ({ offset: 0, cos: [0], sin: [0] }));
+  if (kind === 'samples') fit(traj.q, (a) => clone(a[a.length - 1]) || [0, 0, 0]);
+  if (kind === 'optimize') {
+    for (const w of traj.waypoints || []) if (w && Array.isArray(w.q)) fit(w.q, () => 0);
+    fit(traj.joint_limits, (a) => clone(a[a.length - 1]) || {});
+    fit(traj.torque_limit, () => null);
+    fit(traj.speed_limit, () => null);
+  }
+}
+
+/** Cartesian waypoints in the robot's kind: [x, y, z] for a URDF chain, [x, y] (+ elbow) planar. */
+function adaptPoints(task) {
+  const kind = trajectoryKind(task);
+  if (kind !== 'optimize') return;
+  const urdf = isUrdfRobot(task);
+  for (const w of task.trajectory.optimize.waypoints || []) {
+    if (!w || !Array.isArray(w.point)) continue;
+    if (urdf) {
+      while (w.point.length < 3) w.point.push(0);
+      delete w.elbow;
+    } else if (w.point.length > 2) {
+      w.point.length = 2;
+    }
+  }
+}
+
+/** The robot with `urdf` text in place of `urdf_file` (same member order). */
+export function withUrdfText(robot, text) {
+  const out = {};
+  let placed = false;
+  for (const [k, v] of Object.entries(robot || {})) {
+    if (k === 'urdf_file' || k === 'urdf') {
+      if (!placed) out.urdf = text;
+      placed = true;
+    } else {
+      out[k] = v;
+    }
+  }
+  if (!placed) out.urdf = text;
+  return out;
 }
 
 /** A fresh trajectory of `kind` for n joints and period T. */
@@ -60,6 +190,8 @@ export class TaskForm {
     this.task = {};
     this.parseError = null;
     this.stash = {}; // trajectories of the other kinds, to switch back to
+    this.robotStash = {}; // the robot block of the other kind (planar, urdf), to switch back to
+    this.urdfSource = ''; // where the URDF text came from (a file name), for the form's note
     this.options = new Map(); // data-path -> field options (prune, array element)
     this.debounce = 0;
 
@@ -73,10 +205,12 @@ export class TaskForm {
     editor.addEventListener('blur', () => this.flush());
   }
 
-  /** Loads a task: both form and editor show it. */
-  setTask(task) {
+  /** Loads a task: both form and editor show it. `urdfSource`: where its URDF came from. */
+  setTask(task, { urdfSource = '' } = {}) {
     this.task = clone(task) || {};
     this.stash = {};
+    this.robotStash = {};
+    this.urdfSource = urdfSource;
     this.parseError = null;
     this.showParseError(null);
     this.renderForm();
@@ -142,9 +276,17 @@ export class TaskForm {
       if (event.type === 'change') this.switchKind(input.value);
       return;
     }
+    if (input.id === 'robot-kind') {
+      if (event.type === 'change') this.switchRobot(input.value);
+      return;
+    }
     const path = input.dataset.path;
     if (path === undefined) return;
     const kind = input.dataset.kind;
+    if (kind === 'file') {
+      if (event.type === 'change' && input.files && input.files[0]) this.loadUrdfFile(input.files[0], input);
+      return;
+    }
     // text-like inputs write on `input`, selects and checkboxes on `change`
     const onChange = kind === 'bool' || kind === 'select';
     if ((event.type === 'change') !== onChange) return;
@@ -174,7 +316,9 @@ export class TaskForm {
     else this.setValue(path, value, opts);
 
     if (path === '/actuator/type') this.adaptActuator();
-    if (opts.rerender || path === '/actuator/type') this.renderForm();
+    const chainEdit = path === '/robot/root' || path === '/robot/tip';
+    if (chainEdit) this.fitToUrdf();
+    if (opts.rerender || chainEdit || path === '/actuator/type') this.renderForm();
     this.writeEditor();
     this.onChange(this.task);
   }
@@ -221,6 +365,60 @@ export class TaskForm {
     }
   }
 
+  /** Sizes the per-joint rows to the URDF's chain, when it reads. */
+  fitToUrdf() {
+    const chain = chainOf(this.task);
+    if (chain && chain.ok) fitJoints(this.task, chain.joints.length);
+  }
+
+  /** Reads a .urdf file (the #urdf-file input) into robot.urdf. */
+  loadUrdfFile(file, input) {
+    const field = input.closest('.field');
+    const reader = new FileReader();
+    reader.onerror = () => {
+      if (field) field.append(h('div', { class: 'field-error', 'data-error-for': '/robot/urdf' }, `cannot read ${file.name}: ${reader.error && reader.error.message}`));
+    };
+    reader.onload = () => {
+      const text = String(reader.result);
+      const robot = withUrdfText(isUrdfRobot(this.task) ? this.task.robot : {}, text);
+      this.task.robot = robot;
+      // a root or tip of the previous URDF that this one does not have would only be refused
+      const chain = chainOf(this.task);
+      const links = new Set((chain && chain.links) || []);
+      for (const key of ['root', 'tip']) if (typeof robot[key] === 'string' && !links.has(robot[key])) delete robot[key];
+      this.urdfSource = file.name;
+      this.fitToUrdf();
+      adaptPoints(this.task);
+      this.renderForm();
+      this.writeEditor();
+      this.onChange(this.task);
+    };
+    reader.readAsText(file);
+  }
+
+  /** Switches the robot between a planar arm and a URDF chain (the other one is kept). */
+  switchRobot(kind) {
+    const urdf = isUrdfRobot(this.task);
+    if ((kind === 'urdf') === urdf || (kind !== 'urdf' && kind !== 'planar')) return;
+    if (this.task.robot !== undefined) this.robotStash[urdf ? 'urdf' : 'planar'] = this.task.robot;
+    let next = this.robotStash[kind];
+    if (!next) {
+      if (kind === 'urdf') {
+        next = { urdf: '' };
+      } else {
+        const count = Math.max(1, jointCount(this.task));
+        next = { plane: 'horizontal', links: Array.from({ length: count }, () => ({ length: 0.1, mass: 0.1, com: 0.05, inertia: 0.0001, damping: 0.01 })) };
+      }
+    }
+    this.task.robot = clone(next);
+    if (kind === 'urdf') this.fitToUrdf();
+    else fitJoints(this.task, this.task.robot.links.length);
+    adaptPoints(this.task);
+    this.renderForm();
+    this.writeEditor();
+    this.onChange(this.task);
+  }
+
   switchKind(kind) {
     const old = trajectoryKind(this.task);
     if (kind === old || !KINDS.includes(kind)) return;
@@ -261,8 +459,12 @@ export class TaskForm {
       case 'waypoint-point': {
         const w = traj.waypoints[i];
         delete w.q;
-        w.point = [0, 0];
-        if (jointCount(t) === 2) w.elbow = 'up';
+        if (isUrdfRobot(t)) {
+          w.point = [0, 0, 0];
+        } else {
+          w.point = [0, 0];
+          if (jointCount(t) === 2) w.elbow = 'up';
+        }
         break;
       }
       case 'waypoint-q': {
@@ -289,20 +491,7 @@ export class TaskForm {
     if (!Array.isArray(links)) setAt(t, '/robot/links', []);
     const L = t.robot.links;
     L.push(clone(L[L.length - 1]) || { length: 0.1, mass: 0.1, com: 0.05, inertia: 0.0001, damping: 0.01 });
-    const joints = getAt(t, '/actuator/joints');
-    if (Array.isArray(joints)) {
-      joints.push(clone(joints[joints.length - 1]) || { motor_inertia: 0.01, stiffness: { min: 0.01 } });
-    }
-    const kind = trajectoryKind(t);
-    const traj = kind ? t.trajectory[kind] : null;
-    if (!traj) return;
-    if (kind === 'fourier' && Array.isArray(traj.joints)) traj.joints.push({ offset: 0, cos: [0], sin: [0] });
-    if (kind === 'samples' && Array.isArray(traj.q)) traj.q.push(clone(traj.q[traj.q.length - 1]) || [0, 0, 0]);
-    if (kind === 'optimize') {
-      for (const w of traj.waypoints || []) if (Array.isArray(w.q)) w.q.push(0);
-      if (Array.isArray(traj.joint_limits)) traj.joint_limits.push(clone(traj.joint_limits[traj.joint_limits.length - 1]) || {});
-      for (const key of ['torque_limit', 'speed_limit']) if (Array.isArray(traj[key])) traj[key].push(null);
-    }
+    fitJoints(t, L.length);
   }
 
   removeLink(i) {
@@ -338,6 +527,8 @@ export class TaskForm {
   inputFor(path) {
     if (typeof path !== 'string') return null;
     const inputs = [...this.root.querySelectorAll('[data-path]')];
+    // a URDF the daemon cannot take as a file name belongs beside the URDF input
+    if (path === '/robot/urdf_file') path = '/robot/urdf';
     const exact = inputs.find((el) => el.dataset.path === path);
     if (exact) return exact;
     let best = null;
@@ -413,12 +604,69 @@ export class TaskForm {
   renderForm() {
     this.options.clear();
     const n = jointCount(this.task);
+    const names = jointNames(this.task);
+    this.jointLabel = (j) => (names && names[j] ? names[j] : `joint ${j + 1}`);
     replaceChildren(this.root,
       this.renderGeneral(),
       this.renderRobot(n),
-      this.renderActuator(n),
+      this.renderActuator(n, names),
       this.renderTrajectory(n),
       this.renderOutput());
+  }
+
+  /** The robot kind chooser (#robot-kind): planar arm or URDF. */
+  robotKindField(urdf) {
+    const select = h('select', { id: 'robot-kind' },
+      h('option', { value: 'planar' }, 'planar arm (links)'),
+      h('option', { value: 'urdf' }, 'URDF: a spatial serial chain'));
+    select.value = urdf ? 'urdf' : 'planar';
+    return h('div', { class: 'field select' }, h('label', { for: 'robot-kind' }, 'robot'), select);
+  }
+
+  renderUrdf() {
+    const robot = this.task.robot || {};
+    const chain = chainOf(this.task);
+    const text = typeof robot.urdf === 'string' ? robot.urdf : '';
+    const file = h('input', { id: 'urdf-file', type: 'file', accept: '.urdf,.xml', 'data-path': '/robot/urdf', 'data-kind': 'file' });
+    let loaded;
+    if (text) {
+      const kb = (new Blob([text]).size / 1024).toFixed(1);
+      loaded = [
+        chain.robotName ? h('span', null, 'robot ', h('code', null, chain.robotName)) : 'a URDF',
+        ` (${kb} kB${this.urdfSource ? `, from ${this.urdfSource}` : ''}) is in the task; load another to replace it`,
+      ];
+    } else if (typeof robot.urdf_file === 'string') {
+      loaded = ['the task names ', h('code', null, robot.urdf_file), ': the daemon takes only inline URDF text, load the file here'];
+    } else {
+      loaded = 'no URDF loaded: choose a .urdf file';
+    }
+    const links = (chain && chain.links) || [];
+    const linkOptions = (none) => [['', none], ...links.map((l) => [l, l])];
+    const gravityInit = { at: '/robot/gravity', count: 3, make: (_, i) => [0, 0, -9.81][i] };
+    const joints = chain && chain.joints && chain.joints.length
+      ? h('ol', { id: 'urdf-joints', class: 'joint-names' },
+        chain.joints.map((j, i) => h('li', { dataset: { jointName: j.name, jointType: j.type, joint: String(i) } },
+          h('code', null, j.name), h('span', { class: 'muted' }, ` ${j.type}`))))
+      : null;
+    return [
+      h('div', { class: 'row' },
+        h('div', { class: 'field wide urdf-field', dataset: { field: '/robot/urdf' } },
+          h('label', { for: 'urdf-file', title: '/robot/urdf' }, 'URDF file'),
+          file,
+          h('div', { class: 'help', id: 'urdf-loaded' }, loaded))),
+      h('div', { class: 'row' },
+        this.field('root link', '/robot/root', { kind: 'select', options: linkOptions(chain && chain.root && !robot.root ? `default: ${chain.root}` : 'default: the URDF\'s root') }),
+        this.field('tip link', '/robot/tip', { kind: 'select', options: linkOptions(chain && chain.tip && !robot.tip ? `default: ${chain.tip}` : 'default: the end of the chain') })),
+      h('div', { class: 'row', dataset: { group: '/robot/gravity' } },
+        ['x', 'y', 'z'].map((axisName, i) => this.field(`gravity ${axisName}`, `/robot/gravity/${i}`, {
+          unit: 'm/s²', placeholder: String([0, 0, -9.81][i]), init: gravityInit, prune: '/robot/gravity', title: 'in the root frame; default [0, 0, −9.81]',
+        }))),
+      h('div', { class: 'urdf-chain', id: 'urdf-chain' },
+        joints ? h('div', { class: 'subhead' }, `Actuated joints, ${chain.root} → ${chain.tip}`) : null,
+        joints,
+        chain && !chain.ok && text ? h('p', { id: 'urdf-message', class: ['urdf-message', chain.needsTip && 'needs-tip'], role: 'status' }, chain.error) : null,
+        chain && !chain.ok && !text && robot.urdf_file ? h('p', { id: 'urdf-message', class: 'urdf-message' }, chain.error) : null),
+    ];
   }
 
   renderGeneral() {
@@ -434,6 +682,11 @@ export class TaskForm {
   }
 
   renderRobot(n) {
+    if (isUrdfRobot(this.task)) {
+      return this.section('Robot',
+        h('div', { class: 'row' }, this.robotKindField(true)),
+        this.renderUrdf());
+    }
     const rows = [];
     for (let j = 0; j < n; ++j) {
       const base = ptr('/robot/links', j);
@@ -448,6 +701,7 @@ export class TaskForm {
     }
     return this.section('Robot',
       h('div', { class: 'row' },
+        this.robotKindField(false),
         this.field('plane', '/robot/plane', { kind: 'select', options: [['horizontal', 'horizontal'], ['vertical', 'vertical (gravity along −y)']] })),
       h('div', { class: 'grid', dataset: { group: '/robot/links' } }, rows),
       h('div', { class: 'row-actions' },
@@ -455,7 +709,7 @@ export class TaskForm {
         h('span', { class: 'help' }, 'adding or removing a link does the same to the actuators and the trajectory')));
   }
 
-  renderActuator(n) {
+  renderActuator(n, names) {
     const type = getAt(this.task, '/actuator/type');
     const joints = [];
     const count = Math.max(n, (getAt(this.task, '/actuator/joints') || []).length || 0);
@@ -463,8 +717,11 @@ export class TaskForm {
       const base = ptr('/actuator/joints', j);
       const joint = getAt(this.task, base) || {};
       const motor = joint.motor && typeof joint.motor === 'object';
-      joints.push(h('div', { class: 'joint-block', dataset: { group: base } },
-        h('div', { class: 'block-title' }, `joint ${j + 1}`),
+      const name = names && names[j];
+      joints.push(h('div', { class: ['joint-block', names && j >= names.length && 'extra'], dataset: { group: base, joint: String(j), jointName: name || '' } },
+        h('div', { class: 'block-title' }, `joint ${j + 1}`,
+          name ? h('code', { class: 'joint-name' }, name) : null,
+          names && j >= names.length ? h('span', { class: 'help' }, ` (the URDF chain has ${names.length} joints)`) : null),
         h('div', { class: 'row' },
           this.field('motor inertia', `${base}/motor_inertia`, { unit: 'kg·m²', title: 'reflected to the link side' }),
           this.field('K min', `${base}/stiffness/min`, { unit: 'N·m/rad' }),
@@ -512,7 +769,7 @@ export class TaskForm {
     for (let j = 0; j < n; ++j) {
       const jb = ptr(`${base}/joints`, j);
       rows.push(h('div', { class: 'grid-row', dataset: { group: jb } },
-        h('div', { class: 'row-label' }, `q${j + 1}`),
+        h('div', { class: 'row-label', title: this.jointLabel(j) }, `q${j + 1}`),
         this.field('offset', `${jb}/offset`, { unit: 'rad' }),
         this.field('cos', `${jb}/cos`, { kind: 'list', unit: 'rad', placeholder: 'a1, a2, …', wide: true }),
         this.field('sin', `${jb}/sin`, { kind: 'list', unit: 'rad', placeholder: 'b1, b2, …', wide: true })));
@@ -534,13 +791,15 @@ export class TaskForm {
 
   renderOptimize(base, n) {
     const wps = getAt(this.task, `${base}/waypoints`) || [];
+    const urdf = isUrdfRobot(this.task);
     const rows = wps.map((w, i) => {
       const wb = ptr(`${base}/waypoints`, i);
       const byPoint = w && Array.isArray(w.point);
       const coords = [];
       if (byPoint) {
         coords.push(this.field('x', `${wb}/point/0`, { unit: 'm' }), this.field('y', `${wb}/point/1`, { unit: 'm' }));
-        if (n === 2 || (w && w.elbow !== undefined)) {
+        if (urdf) coords.push(this.field('z', `${wb}/point/2`, { unit: 'm' }));
+        if (!urdf && (n === 2 || (w && w.elbow !== undefined))) {
           coords.push(this.field('elbow', `${wb}/elbow`, { kind: 'select', options: [['up', 'up'], ['down', 'down'], ['', '—']] }));
         }
       } else {
@@ -554,7 +813,7 @@ export class TaskForm {
         h('div', { class: 'row-buttons' },
           h('button', {
             type: 'button', class: 'secondary small', 'data-action': byPoint ? 'waypoint-q' : 'waypoint-point', 'data-index': i,
-            disabled: !byPoint && n < 2, title: byPoint ? 'give the joint angles instead' : 'give the end-effector point instead',
+            disabled: !byPoint && !urdf && n < 2, title: byPoint ? 'give the joint angles instead' : 'give the end-effector point instead',
           }, byPoint ? 'use q' : 'use point'),
           h('button', { type: 'button', class: 'icon', 'data-action': 'remove-waypoint', 'data-index': i, title: `remove waypoint ${i + 1}`, disabled: wps.length <= 1 }, '×')));
     });
@@ -564,7 +823,7 @@ export class TaskForm {
       const lim = ptr(`${base}/joint_limits`, j);
       const init = (make) => ({ at: `${base}/joint_limits`, count: n, make });
       perJoint.push(h('div', { class: 'grid-row' },
-        h('div', { class: 'row-label' }, `joint ${j + 1}`),
+        h('div', { class: 'row-label' }, this.jointLabel(j)),
         this.field('q min', `${lim}/min`, { unit: 'rad', placeholder: 'none', prune: `${base}/joint_limits`, init: init(() => ({})) }),
         this.field('q max', `${lim}/max`, { unit: 'rad', placeholder: 'none', prune: `${base}/joint_limits`, init: init(() => ({})) }),
         this.field('torque limit', `${base}/torque_limit/${j}`, { unit: 'N·m', placeholder: 'none', prune: `${base}/torque_limit`, init: { at: `${base}/torque_limit`, count: n, make: () => null } }),

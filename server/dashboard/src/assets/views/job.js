@@ -2,7 +2,9 @@
 // springs, the comparison with rigid, K_min, K_max, the best catalogue spring and the best
 // sinusoid (table and bar chart of the energy saved), the trajectory over one period, the index
 // against K per joint, the solver's objective by iteration (live while it runs), cancel, and
-// dispatch to a connected arm with the list of the job's executions.
+// dispatch to a connected arm with the list of the job's executions. Joints are labelled by the
+// result's `joint_names` (URDF joint names; "joint1", ... for a planar arm), else "joint 1", ...;
+// the result's `warnings` are listed above the springs.
 
 import { get, post, del, liveEvents } from '../api.js';
 import { h, replaceChildren, card, muted, errorLine, statusBadge } from '../dom.js';
@@ -29,6 +31,12 @@ const LABEL_HELP = {
 };
 
 const num = (x) => typeof x === 'number' && Number.isFinite(x);
+
+/** The label of joint j (0-based) of a result: its name, else "joint j+1". */
+export function jointName(r, j) {
+  const names = r && Array.isArray(r.joint_names) ? r.joint_names : [];
+  return typeof names[j] === 'string' && names[j] !== '' ? names[j] : `joint ${j + 1}`;
+}
 
 function numCell(value, text, cls) {
   return h('td', { class: ['num', cls], dataset: { value: fmt.rawValue(value) } }, text);
@@ -121,8 +129,8 @@ export function mount(root, [id], ctx) {
     const pea = r.actuator === 'pea';
     const rows = (r.stiffness || []).map((k, j) => {
       const pj = (r.per_joint || [])[j] || {};
-      return h('tr', { dataset: { joint: String(j) } },
-        h('th', { scope: 'row' }, h('span', { class: 'swatch', dataset: { j: String(j % 8) } }), `joint ${j + 1}`),
+      return h('tr', { dataset: { joint: String(j), jointName: jointName(r, j) } },
+        h('th', { scope: 'row', class: 'joint-label' }, h('span', { class: 'swatch', dataset: { j: String(j % 8) } }), jointName(r, j)),
         h('td', { class: ['num', 'spring-stiffness', k === null && 'rigid'], dataset: { value: fmt.rawValue(k) } }, fmt.stiffness(k)),
         pea ? h('td', { class: 'num spring-preload', dataset: { value: fmt.rawValue((r.preload || [])[j]) } }, fmt.preload((r.preload || [])[j])) : null,
         INDICES.map((name) => numCell(pj[name], fmt.sig(pj[name]), name === r.index ? 'optimised' : null)));
@@ -135,6 +143,13 @@ export function mount(root, [id], ctx) {
             INDICES.map((name) => h('th', { class: ['num', name === r.index && 'optimised'] }, name, h('span', { class: 'unit' }, fmt.INDEX_UNITS[name]))))),
           h('tbody', null, rows))),
       muted(`Per-joint indices at the optimum; ${r.index} is the one optimised.`));
+  }
+
+  function warningsCard(r) {
+    const list = Array.isArray(r.warnings) ? r.warnings.filter((w) => w !== null && w !== undefined && w !== '') : [];
+    if (!list.length) return null;
+    return card(`Warnings (${list.length})`, { class: 'warnings-card' },
+      h('ul', { id: 'job-warnings', class: 'warnings' }, list.map((w) => h('li', null, typeof w === 'string' ? w : JSON.stringify(w)))));
   }
 
   function summaryCard(r) {
@@ -195,8 +210,8 @@ export function mount(root, [id], ctx) {
           h('thead', null,
             h('tr', null,
               h('th', null, 'springs'),
-              Array.from({ length: n }, (_, j) => h('th', { class: 'num' }, `K${j + 1}`, h('span', { class: 'unit' }, 'N·m/rad'))),
-              pea ? Array.from({ length: n }, (_, j) => h('th', { class: 'num' }, `preload ${j + 1}`, h('span', { class: 'unit' }, 'rad'))) : null,
+              Array.from({ length: n }, (_, j) => h('th', { class: 'num joint-label', dataset: { joint: String(j) } }, `K ${jointName(r, j)}`, h('span', { class: 'unit' }, 'N·m/rad'))),
+              pea ? Array.from({ length: n }, (_, j) => h('th', { class: 'num joint-label' }, `preload ${jointName(r, j)}`, h('span', { class: 'unit' }, 'rad'))) : null,
               INDICES.map((name) => h('th', { class: ['num', name === r.index && 'optimised'] }, name, h('span', { class: 'unit' }, fmt.INDEX_UNITS[name]))),
               h('th', { class: 'num' }, `${r.index} saved`, h('span', { class: 'unit' }, 'vs rigid')))),
           h('tbody', null, rows))),
@@ -218,7 +233,7 @@ export function mount(root, [id], ctx) {
     const cells = plots.map(([key, elId, sym, label]) => {
       const el = h('div', { id: elId, class: 'plot' });
       if (Array.isArray(tr[key])) {
-        later.push(() => charts.push(jointLines(el, { x: tr.t, ys: tr[key], xLabel: 't [s]', yLabel: label, name: (j) => `${sym}${j + 1}`, sync, height: 210 })));
+        later.push(() => charts.push(jointLines(el, { x: tr.t, ys: tr[key], xLabel: 't [s]', yLabel: label, name: (j) => `${sym} ${jointName(r, j)}`, sync, height: 210 })));
       }
       return h('div', { class: 'plot-cell' }, h('h3', null, label), Array.isArray(tr[key]) ? el : muted('not in the result'));
     });
@@ -236,10 +251,10 @@ export function mount(root, [id], ctx) {
       const k = (r.stiffness || [])[j];
       const jOpt = ((r.per_joint || [])[j] || {})[r.index];
       if (sw && Array.isArray(sw.stiffness) && Array.isArray(sw[r.index])) {
-        later.push(() => charts.push(sweepChart(el, { stiffness: sw.stiffness, values: sw[r.index], indexName: `${r.index}, joint ${j + 1}`, unit, kOpt: k, jOpt, height: 230 })));
+        later.push(() => charts.push(sweepChart(el, { stiffness: sw.stiffness, values: sw[r.index], indexName: `${r.index}, ${jointName(r, j)}`, unit, kOpt: k, jOpt, height: 230 })));
       }
       return h('div', { class: 'plot-cell' },
-        h('h3', null, `joint ${j + 1}: optimum ${fmt.stiffness(k)}`),
+        h('h3', { class: 'joint-label' }, `${jointName(r, j)}: optimum ${fmt.stiffness(k)}`),
         el);
     });
     return card(`${r.index} against the stiffness, per joint`, { class: 'sweep-card' },
@@ -382,6 +397,7 @@ export function mount(root, [id], ctx) {
     const r = job.result;
     if (job.status === 'succeeded' && r) {
       parts.push(
+        warningsCard(r),
         h('div', { class: 'two-col' }, springsCard(r), summaryCard(r)),
         comparisonCard(r, later),
         trajectoryCard(r, later),

@@ -1,28 +1,67 @@
 // views/submit.js: the submit page (#/submit). Start from an example (#example-select), edit
 // the common fields in the form or anything in the JSON editor (#task-json), submit
 // (POST /v1/jobs); a 400 puts the API's message next to the field its path names, a 202 opens
-// the job's page.
+// the job's page. An example whose robot names a URDF file ("urdf_file", which only the CLI
+// reads) gets that file from the assets (assembled from examples/robots/) inlined as "urdf".
 
 import { post, getAsset, ApiError } from '../api.js';
 import { h, card, replaceChildren } from '../dom.js';
-import { TaskForm } from '../task_form.js';
+import { TaskForm, taskSummary, withUrdfText } from '../task_form.js';
 import { canSubmit } from '../session.js';
 
 // kept while the page is open: coming back to #/submit shows the task as it was left
 let draft = null;
 let draftExample = '';
-let examples = null; // [{file, name, task}]
+let draftSource = '';
+let examples = null; // [{file, name, task, urdfSource}]
+const EXAMPLES = '/assets/examples/';
+
+/** GET of an asset as text. */
+async function getText(path) {
+  let response;
+  try {
+    response = await fetch(path, { cache: 'no-store' });
+  } catch (err) {
+    throw new ApiError(0, 'network', `cannot load ${path}: ${err.message || err}`, undefined, `GET ${path}`);
+  }
+  if (!response.ok) throw new ApiError(response.status, 'not_found', `cannot load ${path}: ${response.status}`, undefined, `GET ${path}`);
+  return response.text();
+}
+
+/**
+ * Inlines the URDF an example names by "urdf_file" (relative to the example, as the CLI reads
+ * it) from the assets; returns the file's asset path, or '' when the task names none. A file
+ * that is not there leaves the task as it is: the daemon's 400 (/robot/urdf_file) then shows
+ * beside the URDF input.
+ */
+export async function inlineUrdfFile(task) {
+  const robot = task && task.robot;
+  if (!robot || typeof robot !== 'object' || typeof robot.urdf_file !== 'string') return '';
+  const url = new URL(robot.urdf_file, new URL(EXAMPLES, window.location.origin));
+  if (url.origin !== window.location.origin || !url.pathname.startsWith(EXAMPLES)) return '';
+  const text = await getText(url.pathname);
+  task.robot = withUrdfText(robot, text);
+  return `examples/${url.pathname.slice(EXAMPLES.length)}`;
+}
 
 async function loadExamples() {
   if (examples) return examples;
   const index = await getAsset('/assets/examples/index.json');
   const list = Array.isArray(index) ? index : [];
   const loaded = await Promise.all(list.map(async (e) => {
+    let task;
     try {
-      return { file: e.file, name: e.name || e.file, task: await getAsset(`/assets/examples/${encodeURIComponent(e.file)}`) };
+      task = await getAsset(`${EXAMPLES}${encodeURIComponent(e.file)}`);
     } catch {
       return null;
     }
+    let urdfSource = '';
+    try {
+      urdfSource = await inlineUrdfFile(task);
+    } catch (err) {
+      console.warn(`example ${e.file}: ${err.message}`);
+    }
+    return { file: e.file, name: e.name || e.file, task, urdfSource };
   }));
   examples = loaded.filter(Boolean);
   return examples;
@@ -56,14 +95,8 @@ export function mount(root, params, ctx) {
     jsonField,
     onChange: (task) => {
       draft = task;
-      const links = task && task.robot && Array.isArray(task.robot.links) ? task.robot.links.length : 0;
-      const kind = task && task.trajectory ? Object.keys(task.trajectory).join('+') : '';
-      summary.textContent = [
-        links ? `${links} link${links === 1 ? '' : 's'}` : null,
-        task.actuator && task.actuator.type ? task.actuator.type.toUpperCase() : null,
-        kind || null,
-        task.index ? `for ${task.index}` : null,
-      ].filter(Boolean).join(' · ');
+      draftSource = form.urdfSource;
+      summary.textContent = taskSummary(task);
     },
   });
 
@@ -71,7 +104,7 @@ export function mount(root, params, ctx) {
     const e = examples && examples.find((x) => x.file === select.value);
     if (!e) return;
     draftExample = e.file;
-    form.setTask(e.task);
+    form.setTask(e.task, { urdfSource: e.urdfSource });
     replaceChildren(status);
     select.title = e.name;
   });
@@ -131,13 +164,13 @@ export function mount(root, params, ctx) {
     select.disabled = false;
     if (draft) {
       select.value = draftExample;
-      form.setTask(draft);
+      form.setTask(draft, { urdfSource: draftSource });
     } else {
       const first = list.find((e) => e.file === 'table3_sea_j2_optimize.json') || list[0];
       if (first) {
         draftExample = first.file;
         select.value = first.file;
-        form.setTask(first.task);
+        form.setTask(first.task, { urdfSource: first.urdfSource });
       } else {
         form.setTask({});
       }
