@@ -31,3 +31,8 @@ target_compile_definitions(bench_daemon PRIVATE
   SPRINGTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SPRINGTUNE_WRK="${SPRINGTUNE_WRK}")
 add_dependencies(bench_daemon springtuned springtune-worker)
+
+# Robots from URDF beside the planar arm (issue 13): reads the examples through proto.
+add_executable(bench_robot robot_bench.cpp)
+target_link_libraries(bench_robot PRIVATE springtune::proto)
+target_compile_definitions(bench_robot PRIVATE SPRINGTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -138,7 +138,7 @@ Waypoint JointWaypoint(double time, std::vector<double> q) {
 Waypoint PointWaypoint(double time, double x, double y) {
   Waypoint w;
   w.time = time;
-  w.point = std::array<double, 2>{x, y};
+  w.point = Eigen::Vector3d(x, y, 0.0);
   w.elbow = Elbow::kUp;
   w.rest = true;
   return w;
@@ -229,7 +229,7 @@ std::string RepresentativeNote(const BenchCase& c) {
     const Waypoint& w = c.task.waypoints[i];
     if (!w.point) continue;
     std::array<double, 2> q{};
-    InverseKinematics2(c.arm, *w.point, w.elbow, &q);
+    InverseKinematics2(c.arm, {(*w.point)(0), (*w.point)(1)}, w.elbow, &q);
     for (int j = 0; j < 2; ++j) {
       if (std::fabs(q[j] - (*resolved[i].q)(j)) > 1e-9) {
         note << (note.tellp() > 0 ? "; " : "") << "waypoint " << i << " joint " << j
