@@ -19,3 +19,18 @@ add_dependencies(dashboard_browser_test springtuned springtune-worker springtune
 if(TARGET dashboard)
   add_dependencies(dashboard_browser_test dashboard)
 endif()
+
+# The same scenarios on Debian 12's own Node.js 18 (issue 12), the node scripts/setup.sh installs
+# on a fresh machine, even where the machine's node is another: build/tests/dashboard/debian-node
+# runs tests/dashboard/debian-node.sh, which runs the machine's node when it is Debian's, else the
+# one `scripts/setup.sh test` unpacked in build/debian-node; the scenarios fail unless they ran
+# on Node.js 18.
+set(SPRINGTUNE_DEBIAN_NODE_DIR "${PROJECT_BINARY_DIR}/debian-node" CACHE PATH
+  "where scripts/setup.sh test unpacks Debian's Node.js 18 for the dashboard_debian_node18 tests")
+set(debian_node_script "${CMAKE_CURRENT_SOURCE_DIR}/debian-node.sh")
+configure_file(debian-node.in "${CMAKE_CURRENT_BINARY_DIR}/debian-node" @ONLY
+  FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+  WORLD_READ WORLD_EXECUTE)
+gtest_discover_tests(dashboard_browser_test TEST_PREFIX "dashboard_debian_node18."
+  DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 600 ENVIRONMENT "SPRINGTUNE_NODE=${CMAKE_CURRENT_BINARY_DIR}/debian-node")

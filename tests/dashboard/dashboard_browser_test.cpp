@@ -55,8 +55,12 @@ bool Executable(const std::string& path) {
   return stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode) && access(path.c_str(), X_OK) == 0;
 }
 
-// node on PATH (or in the usual places); empty when there is none.
+// The node to run: SPRINGTUNE_NODE when set (the dashboard_debian_node18 tests set it to
+// build/tests/dashboard/debian-node, Debian 12's Node.js 18), else node on PATH (or in the
+// usual places); empty when there is none.
 std::string FindNode() {
+  const char* chosen = std::getenv("SPRINGTUNE_NODE");
+  if (chosen != nullptr && *chosen != '\0') return Executable(chosen) ? chosen : "";
   const char* path = std::getenv("PATH");
   std::stringstream dirs(path != nullptr ? path : "");
   std::string dir;
@@ -177,7 +181,12 @@ class DashboardBrowserTest : public ::testing::Test {
   static std::string MissingPrerequisites(std::string* node) {
     std::string missing;
     *node = FindNode();
-    if (node->empty()) missing += " node (not on PATH);";
+    if (node->empty()) {
+      const char* chosen = std::getenv("SPRINGTUNE_NODE");
+      missing += chosen != nullptr && *chosen != '\0'
+                     ? std::string(" node (SPRINGTUNE_NODE=") + chosen + " is not executable);"
+                     : std::string(" node (not on PATH);");
+    }
     if (!Executable(kChromium)) missing += std::string(" ") + kChromium + ";";
     if (!std::filesystem::exists(std::string(PLAYWRIGHT_PATH) + "/playwright-core/package.json")) {
       missing += std::string(" playwright-core (in ") + PLAYWRIGHT_PATH + ");";

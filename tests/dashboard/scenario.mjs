@@ -14,5 +14,20 @@ if (!name || !fs.existsSync(file) || name === 'lib') {
   console.error(`usage: node scenario.mjs NAME, NAME one of ${known.join(', ')}`);
   process.exit(2);
 }
+// Which Node.js and playwright-core run it; the tests on Debian's Node.js ask for its major
+// version (SPRINGTUNE_EXPECT_NODE_MAJOR) and fail on any other.
+let playwrightVersion = 'not found';
+try {
+  const manifest = path.join(process.env.PLAYWRIGHT_PATH ?? '', 'playwright-core', 'package.json');
+  playwrightVersion = JSON.parse(fs.readFileSync(manifest, 'utf8')).version;
+} catch {
+  // loadPlaywright() says what is missing
+}
+console.log(`node ${process.version} (${process.execPath}), playwright-core ${playwrightVersion}`);
+const major = process.env.SPRINGTUNE_EXPECT_NODE_MAJOR;
+if (major && process.versions.node.split('.')[0] !== major) {
+  console.error(`this run is for Node.js ${major}, not ${process.version} (${process.execPath})`);
+  process.exit(1);
+}
 const { default: scenario } = await import(pathToFileURL(file).href);
 process.exit(await runScenario(name, scenario));
