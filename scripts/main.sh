@@ -6,7 +6,7 @@
 # its dashboard at http://ADDRESS/) until Ctrl-C. SPRINGTUNE_LISTEN picks another address.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
+bash scripts/setup.sh main
 mkdir -p out/daemon
 listen="${SPRINGTUNE_LISTEN:-127.0.0.1:8080}"
 server="http://$listen"

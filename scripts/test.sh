@@ -1,17 +1,23 @@
 #!/usr/bin/env bash
-# Set up, build warning-free, run every test through ctest (the browser tests of the dashboard
-# included), then check the C++ format, that every dashboard module parses, and run clang-tidy
-# over the sources.
+# Set up (scripts/setup.sh test), build warning-free, run every test through ctest (the browser
+# tests of the dashboard included, on the machine's node and on Debian 12's Node.js 18), then
+# check the C++ format, that every dashboard module parses, and run clang-tidy over the sources.
+# Each step prints how long it took.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
+bash scripts/setup.sh test
+start=$SECONDS
+echo "test: ctest ..."
 (cd build && ctest --output-on-failure -j "$(nproc)")
+echo "test: ctest: $((SECONDS - start)) s"
+start=$SECONDS
 echo "clang-format: every C++ source follows .clang-format"
 git ls-files '*.cpp' '*.hpp' | xargs clang-format --dry-run --Werror
-echo "clang-format: clean"
+echo "clang-format: clean ($((SECONDS - start)) s)"
 echo "dashboard: every JavaScript module parses (node --check)"
 git ls-files 'server/dashboard/src/*.js' 'tests/dashboard/*.mjs' | xargs -r -n1 node --check
 echo "dashboard: clean"
+start=$SECONDS
 echo "clang-tidy: core, proto, client, server, drivers"
 run-clang-tidy -p build -quiet -j "$(nproc)" 'core/src/.*\.cpp$' 'proto/src/.*\.cpp$' \
   'client/src/.*\.cpp$' 'server/src/.*\.cpp$' 'drivers/.*/.*\.cpp$' > build/clang-tidy.log 2>&1 || {
@@ -19,4 +25,4 @@ run-clang-tidy -p build -quiet -j "$(nproc)" 'core/src/.*\.cpp$' 'proto/src/.*\.
   echo "clang-tidy found problems (build/clang-tidy.log)"
   exit 1
 }
-echo "clang-tidy: clean"
+echo "clang-tidy: clean ($((SECONDS - start)) s)"
