@@ -73,9 +73,10 @@ if [ "$profile" = test ] && [ $have_node = 1 ] && ! bash tests/dashboard/debian-
   packages+=(libbrotli1 libc-ares2 libicu72 libnghttp2-14 libuv1)
 fi
 
+installed="$(dpkg-query -W -f='${Package} ${Status}\n' "${packages[@]}" 2>/dev/null || true)"
 missing=()
 for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  grep -qx "$p install ok installed" <<<"$installed" || missing+=("$p")
 done
 apt_install() {
   export DEBIAN_FRONTEND=noninteractive
@@ -93,6 +94,12 @@ fi
 # apt-get and unpacked with dpkg -x, again only when that version changes.
 fetch_debian_node() {
   local version
+  # Unchanged since apt's package lists were last updated: nothing to look up.
+  if [ -x "$debian_node_dir/root/usr/bin/node" ] && [ -f "$debian_node_dir/version" ] &&
+    [ -z "$(find /var/lib/apt/lists -maxdepth 1 -name '*Packages*' -newer "$debian_node_dir/version" -print -quit)" ]; then
+    echo "setup: Debian's nodejs $(cat "$debian_node_dir/version") is in $debian_node_dir"
+    return 0
+  fi
   version="$(apt-cache madison nodejs | awk -F' *[|] *' '$3 !~ /nodesource/ { print $2; exit }')"
   if [ -z "$version" ]; then
     apt-get update -q
@@ -101,6 +108,7 @@ fetch_debian_node() {
   [ -n "$version" ] || { echo "setup: apt knows no Debian nodejs package" >&2; return 1; }
   if [ "$(cat "$debian_node_dir/version" 2>/dev/null)" = "$version" ]; then
     echo "setup: Debian's nodejs $version is in $debian_node_dir"
+    touch "$debian_node_dir/version"
     return 0
   fi
   rm -rf "$debian_node_dir"
@@ -127,7 +135,7 @@ fi
 dashboard=server/dashboard
 lock_hash="$(sha256sum "$dashboard/package-lock.json" | cut -d' ' -f1)"
 marker="$dashboard/node_modules/.springtune-lock"
-installed="$(cat "$marker" 2>/dev/null || true)"
+npm_installed="$(cat "$marker" 2>/dev/null || true)"
 npm_ci() {
   if [ "$profile" = main ]; then
     (cd "$dashboard" && npm ci --omit=dev --no-audit --no-fund)
@@ -137,7 +145,7 @@ npm_ci() {
     echo "$lock_hash test" > "$marker"
   fi
 }
-if [ "$installed" = "$lock_hash test" ] || { [ "$profile" = main ] && [ "$installed" = "$lock_hash main" ]; }; then
+if [ "$npm_installed" = "$lock_hash test" ] || { [ "$profile" = main ] && [ "$npm_installed" = "$lock_hash main" ]; }; then
   echo "setup: the npm packages of $dashboard are installed"
 else
   step "npm ci in $dashboard ($profile)" npm_ci
