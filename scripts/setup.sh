@@ -33,11 +33,12 @@ step() {
   echo "setup: $name: $((SECONDS - start)) s"
 }
 
-# The main job: build the daemon, the client, the worker and the drivers; run them.
+# The main job: build the daemon, the client, the worker and the drivers; run them. (Ipopt links
+# -llapack -lblas, whose libraries liblapack-dev and libblas-dev hold.)
 packages=(
   build-essential cmake pkg-config ca-certificates
   libeigen3-dev coinor-libipopt-dev libboost-dev nlohmann-json3-dev libspdlog-dev
-  libsqlite3-dev libpq-dev liburdfdom-dev zlib1g-dev ccache
+  libsqlite3-dev libpq-dev liburdfdom-dev zlib1g-dev liblapack-dev libblas-dev ccache
   python3 curl
 )
 if [ "$profile" = test ]; then
