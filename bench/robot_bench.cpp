@@ -21,6 +21,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "springtune/core/actuation.hpp"
@@ -89,9 +90,16 @@ int main(int argc, char** argv) {
   std::printf("stiffness-only solve at 256 samples (%d runs)\n", runs);
   std::printf("%-34s %6s %5s %11s %9s %9s\n", "task", "joints", "index", "median_us", "p10_us",
               "p90_us");
-  for (const char* name : {"table2_sea_j2.json", "urdf_table2_sea_j2.json",
-                           "urdf_three_dof_fourier.json", "urdf_ur5_fourier.json"}) {
-    const proto::Task task = Load(name);
+  // Each task for its own index, and the 6-DoF one for J2 too (JT adds its global sweep).
+  const std::pair<const char*, const char*> stiffness_cases[] = {
+      {"table2_sea_j2.json", nullptr},
+      {"urdf_table2_sea_j2.json", nullptr},
+      {"urdf_three_dof_fourier.json", nullptr},
+      {"urdf_ur5_fourier.json", nullptr},
+      {"urdf_ur5_fourier.json", "J2"}};
+  for (const auto& [name, index] : stiffness_cases) {
+    proto::Task task = Load(name);
+    if (index != nullptr) task.index = CostIndex::kJ2;
     const Stats s = Time(runs, 20, [&] {
       const std::vector<JointSignals> signals =
           ComputeJointSignals(task.robot, task.actuation, task.trajectory, 256);

@@ -51,7 +51,7 @@ FourierTrajectory TableII() {
 
 double sink = 0.0;  // keeps the optimiser from discarding the work
 
-double SolveOnce(const ArmModel& arm, const Actuation& act, const FourierTrajectory& traj,
+double SolveOnce(const RobotModel& arm, const Actuation& act, const FourierTrajectory& traj,
                  CostIndex index, int samples) {
   const std::vector<JointSignals> signals = ComputeJointSignals(arm, act, traj, samples);
   double total = 0.0;
@@ -69,7 +69,7 @@ int main() {
   // long-running process (the daemon's workers) keeps its heap; so does the benchmark.
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
-  const ArmModel arm = PaperArm();
+  const RobotModel arm(PaperArm());  // converted once, as a task's robot is
   const Actuation act = PaperActuation();
   const FourierTrajectory traj = TableII();
   std::printf("springtune stiffness-only solve, paper Table II case (2-link SEA), one thread\n");

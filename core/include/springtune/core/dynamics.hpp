@@ -30,10 +30,13 @@ struct PlanarDynamicsData {
 };
 
 // tau[j] = f_j(q, dq, ddq). Arrays of model.dof() entries; data must come from the same model.
-// The fast path of InverseDynamics (rnea.hpp) for a planar robot.
+// The fast path of InverseDynamics (rnea.hpp) for a planar robot; always inlined: the callers
+// run it once per sample, and an out-of-line call beside the spatial kernel measured 10 %
+// slower (bench_stiffness, 256 samples: 38.5 -> 42.2 µs, with SinCos inlined too: 39.1).
 template <typename S>
-void PlanarInverseDynamics(const ArmModel& model, PlanarDynamicsData<S>& data, const S* q,
-                           const S* dq, const S* ddq, S* tau) {
+[[gnu::always_inline]] inline void PlanarInverseDynamics(const ArmModel& model,
+                                                         PlanarDynamicsData<S>& data, const S* q,
+                                                         const S* dq, const S* ddq, S* tau) {
   using std::cos;
   using std::sin;
   const int n = data.n;

@@ -87,15 +87,20 @@ Vec3<S> Rotate(const Eigen::Vector3d& a, const S& s, const S& c, double sign, co
 // Preallocated workspace of the Newton–Euler passes (Pinocchio's Data).
 template <typename S>
 struct DynamicsData {
+  // A planar robot gets the planar kernel's workspace (and the spatial one, which its mass
+  // matrix uses, only on demand: MassMatrix sizes it itself).
   explicit DynamicsData(const RobotModel& robot)
-      : n(robot.dof()),
-        planar(robot.planar ? *robot.planar : ArmModel{}),
-        sin_q(n),
-        cos_q(n),
-        omega(n),
-        domega(n),
-        force(n),
-        moment(n) {}
+      : n(robot.dof()), planar(robot.planar ? *robot.planar : ArmModel{}) {
+    if (!robot.planar) ResizeSpatial();
+  }
+  void ResizeSpatial() {
+    sin_q.resize(n);
+    cos_q.resize(n);
+    omega.resize(n);
+    domega.resize(n);
+    force.resize(n);
+    moment.resize(n);
+  }
   int n;
   PlanarDynamicsData<S> planar;  // used when the robot is planar
   std::vector<S> sin_q, cos_q;
@@ -115,6 +120,7 @@ void SpatialInverseDynamics(const RobotModel& robot, DynamicsData<S>& data, cons
   using rnea_detail::Times;
   using rnea_detail::TransposeTimes;
   const int n = data.n;
+  if (static_cast<int>(data.omega.size()) != n) data.ResizeSpatial();
   const S zero = q[0] * 0.0;
   Vec3<S> w{zero, zero, zero}, dw = w;
   // The root accelerates against gravity.

@@ -73,8 +73,10 @@ Taylor<D, S> operator*(const Taylor<D, S>& a, const Taylor<D, S>& b) {
 }
 
 // sin and cos together: k s_k = Σ_j j x_j c_{k−j},  k c_k = −Σ_j j x_j s_{k−j}.
+// Always inlined: the Newton–Euler kernels call it once per joint and sample, and inlined the
+// two libm calls of its constant term fuse into one sincos (measured: bench_stiffness).
 template <int D, typename S>
-void SinCos(const Taylor<D, S>& x, Taylor<D, S>* s, Taylor<D, S>* c) {
+[[gnu::always_inline]] inline void SinCos(const Taylor<D, S>& x, Taylor<D, S>* s, Taylor<D, S>* c) {
   using std::cos;
   using std::sin;
   s->c[0] = sin(x.c[0]);
