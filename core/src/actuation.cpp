@@ -1,10 +1,12 @@
 // The load along a trajectory and the motor's torque, speed and angle (actuation.hpp).
 #include "springtune/core/actuation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
+#include "springtune/core/lanes.hpp"
 #include "springtune/core/rnea.hpp"
 #include "springtune/core/taylor.hpp"
 
@@ -22,21 +24,34 @@ LoadProfile ComputeLoad(const RobotModel& model, const Kinematics& kin) {
   load.df.resize(n, M);
   load.ddf.resize(n, M);
   // Second-order Taylor series in s around each grid time: q(t+s) = q + q̇ s + q̈ s²/2, and so
-  // on one order up for q̇ and q̈; the result's coefficients are f, ḟ, f̈/2.
-  using T2 = Taylor<2>;
+  // on one order up for q̇ and q̈; the result's coefficients are f, ḟ, f̈/2. Four samples at a
+  // time (lanes.hpp); the last block repeats its last sample where the grid runs out.
+  using T2 = Taylor<2, Lanes>;
+  constexpr int W = Lanes::kWidth;
   DynamicsData<T2> data(model);
   std::vector<T2> q(n), dq(n), ddq(n), f(n);
-  for (int m = 0; m < M; ++m) {
+  for (int m0 = 0; m0 < M; m0 += W) {
     for (int j = 0; j < n; ++j) {
-      q[j].c = {kin.d[0](j, m), kin.d[1](j, m), 0.5 * kin.d[2](j, m)};
-      dq[j].c = {kin.d[1](j, m), kin.d[2](j, m), 0.5 * kin.d[3](j, m)};
-      ddq[j].c = {kin.d[2](j, m), kin.d[3](j, m), 0.5 * kin.d[4](j, m)};
+      for (int l = 0; l < W; ++l) {
+        const int m = std::min(m0 + l, M - 1);
+        q[j].c[0].Set(l, kin.d[0](j, m));
+        q[j].c[1].Set(l, kin.d[1](j, m));
+        q[j].c[2].Set(l, 0.5 * kin.d[2](j, m));
+        dq[j].c[0].Set(l, kin.d[1](j, m));
+        dq[j].c[1].Set(l, kin.d[2](j, m));
+        dq[j].c[2].Set(l, 0.5 * kin.d[3](j, m));
+        ddq[j].c[0].Set(l, kin.d[2](j, m));
+        ddq[j].c[1].Set(l, kin.d[3](j, m));
+        ddq[j].c[2].Set(l, 0.5 * kin.d[4](j, m));
+      }
     }
     InverseDynamics(model, data, q.data(), dq.data(), ddq.data(), f.data());
-    for (int j = 0; j < n; ++j) {
-      load.f(j, m) = f[j].c[0];
-      load.df(j, m) = f[j].c[1];
-      load.ddf(j, m) = 2.0 * f[j].c[2];
+    for (int l = 0; l < W && m0 + l < M; ++l) {
+      for (int j = 0; j < n; ++j) {
+        load.f(j, m0 + l) = f[j].c[0][l];
+        load.df(j, m0 + l) = f[j].c[1][l];
+        load.ddf(j, m0 + l) = 2.0 * f[j].c[2][l];
+      }
     }
   }
   return load;

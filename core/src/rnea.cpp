@@ -2,6 +2,7 @@
 #include "springtune/core/rnea.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 
 namespace springtune {
 namespace {
@@ -14,6 +15,27 @@ void CheckSize(const RobotModel& robot, const Eigen::VectorXd& v, const char* wh
 }
 
 }  // namespace
+
+std::vector<AlignedBody> AlignBodies(const RobotModel& robot) {
+  std::vector<AlignedBody> out(robot.bodies.size());
+  Eigen::Matrix3d parent = Eigen::Matrix3d::Identity();  // A_{j-1}; the root is not turned
+  for (std::size_t j = 0; j < robot.bodies.size(); ++j) {
+    const RobotBody& b = robot.bodies[j];
+    const Eigen::Matrix3d A =
+        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), b.axis).toRotationMatrix();
+    AlignedBody& a = out[j];
+    a.rotation = parent.transpose() * b.rotation * A;
+    a.translation = parent.transpose() * b.translation;
+    a.com = A.transpose() * b.com;
+    a.inertia = A.transpose() * b.inertia * A;
+    a.mass = b.mass;
+    a.damping = b.damping;
+    // Exactly the identity (a planar arm, most URDF joints): skip its products.
+    a.identity = (a.rotation - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() == 0.0;
+    parent = A;
+  }
+  return out;
+}
 
 Eigen::MatrixXd MassMatrix(const RobotModel& robot, const Eigen::VectorXd& q) {
   CheckSize(robot, q, "MassMatrix: q");

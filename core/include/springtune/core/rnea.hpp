@@ -72,37 +72,48 @@ Vec3<S> TransposeTimes(const Eigen::Matrix3d& m, const Vec3<S>& v) {
           m(0, 1) * v.x + m(1, 1) * v.y + m(2, 1) * v.z,
           m(0, 2) * v.x + m(1, 2) * v.y + m(2, 2) * v.z};
 }
-// Rodrigues: Rot(a, φ) u = u cos φ + (a × u) sin φ + a (a·u)(1 − cos φ), with sign = −1 for
-// the inverse rotation.
+// Rz(φ) u and its transpose: every body frame is turned so that its joint axis is z.
 template <typename S>
-Vec3<S> Rotate(const Eigen::Vector3d& a, const S& s, const S& c, double sign, const Vec3<S>& u) {
-  const Vec3<S> au = Cross(a, u);
-  const S along = Dot(a, u) - Dot(a, u) * c;
-  return {u.x * c + sign * (au.x * s) + a.x() * along, u.y * c + sign * (au.y * s) + a.y() * along,
-          u.z * c + sign * (au.z * s) + a.z() * along};
+Vec3<S> RotateZ(const S& s, const S& c, const Vec3<S>& u) {
+  return {c * u.x - s * u.y, s * u.x + c * u.y, u.z};
+}
+template <typename S>
+Vec3<S> RotateZBack(const S& s, const S& c, const Vec3<S>& u) {
+  return {c * u.x + s * u.y, c * u.y - s * u.x, u.z};
 }
 
 }  // namespace rnea_detail
 
+// A body as the spatial kernel reads it: its frame turned by a constant rotation A_j so that
+// the joint axis is z, which makes the joint's rotation a plane rotation (4 products where
+// Rodrigues' formula takes 15): rotation' = A_{j-1}ᵀ rotation A_j, translation' =
+// A_{j-1}ᵀ translation, com' = A_jᵀ com, inertia' = A_jᵀ inertia A_j. `identity`: rotation' is
+// the identity (the common case), whose products are skipped.
+struct AlignedBody {
+  Eigen::Matrix3d rotation;
+  Eigen::Vector3d translation, com;
+  Eigen::Matrix3d inertia;
+  double mass = 0.0, damping = 0.0;
+  bool identity = false;
+};
+std::vector<AlignedBody> AlignBodies(const RobotModel& robot);
+
 // Preallocated workspace of the Newton–Euler passes (Pinocchio's Data).
 template <typename S>
 struct DynamicsData {
-  // A planar robot gets the planar kernel's workspace (and the spatial one, which its mass
-  // matrix uses, only on demand: MassMatrix sizes it itself).
   explicit DynamicsData(const RobotModel& robot)
-      : n(robot.dof()), planar(robot.planar ? *robot.planar : ArmModel{}) {
-    if (!robot.planar) ResizeSpatial();
-  }
-  void ResizeSpatial() {
-    sin_q.resize(n);
-    cos_q.resize(n);
-    omega.resize(n);
-    domega.resize(n);
-    force.resize(n);
-    moment.resize(n);
-  }
+      : n(robot.dof()),
+        planar(robot.planar ? *robot.planar : ArmModel{}),
+        aligned(AlignBodies(robot)),
+        sin_q(n),
+        cos_q(n),
+        omega(n),
+        domega(n),
+        force(n),
+        moment(n) {}
   int n;
-  PlanarDynamicsData<S> planar;  // used when the robot is planar
+  PlanarDynamicsData<S> planar;      // used when the robot is planar
+  std::vector<AlignedBody> aligned;  // the spatial kernel's view of the robot
   std::vector<S> sin_q, cos_q;
   std::vector<Vec3<S>> omega, domega;  // body j's angular velocity and acceleration, body axes
   std::vector<Vec3<S>> force, moment;  // what body j takes from its joint (moment about it)
@@ -114,13 +125,12 @@ void SpatialInverseDynamics(const RobotModel& robot, DynamicsData<S>& data, cons
                             const S* ddq, S* tau, bool gravity_and_damping) {
   using rnea_detail::Add;
   using rnea_detail::Cross;
-  using rnea_detail::Dot;
-  using rnea_detail::Rotate;
+  using rnea_detail::RotateZ;
+  using rnea_detail::RotateZBack;
   using rnea_detail::Scale;
   using rnea_detail::Times;
   using rnea_detail::TransposeTimes;
   const int n = data.n;
-  if (static_cast<int>(data.omega.size()) != n) data.ResizeSpatial();
   const S zero = q[0] * 0.0;
   Vec3<S> w{zero, zero, zero}, dw = w;
   // The root accelerates against gravity.
@@ -128,19 +138,24 @@ void SpatialInverseDynamics(const RobotModel& robot, DynamicsData<S>& data, cons
       gravity_and_damping ? Eigen::Vector3d(-robot.gravity) : Eigen::Vector3d::Zero();
   Vec3<S> acc{zero + S(up.x()), zero + S(up.y()), zero + S(up.z())};
   for (int j = 0; j < n; ++j) {
-    const RobotBody& b = robot.bodies[j];
+    const AlignedBody& b = data.aligned[j];
     SinCos(q[j], &data.sin_q[j], &data.cos_q[j]);
     const S& s = data.sin_q[j];
     const S& c = data.cos_q[j];
     // The parent's motion at this joint's origin, then in this body's axes.
-    const Vec3<S> a_origin =
-        Add(acc, Add(Cross(dw, b.translation), Cross(w, Cross(w, b.translation))));
-    const Vec3<S> w_in = Rotate(b.axis, s, c, -1.0, TransposeTimes(b.rotation, w));
-    const Vec3<S> dw_in = Rotate(b.axis, s, c, -1.0, TransposeTimes(b.rotation, dw));
-    acc = Rotate(b.axis, s, c, -1.0, TransposeTimes(b.rotation, a_origin));
-    const Vec3<S> spin = Scale(b.axis, dq[j]);
-    w = Add(w_in, spin);
-    dw = Add(Add(dw_in, Scale(b.axis, ddq[j])), Cross(w_in, spin));
+    Vec3<S> a_origin = Add(acc, Add(Cross(dw, b.translation), Cross(w, Cross(w, b.translation))));
+    Vec3<S> w_in = w, dw_in = dw;
+    if (!b.identity) {
+      w_in = TransposeTimes(b.rotation, w_in);
+      dw_in = TransposeTimes(b.rotation, dw_in);
+      a_origin = TransposeTimes(b.rotation, a_origin);
+    }
+    w_in = RotateZBack(s, c, w_in);
+    dw_in = RotateZBack(s, c, dw_in);
+    acc = RotateZBack(s, c, a_origin);
+    // ω = ω_in + z q̇, ω̇ = ω̇_in + z q̈ + ω_in × z q̇.
+    w = {w_in.x, w_in.y, w_in.z + dq[j]};
+    dw = {dw_in.x + w_in.y * dq[j], dw_in.y - w_in.x * dq[j], dw_in.z + ddq[j]};
     data.omega[j] = w;
     data.domega[j] = dw;
     // Newton and Euler for the body about its centre of mass.
@@ -150,18 +165,19 @@ void SpatialInverseDynamics(const RobotModel& robot, DynamicsData<S>& data, cons
   }
   Vec3<S> f{zero, zero, zero}, m = f;  // what the child body takes, in this body's axes
   for (int j = n - 1; j >= 0; --j) {
-    const RobotBody& b = robot.bodies[j];
-    const Vec3<S> fj = Add(data.force[j], f);
+    const AlignedBody& b = data.aligned[j];
+    f = Add(data.force[j], f);
     m = Add(Add(data.moment[j], Cross(b.com, data.force[j])), m);
-    f = fj;
-    S t = Dot(b.axis, m);
+    S t = m.z;
     if (gravity_and_damping) t = t + b.damping * dq[j];
     tau[j] = t;
     // Into the parent's axes: the moment about the parent's origin picks up r × f.
-    const Vec3<S> f_parent =
-        Times(b.rotation, Rotate(b.axis, data.sin_q[j], data.cos_q[j], 1.0, f));
-    const Vec3<S> m_parent =
-        Times(b.rotation, Rotate(b.axis, data.sin_q[j], data.cos_q[j], 1.0, m));
+    Vec3<S> f_parent = RotateZ(data.sin_q[j], data.cos_q[j], f);
+    Vec3<S> m_parent = RotateZ(data.sin_q[j], data.cos_q[j], m);
+    if (!b.identity) {
+      f_parent = Times(b.rotation, f_parent);
+      m_parent = Times(b.rotation, m_parent);
+    }
     m = Add(m_parent, Cross(b.translation, f_parent));
     f = f_parent;
   }
