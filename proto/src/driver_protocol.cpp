@@ -818,6 +818,17 @@ std::vector<Waypoint> TaskWaypoints(const Task& task) {
   return waypoints;
 }
 
+// An error of a document read inside another one, its path and message moved under `prefix`
+// ("/task/robot/links: ..." for the task parser's "/robot/links: ...").
+[[noreturn]] void FailWithin(const std::string& prefix, Error e) {
+  const std::string message = !e.path.empty() && e.message.compare(0, e.path.size(), e.path) == 0
+                                  ? e.message.substr(e.path.size())
+                                  : ": " + e.message;
+  e.path = prefix + e.path;
+  e.message = e.path + message;
+  throw Failure{std::move(e)};
+}
+
 Dispatch BuildDispatch(const json& task, const json& result, const std::string& execution,
                        const std::string& job, int cycles) {
   Expect(cycles >= 1 && cycles <= kMaxCycles, "/cycles",
@@ -831,13 +842,7 @@ Dispatch BuildDispatch(const json& task, const json& result, const std::string& 
   // actuators, the waypoints.
   const ParsedTask parsed = ParseTaskJson(task);
   if (!parsed.ok()) {
-    Error e = *parsed.error;
-    const std::string message = !e.path.empty() && e.message.compare(0, e.path.size(), e.path) == 0
-                                    ? e.message.substr(e.path.size())
-                                    : ": " + e.message;
-    e.path = "/task" + e.path;
-    e.message = e.path + message;
-    throw Failure{std::move(e)};
+    FailWithin("/task", *parsed.error);
   }
   const Task& t = *parsed.task;
   const int joints = t.robot.dof();
@@ -920,13 +925,7 @@ Dispatch BuildDispatch(const json& task, const json& result, const std::string& 
   }
   const Parsed<DaemonMessage> check = ParseDaemonMessage(text);
   if (!check.ok()) {
-    Error e = *check.error;
-    const std::string message = e.message.compare(0, e.path.size(), e.path) == 0
-                                    ? e.message.substr(e.path.size())
-                                    : ": " + e.message;
-    e.path = "/dispatch" + e.path;
-    e.message = e.path + message;
-    throw Failure{std::move(e)};
+    FailWithin("/dispatch", *check.error);
   }
   return d;
 }

@@ -49,14 +49,6 @@ Vec3<S> Cross(const Vec3<S>& a, const Eigen::Vector3d& b) {
   return {a.y * b.z() - a.z * b.y(), a.z * b.x() - a.x * b.z(), a.x * b.y() - a.y * b.x()};
 }
 template <typename S>
-S Dot(const Eigen::Vector3d& a, const Vec3<S>& b) {
-  return a.x() * b.x + a.y() * b.y + a.z() * b.z;
-}
-template <typename S>
-Vec3<S> Scale(const Eigen::Vector3d& a, const S& s) {
-  return {a.x() * s, a.y() * s, a.z() * s};
-}
-template <typename S>
 Vec3<S> Scale(double k, const Vec3<S>& v) {
   return {k * v.x, k * v.y, k * v.z};
 }
