@@ -75,14 +75,19 @@ TEST_F(PostgresJobStoreTest, FourClaimersOnTwoStoresTakeEachOfTwoHundredJobsOnce
   for (const auto& c : claimed) {
     total += c.size();
     all.insert(c.begin(), c.end());
-    EXPECT_GT(c.size(), 0u);  // every claimer got work: none waited on another's lock
   }
+  // Both stores got work: neither waited on the other's row locks (SKIP LOCKED). The two
+  // claimers of one store share its connection, so one of them may take all of that store's
+  // jobs (seen under a loaded ctest -j2).
+  EXPECT_GT(claimed[0].size() + claimed[2].size(), 0u);
+  EXPECT_GT(claimed[1].size() + claimed[3].size(), 0u);
   EXPECT_EQ(total, 200u);
   EXPECT_EQ(all.size(), 200u);  // no job claimed twice
   // Every outcome is visible through the other store too.
   EXPECT_EQ(b->Count(JobState::kSucceeded), 200);
-  const std::string& one = claimed[0].front();
-  EXPECT_EQ(b->Get(one)->result, R"({"by": 0})");
+  const int first = claimed[0].empty() ? 2 : 0;
+  const std::string& one = claimed[first].front();
+  EXPECT_EQ(b->Get(one)->result, R"({"by": )" + std::to_string(first) + "}");
   EXPECT_EQ(b->Get(one)->attempts, 1);
 }
 
