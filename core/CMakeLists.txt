@@ -13,6 +13,7 @@ add_library(springtune_core
   src/stiffness_solver.cpp
   src/cooptimization_objective.cpp
   src/ipopt_adapter.cpp
+  src/newton_solver.cpp
   src/trajectory_optimizer.cpp
 )
 add_library(springtune::core ALIAS springtune_core)

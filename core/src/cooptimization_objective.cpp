@@ -2,6 +2,7 @@
 #include "cooptimization_objective.hpp"
 
 #include <Eigen/LU>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -220,12 +221,92 @@ double CoOptimizationObjective::JointValue(const JointSignals& s, int joint, Spr
   return w * value;
 }
 
-void CoOptimizationObjective::DynamicsJacobian(const Kinematics& kin, Eigen::MatrixXd* dyn) const {
-  // Forward mode, five directions (q_k^(0..4)) per pass over joint k. Row m·3n + 3j + s holds
-  // the derivatives of f_j (s = 0), ḟ_j (1), f̈_j (2) at sample m; column 5k + r: by q_k^(r).
-  const int n = dof();
+namespace {
+
+// The dynamics' Jacobian at every sample in one forward pass per sample: 3n directions, the
+// partials by q_k, q̇_k, q̈_k, seeded on the Taylor series' constant term only. Their series
+// coefficients A_i = (1/i!) dⁱ/dtⁱ ∂f/∂z are all the chain rule needs: the coefficient
+// F_i = f^(i)/i! of f(z(t)) depends on z's coefficient Z_l through A_{i−l} (Griewank &
+// Walther, "Evaluating Derivatives", §13.2), and Z_l of z = q^(o) (o = 0, 1, 2) is
+// q^(l+o)/l!, so
+//   ∂F_i/∂q_k^(r) = Σ_{l + o = r, l ≤ i} A_{i−l}[o, k] / l!.
+// Against one pass per joint with five directions (q_k^(0..4)), this computes the value part
+// once per sample and 3n rather than 5n derivative directions (measured: bench_optimize).
+template <int N3>
+void JacobianPasses(const RobotModel& arm, const Kinematics& kin, Eigen::MatrixXd* dyn) {
+  const int n = N3 / 3;
   const int M = kin.samples();
-  dyn->resize(static_cast<Eigen::Index>(3) * n * M, 5 * n);
+  using D = Dual<N3>;
+  using T = Taylor<2, D>;
+  DynamicsData<T> data(arm);
+  std::vector<T> q(n), dq(n), ddq(n), f(n);
+  for (int m = 0; m < M; ++m) {
+    for (int j = 0; j < n; ++j) {
+      q[j].c = {D(kin.d[0](j, m)), D(kin.d[1](j, m)), D(0.5 * kin.d[2](j, m))};
+      dq[j].c = {D(kin.d[1](j, m)), D(kin.d[2](j, m)), D(0.5 * kin.d[3](j, m))};
+      ddq[j].c = {D(kin.d[2](j, m)), D(kin.d[3](j, m)), D(0.5 * kin.d[4](j, m))};
+      q[j].c[0].d[j] = 1.0;
+      dq[j].c[0].d[n + j] = 1.0;
+      ddq[j].c[0].d[2 * n + j] = 1.0;
+    }
+    InverseDynamics(arm, data, q.data(), dq.data(), ddq.data(), f.data());
+    for (int j = 0; j < n; ++j) {
+      const std::array<D, 3>& F = f[j].c;
+      for (int k = 0; k < n; ++k) {
+        // A[i][o]: the series coefficient i of ∂f_j/∂(q_k^(o)).
+        auto A = [&](int i, int o) { return F[i].d[o * n + k]; };
+        double* row0 = &(*dyn)(m * 3 * n + 3 * j, 5 * k);
+        const Eigen::Index stride = dyn->rows();
+        auto put = [&](int s, int r, double v) { row0[s + r * stride] = v; };
+        // f: F_0.  ḟ: F_1.  f̈: 2 F_2.
+        put(0, 0, A(0, 0));
+        put(0, 1, A(0, 1));
+        put(0, 2, A(0, 2));
+        put(0, 3, 0.0);
+        put(0, 4, 0.0);
+        put(1, 0, A(1, 0));
+        put(1, 1, A(1, 1) + A(0, 0));
+        put(1, 2, A(1, 2) + A(0, 1));
+        put(1, 3, A(0, 2));
+        put(1, 4, 0.0);
+        put(2, 0, 2.0 * A(2, 0));
+        put(2, 1, 2.0 * (A(2, 1) + A(1, 0)));
+        put(2, 2, 2.0 * (A(2, 2) + A(1, 1)) + A(0, 0));
+        put(2, 3, 2.0 * A(1, 2) + A(0, 1));
+        put(2, 4, A(0, 2));
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void CoOptimizationObjective::DynamicsJacobian(const Kinematics& kin, Eigen::MatrixXd* dyn) const {
+  // Row m·3n + 3j + s holds the derivatives of f_j (s = 0), ḟ_j (1), f̈_j (2) at sample m;
+  // column 5k + r: by q_k^(r).
+  const int n = dof();
+  dyn->resize(static_cast<Eigen::Index>(3) * n * kin.samples(), 5 * n);
+  switch (n) {
+    case 1:
+      return JacobianPasses<3>(arm_, kin, dyn);
+    case 2:
+      return JacobianPasses<6>(arm_, kin, dyn);
+    case 3:
+      return JacobianPasses<9>(arm_, kin, dyn);
+    case 4:
+      return JacobianPasses<12>(arm_, kin, dyn);
+    case 5:
+      return JacobianPasses<15>(arm_, kin, dyn);
+    case 6:
+      return JacobianPasses<18>(arm_, kin, dyn);
+    case 7:
+      return JacobianPasses<21>(arm_, kin, dyn);
+    default:
+      break;
+  }
+  // Longer chains: one pass per joint, five directions (q_k^(0..4)); q_k^(r) enters q.c[r],
+  // dq.c[r−1], ddq.c[r−2], with the Taylor factor 1/2 on c[2].
+  const int M = kin.samples();
   using D5 = Dual<5>;
   using T = Taylor<2, D5>;
   DynamicsData<T> data(arm_);
@@ -237,7 +318,6 @@ void CoOptimizationObjective::DynamicsJacobian(const Kinematics& kin, Eigen::Mat
         dq[j].c = {D5(kin.d[1](j, m)), D5(kin.d[2](j, m)), D5(0.5 * kin.d[3](j, m))};
         ddq[j].c = {D5(kin.d[2](j, m)), D5(kin.d[3](j, m)), D5(0.5 * kin.d[4](j, m))};
       }
-      // Seeds: q_k^(r) enters q.c[r], dq.c[r−1], ddq.c[r−2] with the Taylor factor 1/2 on c[2].
       q[k].c[0].d[0] = 1.0;
       q[k].c[1].d[1] = 1.0;
       dq[k].c[0].d[1] = 1.0;
@@ -331,21 +411,53 @@ double CoOptimizationObjective::Evaluate(const Eigen::VectorXd& x, Eigen::Vector
         dtau[j](m, 5 * j + 0) += pj.K;
         domega[j](m, 5 * j + 1) += 1.0;
       }
-      // Residual Jacobian over the coefficients: M × n(2H + 1).
-      Eigen::MatrixXd Jr = Eigen::MatrixXd::Zero(M, num_coefficients());
+      // Residual Jacobian over the coefficients: M × n(2H + 1); JT stacks two blocks,
+      // √γ ∂τ and √(ℓ″/2) ∂P, so that 2 Jrᵀ Jr = 2γ ∂τᵀ∂τ + ℓ″ ∂Pᵀ∂P.
+      const bool jt = index_ == CostIndex::kJT;
+      Eigen::VectorXd tau_weight, power_weight;  // per sample
+      if (jt) {
+        const MotorModel& motor = *actuation_.joints[j].motor;
+        tau_weight = Eigen::VectorXd::Constant(M, std::sqrt(motor.copper_weight()));
+        power_weight.resize(M);
+        for (int m = 0; m < M; ++m) {
+          power_weight(m) = std::sqrt(
+              0.5 * SmoothLossCurvature(pj.tau(m) * pj.omega(m), motor.recovery, epsilon_));
+        }
+      }
+      Eigen::MatrixXd Jr = Eigen::MatrixXd::Zero(jt ? 2 * M : M, num_coefficients());
       for (int k = 0; k < n; ++k) {
         for (int r = 0; r < 5; ++r) {
-          Eigen::VectorXd col =
-              index_ == CostIndex::kJ2
-                  ? Eigen::VectorXd(dtau[j].col(5 * k + r))
-                  : Eigen::VectorXd(pj.omega.cwiseProduct(dtau[j].col(5 * k + r)) +
-                                    pj.tau.cwiseProduct(domega[j].col(5 * k + r)));
-          Jr.middleCols(k * P, P) += col.asDiagonal() * basis_[r];
+          const auto dt = dtau[j].col(5 * k + r);
+          const Eigen::VectorXd dp =
+              pj.omega.cwiseProduct(dt) + pj.tau.cwiseProduct(domega[j].col(5 * k + r));
+          if (index_ == CostIndex::kJ2) {
+            Jr.middleCols(k * P, P) += dt.asDiagonal() * basis_[r];
+          } else if (index_ == CostIndex::kJ1) {
+            Jr.middleCols(k * P, P) += dp.asDiagonal() * basis_[r];
+          } else {
+            Jr.block(0, k * P, M, P) +=
+                Eigen::VectorXd(tau_weight.cwiseProduct(dt)).asDiagonal() * basis_[r];
+            Jr.block(M, k * P, M, P) +=
+                Eigen::VectorXd(power_weight.cwiseProduct(dp)).asDiagonal() * basis_[r];
+          }
         }
       }
       Jr *= sw;
       hessian->noalias() += 2.0 * Jr.transpose() * Jr;
     }
+  }
+  return total;
+}
+
+double CoOptimizationObjective::ExactValue(const Eigen::VectorXd& x) const {
+  if (index_ != CostIndex::kJT) return Evaluate(x, nullptr);
+  const Kinematics kin = KinematicsOf(x);
+  const LoadProfile load = ComputeLoad(arm_, kin);
+  double total = 0.0;
+  for (int j = 0; j < dof(); ++j) {
+    const JointActuator& a = actuation_.joints[j];
+    const JointSignals s = ExtractJoint(kin, load, j, a.motor_inertia);
+    total += OptimalSpring(s, actuation_.type, a, CostIndex::kJT, false).value;
   }
   return total;
 }

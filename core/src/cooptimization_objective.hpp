@@ -9,8 +9,9 @@
 //
 // JT. ℓ(x) has a kink; inside the objective it is replaced by
 //   ℓ_ε(x) = η x + (1 − η) (x + sqrt(x² + ε²)) / 2,
-// which makes min_K JT differentiable in x. ε is 1 % of the start's peak power;
-// the JT the result reports is always the exact one. SEA only (PEA JT: not yet).
+// which makes min_K JT differentiable in x. ε starts at 1 % of the start's peak power and is
+// tightened as the solve converges (trajectory_optimizer.cpp); the JT the optimiser compares
+// and reports is always the exact one (ExactValue). SEA only (PEA JT: not yet).
 //
 // Layout of x, joint-major: [B_j, a_j1..a_jH, b_j1..b_jH] for j = 0..n−1.
 #pragma once
@@ -58,8 +59,14 @@ class CoOptimizationObjective {
   // J1 and J2 are sums of squares of residuals r = √w τ (or √w τω): their Gauss–Newton
   // Hessian 2 Jrᵀ Jr at K̂ is a positive semi-definite model of the reduced objective's
   // curvature. (Projecting the spring's direction out, as variable projection would, measured
-  // worse.) JT has no such form: L-BFGS there.
-  bool has_gauss_newton() const { return index_ != CostIndex::kJT; }
+  // worse.) The smoothed JT, γ τ² + ℓ_ε(τω), has the same model in its convex parts:
+  // 2γ ∂τᵀ∂τ + ℓ_ε″(P) ∂Pᵀ∂P, which holds the kink's curvature; the secant term of the
+  // Newton method (newton_solver.hpp) learns the rest.
+  bool has_gauss_newton() const { return true; }
+
+  // The objective with the exact index: for JT the unsmoothed ℓ at the global spring
+  // optimum on the grid (what the result reports); J1 and J2 as Evaluate.
+  double ExactValue(const Eigen::VectorXd& x) const;
 
   // Motor torque τ_j and speed ω_j on the grid at the optimal springs, with their total
   // derivatives by x (samples × n(2H + 1) per joint). The springs move with x: where K̂ is

@@ -34,6 +34,8 @@ struct NlpSettings {
   double time_limit_s = 60.0;
   double objective_scale = 1.0;  // Ipopt's obj_scaling_factor: brings the objective near 1
   bool derivative_test = false;  // Ipopt's first-order derivative checker (tests only)
+  // The Newton method (newton_solver.hpp) only: learn the curvature the Hessian model misses.
+  bool secant_curvature = true;
   // Per iteration: (iteration, objective, primal infeasibility); false stops the solve.
   std::function<bool(int, double, double)> on_iteration;
 };

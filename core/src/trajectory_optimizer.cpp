@@ -12,6 +12,7 @@
 
 #include "cooptimization_objective.hpp"
 #include "ipopt_adapter.hpp"
+#include "newton_solver.hpp"
 #include "springtune/core/kinematics.hpp"
 
 namespace springtune {
@@ -32,11 +33,25 @@ std::string Num(double v) {
   return s.str();
 }
 
+// The grid of the objective and the limits with H harmonics: the task's, or 16 samples per
+// harmonic (at least 64), the grid the reported optimum is converged on.
 int GridSamples(const OptimizeOptions& options, int harmonics) {
   if (options.samples > 0) return options.samples;
   int M = 64;
   while (M < 16 * (harmonics + 1)) M *= 2;
   return M;
+}
+
+// The grid of the search, before the final stage is polished on GridSamples: 4 samples per
+// harmonic (at least 32) resolve τ² (twice the trajectory's band) at a quarter of the cost
+// (measured on Table III at 7 harmonics: the optimum of 32 samples is that of 256 to 1e-12).
+// JT's kink at zero power is not band-limited: its search keeps the converged grid (measured
+// on the JT high-gear example: the 32-sample optimum of 7 harmonics is 1.1 % off on 128).
+int SearchSamples(const OptimizeOptions& options, CostIndex index, int harmonics) {
+  if (options.samples > 0 || index == CostIndex::kJT) return GridSamples(options, harmonics);
+  int M = 32;
+  while (M < 4 * (harmonics + 1)) M *= 2;
+  return std::min(M, GridSamples(options, harmonics));
 }
 
 // The waypoint equalities that are linear in the coefficients: q_j(t_i) = value and, at rest,
@@ -75,14 +90,14 @@ class CoOptimizationNlp : public NlpProblem {
  public:
   CoOptimizationNlp(const CoOptimizationObjective& obj, const RobotModel& arm,
                     const TrajectoryTask& task, const std::vector<Waypoint>& wps,
-                    Eigen::VectorXd x0, Eigen::MatrixXd Z)
+                    Eigen::VectorXd x0, Eigen::MatrixXd Z, bool with_limits = true)
       : obj_(obj), arm_(arm), wps_(wps), x0_(std::move(x0)), Z_(std::move(Z)) {
     const int n = obj.dof();
     const int P = obj.coefficients_per_joint();
     const int M = obj.samples();
     // Joint limits: rows Φ0(t_m) on joint j's block, as a linear map of x, then of y.
     std::vector<int> joints;
-    for (int j = 0; j < static_cast<int>(task.joint_limits.size()); ++j) {
+    for (int j = 0; with_limits && j < static_cast<int>(task.joint_limits.size()); ++j) {
       const JointLimit& l = task.joint_limits[j];
       if (std::isfinite(l.min) || std::isfinite(l.max)) joints.push_back(j);
     }
@@ -104,7 +119,7 @@ class CoOptimizationNlp : public NlpProblem {
     for (std::size_t i = 0; i < wps.size(); ++i) {
       if (wps[i].point && !wps[i].q) cartesian_.push_back(static_cast<int>(i));
     }
-    for (int j = 0; j < n; ++j) {
+    for (int j = 0; with_limits && j < n; ++j) {
       if (j < static_cast<int>(task.torque_limit.size()) && std::isfinite(task.torque_limit[j])) {
         motor_rows_.push_back({j, false, task.torque_limit[j]});
       }
@@ -115,6 +130,10 @@ class CoOptimizationNlp : public NlpProblem {
   }
 
   int num_variables() const override { return static_cast<int>(Z_.cols()); }
+  // Rows of joint and motor limits (inequalities; the rest are Cartesian equalities).
+  int num_limit_rows() const {
+    return static_cast<int>(L_.rows()) + static_cast<int>(motor_rows_.size()) * obj_.samples();
+  }
   int num_constraints() const override {
     return static_cast<int>(L_.rows()) +
            arm_.point_dimension() * static_cast<int>(cartesian_.size()) +
@@ -241,19 +260,32 @@ class CoOptimizationNlp : public NlpProblem {
     return q;
   }
 
-  double MaxViolation(const Eigen::VectorXd& y) {
+  double MaxViolation(const Eigen::VectorXd& y) { return Violation(y, false, 0.0); }
+  // The limit rows alone (the Cartesian equalities left out).
+  double LimitViolation(const Eigen::VectorXd& y) { return Violation(y, true, 0.0); }
+  // Whether a limit row is within `margin` of its bound (relative to the bound).
+  bool LimitActive(const Eigen::VectorXd& y, double margin) {
+    return Violation(y, true, margin) > 0.0;
+  }
+
+ private:
+  double Violation(const Eigen::VectorXd& y, bool limits_only, double margin) {
     Eigen::VectorXd g;
     Constraints(y, &g, nullptr);
     Eigen::VectorXd lo, hi;
     ConstraintBounds(&lo, &hi);
+    const Eigen::Index cartesian_end =
+        L_.rows() + arm_.point_dimension() * static_cast<Eigen::Index>(cartesian_.size());
     double worst = 0.0;
     for (Eigen::Index i = 0; i < g.size(); ++i) {
-      worst = std::max({worst, lo(i) - g(i), g(i) - hi(i)});
+      if (limits_only && i >= L_.rows() && i < cartesian_end) continue;
+      const double slack_lo = margin * (1.0 + std::fabs(lo(i)));
+      const double slack_hi = margin * (1.0 + std::fabs(hi(i)));
+      worst = std::max({worst, lo(i) + slack_lo - g(i), g(i) - hi(i) + slack_hi});
     }
     return worst;
   }
 
- private:
   const CoOptimizationObjective& obj_;
   const RobotModel& arm_;
   const std::vector<Waypoint>& wps_;
@@ -322,6 +354,27 @@ OptimizeStatus FromNlp(NlpStatus s) {
 }
 
 constexpr double kFeasibilityTolerance = 1e-6;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The harmonic counts after the sinusoid. Automatic: 3, 7, 15, … (2H + 1), capped at
+// max_harmonics: an even count adds nothing to a half-wave symmetric task (the pairs 1 = 2,
+// 3 = 4, … of Table III), and each stage starts from the last one's optimum, so doubling
+// costs fewer stages than counting. A fixed count: that count alone.
+std::vector<int> HarmonicSchedule(const OptimizeOptions& options) {
+  if (options.harmonics > 0) {
+    if (options.harmonics == 1) return {};
+    return {options.harmonics};
+  }
+  std::vector<int> counts;
+  for (int H = 3;; H = 2 * H + 1) {
+    if (H >= options.max_harmonics) {
+      if (options.max_harmonics > 1) counts.push_back(options.max_harmonics);
+      break;
+    }
+    counts.push_back(H);
+  }
+  return counts;
+}
 
 class Optimizer {
  public:
@@ -336,13 +389,20 @@ class Optimizer {
         options_(options),
         deadline_(deadline) {}
 
-  // Optimise with H harmonics, from `start` (or the least-squares point of the waypoints).
-  Stage Run(int H, const FourierTrajectory* start) {
-    Stage st;
-    CoOptimizationObjective obj(arm_, act_, index_, task_.period, H, GridSamples(options_, H));
-    Eigen::MatrixXd A;
-    Eigen::VectorXd b;
-    LinearEqualities(obj, wps_, &A, &b);
+  // The problem with H harmonics on its grid, the waypoint equalities A x = b eliminated:
+  // x = x0 + Z y for every y.
+  struct Reduced {
+    CoOptimizationObjective obj;
+    Eigen::MatrixXd A, Z;
+    Eigen::VectorXd b, x0;
+    std::string infeasible;  // set when no x meets A x = b
+  };
+
+  Reduced Reduce(int H, int samples) const {
+    Reduced r{
+        CoOptimizationObjective(arm_, act_, index_, task_.period, H, samples), {}, {}, {}, {}, {}};
+    const CoOptimizationObjective& obj = r.obj;
+    LinearEqualities(obj, wps_, &r.A, &r.b);
     // Harmonic k moves q̈ by k² and f̈ by k⁴ times as much as harmonic 1: the free variables are
     // the coefficients scaled by k^p, which conditions the problem for the quasi-Newton method
     // (measured: bench/optimize_bench).
@@ -353,26 +413,138 @@ class Optimizer {
         D(j * P + k) = D(j * P + H + k) = std::pow(static_cast<double>(k), -scaling_power_);
       }
     }
-    Eigen::VectorXd x0 = Eigen::VectorXd::Zero(obj.num_coefficients());
-    Eigen::MatrixXd Z = D.asDiagonal();
-    if (A.rows() > 0) {
-      const Eigen::MatrixXd AD = A * D.asDiagonal();
+    r.x0 = Eigen::VectorXd::Zero(obj.num_coefficients());
+    r.Z = D.asDiagonal();
+    if (r.A.rows() > 0) {
+      const Eigen::MatrixXd AD = r.A * D.asDiagonal();
       Eigen::JacobiSVD<Eigen::MatrixXd> svd(AD, Eigen::ComputeFullU | Eigen::ComputeFullV);
       const Eigen::VectorXd& sv = svd.singularValues();
       int rank = 0;
       while (rank < sv.size() && sv(rank) > 1e-10 * sv(0)) ++rank;
-      x0 = D.asDiagonal() *
-           (svd.matrixV().leftCols(rank) * (sv.head(rank).cwiseInverse().asDiagonal() *
-                                            (svd.matrixU().leftCols(rank).transpose() * b)));
-      const double residual = (A * x0 - b).cwiseAbs().maxCoeff();
-      if (residual > 1e-9 * (1.0 + b.cwiseAbs().maxCoeff())) {
-        st.status = OptimizeStatus::kInfeasible;
-        st.message = "no trajectory with " + std::to_string(H) +
-                     " harmonic(s) passes through the waypoints (residual " + Num(residual) + ")";
-        return st;
+      r.x0 = D.asDiagonal() *
+             (svd.matrixV().leftCols(rank) * (sv.head(rank).cwiseInverse().asDiagonal() *
+                                              (svd.matrixU().leftCols(rank).transpose() * r.b)));
+      const double residual = (r.A * r.x0 - r.b).cwiseAbs().maxCoeff();
+      if (residual > 1e-9 * (1.0 + r.b.cwiseAbs().maxCoeff())) {
+        r.infeasible = "no trajectory with " + std::to_string(H) +
+                       " harmonic(s) passes through the waypoints (residual " + Num(residual) + ")";
       }
-      Z = D.asDiagonal() * svd.matrixV().rightCols(obj.num_coefficients() - rank);
+      r.Z = D.asDiagonal() * svd.matrixV().rightCols(obj.num_coefficients() - rank);
     }
+    return r;
+  }
+
+  // J1 and J2 have a Gauss–Newton model: the harmonic continuation asks it what the next
+  // count can gain.
+  bool has_gain_model() const { return index_ != CostIndex::kJT; }
+
+  // The decrease the Gauss–Newton model predicts for H harmonics from `at` (padded with
+  // zeros): ½ gᵀ G⁻¹ g in the free directions. Constraints are left out (the prediction is
+  // optimistic where they bind). NaN without a model.
+  double PredictedGain(int H, const FourierTrajectory& at) const {
+    if (!has_gain_model()) return kNaN;
+    Reduced r = Reduce(H, SearchSamples(options_, index_, H));
+    if (!r.infeasible.empty() || r.Z.cols() == 0) return kNaN;
+    const Eigen::VectorXd y = r.Z.colPivHouseholderQr().solve(r.obj.FromTrajectory(at) - r.x0);
+    Eigen::VectorXd gx;
+    Eigen::MatrixXd Gx;
+    r.obj.Evaluate(r.x0 + r.Z * y, &gx, nullptr, &Gx);
+    const Eigen::VectorXd g = r.Z.transpose() * gx;
+    Eigen::MatrixXd G = r.Z.transpose() * Gx * r.Z;
+    G.diagonal().array() += 1e-12 * std::max(G.diagonal().cwiseAbs().maxCoeff(), 1e-300);
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(G);
+    if (ldlt.info() != Eigen::Success) return kNaN;
+    return 0.5 * g.dot(ldlt.solve(g));
+  }
+
+  // One solve of the reduced problem from y0: Newton kept inside the limits, where none binds
+  // its optimum is the optimum; where one binds (Newton stops at the boundary) Ipopt
+  // finishes from there. Iterations go to the history numbered on from earlier stages.
+  NlpOutcome Solve(const Reduced& reduced, CoOptimizationNlp& nlp, const Eigen::VectorXd& y0, int H,
+                   bool polish) {
+    const CoOptimizationObjective& obj = reduced.obj;
+    NlpOutcome out;
+    const double remaining = std::chrono::duration<double>(deadline_ - Clock::now()).count();
+    if (remaining <= 0.0) {
+      out.status = NlpStatus::kTimeLimit;
+      out.message = "time limit reached";
+      out.x = y0;
+      return out;
+    }
+    NlpSettings settings;
+    settings.max_iterations = options_.max_iterations;
+    settings.tolerance = options_.tolerance;
+    settings.time_limit_s = remaining;
+    settings.derivative_test = derivative_test_;
+    // Indices span many decades (J2 of a small arm is ~1e-3): scale by the start's value so
+    // that the tolerances mean the same for every task.
+    const double start_value = std::fabs(obj.Evaluate(reduced.x0 + reduced.Z * y0, nullptr));
+    settings.objective_scale = start_value > 0.0 ? 1.0 / start_value : 1.0;
+    int base = total_iterations_ + stage_iterations_;
+    settings.on_iteration = [&](int iter, double f, double inf) {
+      const IterationInfo info{H, base + iter, f, inf};
+      if (history_.size() < OptimizeSummary::kMaxHistory) history_.push_back(info);
+      if (!options_.on_iteration) return true;
+      return options_.on_iteration(info);
+    };
+    bool solved = false;
+    int newton_iterations = 0;
+    Eigen::VectorXd ipopt_start = y0;
+    if (!derivative_test_) {
+      CoOptimizationNlp equalities(obj, arm_, task_, wps_, reduced.x0, reduced.Z, false);
+      // The secant term measured better without Cartesian equalities and worse with them
+      // (the UR5 example: J2 711 against 424; the three-link example: 45 against 82
+      // iterations to the same optimum).
+      settings.secant_curvature = equalities.num_constraints() == 0;
+      std::function<bool(const Eigen::VectorXd&)> inside;
+      if (nlp.num_limit_rows() > 0) {
+        inside = [&](const Eigen::VectorXd& yy) {
+          return nlp.LimitViolation(yy) <= kFeasibilityTolerance;
+        };
+      }
+      out = internal::SolveWithNewton(equalities, y0, settings, inside);
+      newton_iterations = out.iterations;
+      solved = out.status != NlpStatus::kInfeasible && out.status != NlpStatus::kFailed;
+      if (out.status == NlpStatus::kInfeasible && out.message == internal::kLimitBinds) {
+        ipopt_start = out.x;
+        if (polish && nlp.MaxViolation(out.x) <= kFeasibilityTolerance) {
+          // A polish that already meets the limits on the converged grid keeps its point
+          // rather than call Ipopt for digits the search grid resolved.
+          solved = true;
+          out.status = NlpStatus::kSolved;
+          out.message = "the search grid's optimum meets the limits on the converged grid";
+        }
+      }
+    }
+    if (!solved) {
+      base += newton_iterations + (newton_iterations > 0 ? 1 : 0);
+      out = internal::SolveWithIpopt(nlp, ipopt_start, settings);
+      out.iterations += newton_iterations;
+    }
+    if (out.derivative_errors >= 0) {
+      derivative_errors_ = std::max(derivative_errors_, 0) + out.derivative_errors;
+    }
+    stage_iterations_ += out.iterations + 1;
+    return out;
+  }
+
+  // Optimise with H harmonics on a grid of `samples`, from `start` (or the least-squares point
+  // of the waypoints); polish: the search's optimum again on the converged grid.
+  Stage Run(int H, const FourierTrajectory* start, int samples, bool polish = false) {
+    Stage st;
+    stage_iterations_ = 0;
+    Reduced reduced = Reduce(H, samples);
+    if (!reduced.infeasible.empty()) {
+      st.status = OptimizeStatus::kInfeasible;
+      st.message = reduced.infeasible;
+      return st;
+    }
+    const CoOptimizationObjective& obj = reduced.obj;
+    const Eigen::MatrixXd& A = reduced.A;
+    const Eigen::VectorXd& b = reduced.b;
+    const Eigen::VectorXd& x0 = reduced.x0;
+    const Eigen::MatrixXd& Z = reduced.Z;
+    const int P = obj.coefficients_per_joint();
     Eigen::VectorXd y0 = Eigen::VectorXd::Zero(Z.cols());
     if (start && Z.cols() > 0) {
       y0 = Z.colPivHouseholderQr().solve(obj.FromTrajectory(*start) - x0);
@@ -388,41 +560,36 @@ class Optimizer {
       for (int j = 0; j < obj.dof(); ++j) swing(j * P + 1) = 0.5;
       epsilon_ = 1e-2 * std::max(obj.PowerScale(x0 + Z * y0), obj.PowerScale(swing));
     }
-    obj.SetSmoothing(epsilon_);
+    reduced.obj.SetSmoothing(epsilon_);
     const Eigen::VectorXd x_start = x0 + Z * y0;
-    const double start_objective = obj.Evaluate(x_start, nullptr);
+    const double start_objective = obj.ExactValue(x_start);
     CoOptimizationNlp nlp(obj, arm_, task_, wps_, x0, Z);
     Eigen::VectorXd y = y0;
     if (Z.cols() > 0 && nlp.num_constraints() + Z.cols() > 0) {
-      const double remaining = std::chrono::duration<double>(deadline_ - Clock::now()).count();
-      if (remaining <= 0.0) {
-        st.status = OptimizeStatus::kTimeLimit;
-        st.message = "time limit reached";
-        return st;
-      }
-      NlpSettings settings;
-      settings.max_iterations = options_.max_iterations;
-      settings.tolerance = options_.tolerance;
-      settings.time_limit_s = remaining;
-      settings.derivative_test = derivative_test_;
-      // Indices span many decades (J2 of a small arm is ~1e-3): scale by the start's value so
-      // that Ipopt's tolerances mean the same for every task.
-      const double start_value = std::fabs(start_objective);
-      settings.objective_scale = start_value > 0.0 ? 1.0 / start_value : 1.0;
-      settings.on_iteration = [&](int iter, double f, double inf) {
-        const IterationInfo info{H, total_iterations_ + iter, f, inf};
-        if (history_.size() < OptimizeSummary::kMaxHistory) history_.push_back(info);
-        if (!options_.on_iteration) return true;
-        return options_.on_iteration(info);
-      };
-      const NlpOutcome out = internal::SolveWithIpopt(nlp, y0, settings);
-      if (out.derivative_errors >= 0) {
-        derivative_errors_ = std::max(derivative_errors_, 0) + out.derivative_errors;
-      }
+      const NlpOutcome out = Solve(reduced, nlp, y0, H, polish);
       st.iterations = out.iterations;
       st.status = FromNlp(out.status);
       st.message = out.message;
       y = out.x;
+      if (index_ == CostIndex::kJT && polish && out.status == NlpStatus::kSolved) {
+        // Tighten the smoothing while the exact JT still improves: each round starts at the
+        // last optimum, where the smoothed and exact problems differ least.
+        double best_exact = obj.ExactValue(x0 + Z * y);
+        double eps = epsilon_;
+        for (int round = 0; round < 2; ++round) {
+          eps *= 0.1;
+          reduced.obj.SetSmoothing(eps);
+          CoOptimizationNlp tighter(obj, arm_, task_, wps_, x0, Z);
+          const NlpOutcome next = Solve(reduced, tighter, y, H, polish);
+          st.iterations += next.iterations;
+          const double exact = obj.ExactValue(x0 + Z * next.x);
+          if (next.status != NlpStatus::kSolved && next.status != NlpStatus::kAcceptable) break;
+          if (!(exact < best_exact) || tighter.MaxViolation(next.x) > kFeasibilityTolerance) break;
+          best_exact = exact;
+          y = next.x;
+        }
+        reduced.obj.SetSmoothing(epsilon_);
+      }
     } else {
       st.status = OptimizeStatus::kSolved;
       st.message = "the waypoints determine the trajectory";
@@ -433,7 +600,7 @@ class Optimizer {
                       A.rows() > 0 ? (A * xx - b).cwiseAbs().maxCoeff() : 0.0);
     };
     st.violation = violation(y, x);
-    st.objective = obj.Evaluate(x, nullptr);
+    st.objective = obj.ExactValue(x);
     if (start) {
       // Never end worse than the warm start (an iteration or time limit can stop Ipopt on a
       // worse or infeasible point): keep the start where it is feasible and better.
@@ -507,6 +674,7 @@ class Optimizer {
   double scaling_power_ = 2.0;
   bool derivative_test_ = false;
   int derivative_errors_ = -1;
+  int stage_iterations_ = 0;  // history entries of the current stage so far
   std::vector<IterationInfo> history_;
 
  private:
@@ -709,31 +877,34 @@ OptimizeResult OptimizeTrajectory(const RobotModel& arm, const Actuation& act, C
   history = &opt.history_;
 
   // The best sinusoid through the waypoints: the start, and the comparison the paper makes.
-  Stage best = opt.Run(1, nullptr);
+  Stage best = opt.Run(1, nullptr, SearchSamples(options, index, 1));
   opt.total_iterations_ += best.iterations;
   sum.iterations = best.iterations;
   if (best.usable) {
     result.sinusoid = best.trajectory;
     result.has_sinusoid = true;
     sum.sinusoid_objective = best.objective;
-    sum.objective_by_harmonics.push_back(best.objective);
   } else {
     sum.sinusoid_objective = std::numeric_limits<double>::quiet_NaN();
-    sum.objective_by_harmonics.push_back(std::numeric_limits<double>::quiet_NaN());
   }
+  std::vector<std::pair<int, double>> stages = {{1, best.usable ? best.objective : kNaN}};
   Stage last = best;
   int best_h = 1;
-  int small_in_a_row = 0;
   const bool automatic = options.harmonics == 0;
-  const int h_max = automatic ? options.max_harmonics : options.harmonics;
-  for (int H = 2; H <= h_max; ++H) {
-    if (!automatic && H < options.harmonics) continue;
+  for (const int H : HarmonicSchedule(options)) {
     if (last.status == OptimizeStatus::kStopped || last.status == OptimizeStatus::kTimeLimit) break;
-    const Stage st = opt.Run(H, best.usable ? &best.trajectory : nullptr);
+    if (automatic && best.usable) {
+      // Stop when the next count cannot pay: the model's predicted decrease from the best
+      // trajectory so far, padded with the new harmonics (J1, J2); JT has no such model and
+      // stops on the last stage's measured improvement instead.
+      const double gain = opt.PredictedGain(H, best.trajectory);
+      if (std::isfinite(gain) && gain < options.min_improvement * std::fabs(best.objective)) break;
+    }
+    const Stage st =
+        opt.Run(H, best.usable ? &best.trajectory : nullptr, SearchSamples(options, index, H));
     opt.total_iterations_ += st.iterations;
     sum.iterations += st.iterations;
-    sum.objective_by_harmonics.push_back(st.usable ? st.objective
-                                                   : std::numeric_limits<double>::quiet_NaN());
+    stages.push_back({H, st.usable ? st.objective : kNaN});
     last = st;
     if (!st.usable) continue;  // more harmonics may meet the constraints
     const double improvement =
@@ -743,11 +914,40 @@ OptimizeResult OptimizeTrajectory(const RobotModel& arm, const Actuation& act, C
       best = st;
       best_h = H;
     }
-    // A harmonic count can sit at a stationary point of its predecessor (symmetric waypoints
-    // make the sinusoid stationary for two harmonics): stop after two small improvements in a
-    // row, not one.
-    small_in_a_row = improvement < options.min_improvement ? small_in_a_row + 1 : 0;
-    if (automatic && small_in_a_row >= 2) break;
+    if (automatic && !opt.has_gain_model() && improvement < options.min_improvement) break;
+  }
+  if (best.usable &&
+      (SearchSamples(options, index, best_h) < GridSamples(options, best_h) ||
+       index == CostIndex::kJT) &&
+      last.status != OptimizeStatus::kStopped && last.status != OptimizeStatus::kTimeLimit) {
+    // The polish: the best stage again on the converged grid, from its own optimum (JT: with
+    // the smoothing tightened).
+    const Stage st = opt.Run(best_h, &best.trajectory, GridSamples(options, best_h), true);
+    opt.total_iterations_ += st.iterations;
+    sum.iterations += st.iterations;
+    last = st;
+    if (st.usable) {
+      best = st;
+      for (auto& stage : stages) {
+        if (stage.first == best_h) stage.second = st.objective;
+      }
+    }
+    if (best_h == 1 && st.usable) {
+      result.sinusoid = st.trajectory;
+      sum.sinusoid_objective = st.objective;
+    }
+  }
+  // Entry h − 1: the best objective met with at most h harmonics (a trajectory with fewer
+  // harmonics is one with more, its new coefficients zero), so no count reports worse than a
+  // point already found.
+  double running = kNaN;
+  std::size_t next = 0;
+  for (int h = 1; h <= stages.back().first; ++h) {
+    while (next < stages.size() && stages[next].first <= h) {
+      const double v = stages[next++].second;
+      if (std::isfinite(v) && !(running <= v)) running = v;
+    }
+    sum.objective_by_harmonics.push_back(running);
   }
   if (!best.usable) {
     sum.status =

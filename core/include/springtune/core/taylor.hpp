@@ -52,13 +52,16 @@ template <int D, typename S>
 Taylor<D, S> operator-(Taylor<D, S> a) {
   return a *= S(-1.0);
 }
+// By a constant: each coefficient scaled (for a dual coefficient, its derivatives too; no
+// product with a dual whose derivatives are zero).
 template <int D, typename S>
 Taylor<D, S> operator*(Taylor<D, S> a, double s) {
-  return a *= S(s);
+  for (int i = 0; i <= D; ++i) a.c[i] = a.c[i] * s;
+  return a;
 }
 template <int D, typename S>
 Taylor<D, S> operator*(double s, Taylor<D, S> a) {
-  return a *= S(s);
+  return a * s;
 }
 
 template <int D, typename S>

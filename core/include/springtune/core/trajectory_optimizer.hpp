@@ -4,11 +4,17 @@
 // with the inner minimum in closed form (J1, J2) or by the global sweep (JT, SEA) inside the
 // objective: the optimiser sees only the trajectory's Fourier coefficients. The waypoint
 // equalities are linear in the coefficients, so they are eliminated exactly (a particular
-// solution plus a null-space basis); Ipopt then works on the free directions, with joint
-// limits and motor torque/speed limits on the grid and the Cartesian equalities (of spatial
-// robots, and of planar arms with n > 2) as constraints. Gradients
-// are exact: the envelope theorem gives d/dq min_K J = ∂J/∂q at K̂, and ∂f, ∂ḟ, ∂f̈ come from
-// forward-mode dual numbers over the Taylor-mode dynamics.
+// solution plus a null-space basis). On the free directions a dense damped Newton method
+// (Gauss–Newton model plus a secant term) stays on the Cartesian equalities (of spatial
+// robots, and of planar arms with n > 2) and inside the joint and motor limits on the grid;
+// where a limit binds, Ipopt finishes. Gradients are exact: the envelope theorem gives
+// d/dq min_K J = ∂J/∂q at K̂, and ∂f, ∂ḟ, ∂f̈ come from forward-mode dual numbers over the
+// Taylor-mode dynamics.
+//
+// Harmonics: the sinusoid, then 3, 7, 15, … (2H + 1, capped at max_harmonics), each count
+// started at the last one's optimum, on a search grid of 4 samples per harmonic; the best
+// count is polished on the converged grid (16 per harmonic). Automatic counts stop when the
+// Gauss–Newton model predicts the next count gains less than min_improvement.
 //
 // Thread safety: Debian's Ipopt 3.11 with MUMPS is not thread-safe. OptimizeTrajectory must
 // never run twice at the same time in one process; run concurrent solves in separate
@@ -63,18 +69,20 @@ struct IterationInfo {
 };
 
 struct OptimizeOptions {
-  // 0: automatic: raise the count until two raises in a row improve the objective by less
-  // than min_improvement (relative).
+  // 0: automatic: 1, 3, 7, … while the model predicts the next count improves the
+  // objective by at least min_improvement (relative). H > 0: the sinusoid, then H.
   int harmonics = 0;
   int max_harmonics = 10;  // cap of the automatic choice
   double min_improvement = 1e-3;
-  int max_iterations = 500;  // Ipopt iterations per harmonic count
+  int max_iterations = 500;  // Newton or Ipopt iterations per solve
   double tolerance = 1e-8;
   double time_limit_s = 120.0;  // for the whole optimisation
-  int samples = 0;              // grid of the objective and the limits; 0: 16 per harmonic, >= 64
-  // Called after every Ipopt iteration; returning false stops the solve (status kStopped).
+  // Grid of the objective and the limits; 0: a search grid of 4 per harmonic (>= 32; JT 16),
+  // then the optimum polished on 16 per harmonic (>= 64).
+  int samples = 0;
+  // Called after every iteration; returning false stops the solve (status kStopped).
   std::function<bool(const IterationInfo&)> on_iteration;
-  // Run Ipopt's first-order derivative checker on every solve (tests; slow, prints nothing).
+  // Solve with Ipopt and run its first-order derivative checker (tests; slow, prints nothing).
   bool check_derivatives = false;
 
   std::string Validate() const;  // empty when valid
@@ -94,15 +102,17 @@ const char* ToString(OptimizeStatus status);
 struct OptimizeSummary {
   OptimizeStatus status = OptimizeStatus::kFailed;
   std::string message;
-  int iterations = 0;  // Ipopt iterations over all harmonic counts
+  int iterations = 0;  // Newton and Ipopt iterations over all harmonic counts
   double time_ms = 0.0;
   double constraint_violation = 0.0;  // of the returned trajectory
   int harmonics = 0;
   double objective = 0.0;                      // Σ_j min_K J_j of the returned trajectory
   double sinusoid_objective = 0.0;             // the same for the best sinusoid
-  std::vector<double> objective_by_harmonics;  // entry h−1: the optimum with h harmonics
+  // Entry h − 1: the best objective met with at most h harmonics (the counts the schedule
+  // skips carry the last one's; NaN before the first feasible one).
+  std::vector<double> objective_by_harmonics;
   int derivative_errors = -1;  // with check_derivatives: entries Ipopt's checker flagged
-  // Every Ipopt iteration over all harmonic counts, in order (at most kMaxHistory: a plot of
+  // Every iteration over all harmonic counts, in order (at most kMaxHistory: a plot of
   // the solve after the fact; on_iteration gives them live).
   std::vector<IterationInfo> history;
   static constexpr std::size_t kMaxHistory = 10000;
