@@ -2,8 +2,10 @@
 add_executable(bench_stiffness stiffness_bench.cpp)
 target_link_libraries(bench_stiffness PRIVATE springtune::core)
 
-# The co-optimisation against the plain-Python baseline (bench/baselines/scipy_optimize.py),
-# which it runs through popen: it needs the source tree and a Python 3 with numpy and scipy
+# The co-optimisation against the Python baselines (bench/baselines/sympy_optimize.py with
+# exact gradients, scipy_optimize.py with finite differences), which it runs through popen, and
+# every optimize example through the task parser: it needs the source tree and a Python 3 with
+# numpy, scipy and sympy
 # (Debian's python3-scipy lives under /usr/bin/python3, not a pyenv or venv shim).
 # SPRINGTUNE_PYTHON in the environment overrides the interpreter at run time.
 if(EXISTS /usr/bin/python3)
@@ -14,7 +16,7 @@ endif()
 set(SPRINGTUNE_BENCH_PYTHON ${_springtune_bench_python} CACHE STRING
     "Python 3 with numpy and scipy for bench_optimize's baseline")
 add_executable(bench_optimize optimize_bench.cpp)
-target_link_libraries(bench_optimize PRIVATE springtune::core nlohmann_json::nlohmann_json)
+target_link_libraries(bench_optimize PRIVATE springtune::proto nlohmann_json::nlohmann_json)
 target_compile_definitions(bench_optimize PRIVATE
   SPRINGTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SPRINGTUNE_BENCH_PYTHON="${SPRINGTUNE_BENCH_PYTHON}")

@@ -1,25 +1,33 @@
-// Trajectory/spring co-optimisation (physics.md §5, issue 3) against the plain-Python
-// formulation a lab student would write (bench/baselines/scipy_optimize.py: numpy inverse
-// dynamics, FFT derivatives of f, SLSQP with finite-difference gradients).
-// Three SEA tasks, index J2, a fixed number of harmonics:
-//   table3     the paper's Table III: 2-link horizontal arm, T = 2π, q(0) = (1.4, −1.7),
-//              q(T/2) = (1.6, 1.7), rest at both;
+// Trajectory/spring co-optimisation (physics.md §5, issues 3 and 14), in three parts.
+//
+// (A) The paper's Table III arm as a new user writes it (links 0.1 m, 0.2 kg, com 0.05 m,
+//     inertia m·l²/12, damping 0.01, motor inertia 0.01, K in [1e-4, 10]; T = 2π,
+//     q(0) = (1.4, −1.7), q(T/2) = (1.6, 1.7), rest at both), springtune with its automatic
+//     harmonics, side by side with two Python baselines at 7 harmonics and 128 samples:
+//     bench/baselines/sympy_optimize.py (exact gradients derived by sympy, SLSQP: the peer a
+//     lab would write) and scipy_optimize.py (finite-difference gradients). Targets (issue 14):
+//     <= 20 ms, J2 <= 8.945e-4, >= 10x the exact-gradient baseline.
+// (B) Three SEA J2 tasks at a fixed 6 harmonics and 96 samples for both (the issue-3 figures):
+//   table3     Table III on the arm of examples/table3_sea_j2_optimize.json;
 //   cartesian  a pick-and-place with the same arm: end effector at (0.1125, 0.069) at t = 0 and
 //              (−0.1017, 0.0842) at T/2, elbow up, rest at both;
 //   3link      a vertical 3-link arm, T = 2, q(0) = (0.3, 0.6, −0.4), q(1) = (1.2, −0.3, 0.5),
 //              rest at both.
-// springtune::OptimizeTrajectory runs >= 10 times per task (median and p10–p90 of the wall
-// time, Ipopt iterations, objective); the baseline runs >= 3 times per task through popen (its
-// own timer covers the optimisation only; the wall time with interpreter start-up is printed
-// beside it). For the Cartesian task the baseline gets the joint waypoints springtune resolves
-// (ResolveWaypoints: InverseKinematics2 and the 2π representative nearest the previous waypoint).
-// Both returned trajectories are evaluated by springtune's own converged evaluator
-// (SolveStiffness(...).indices.J2), so the objective ratio compares like with like. Targets (issue
-// 3): Table III < 100 ms; >= 20x faster than the baseline with an objective no worse.
+// (C) Every `optimize` task of examples/, through the task parser as the daemon runs it:
+//     status, harmonics, iterations, objective and time; targets (issue 14): solved (or
+//     acceptable) within 2 s, the torque-limited, JT high-gear and three-link tasks <= 100 ms,
+//     the URDF 6-DoF task <= 1 s.
+// springtune runs >= 10 times per task (median and p10–p90 of the wall time of
+// OptimizeTrajectory); the baselines >= 3 times through popen (their own timer covers the
+// optimisation only; sympy's derivation is reported apart, as a CasADi user builds the graph
+// once; the wall time with interpreter start-up is printed beside). For the Cartesian task the
+// baselines get the joint waypoints springtune resolves. Every returned trajectory is
+// evaluated by springtune's own converged evaluator (SolveStiffness(...).indices.J2), so the
+// objective ratio compares like with like.
 //
-// Usage: bench_optimize [--runs N] [--baseline-runs N] [--harmonics H] [--samples M]
-//                       [--python PATH] [--no-baseline] [--dump DIR] [--task NAME]
-// --dump writes both returned trajectories as contract Fourier documents, DIR/TASK_SOLVER.json.
+// Usage: bench_optimize [--runs N] [--baseline-runs N] [--python PATH] [--no-baseline]
+//                       [--dump DIR] [--task NAME] [--part A|B|C]
+// --dump writes every returned trajectory as a contract Fourier document, DIR/TASK_SOLVER.json.
 #include <malloc.h>
 #include <unistd.h>
 
@@ -30,6 +38,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -42,6 +51,8 @@
 #include "springtune/core/stiffness_solver.hpp"
 #include "springtune/core/trajectory.hpp"
 #include "springtune/core/trajectory_optimizer.hpp"
+#include "springtune/proto/task.hpp"
+#include "springtune/proto/task_file.hpp"
 
 #ifndef SPRINGTUNE_SOURCE_DIR
 #define SPRINGTUNE_SOURCE_DIR "."
@@ -62,7 +73,11 @@ struct BenchCase {
   ArmModel arm;
   Actuation actuation;
   TrajectoryTask task;
-  double target_ms = 0.0;  // 0: none
+  int harmonics = 6, samples = 96;                    // springtune's (0: automatic, default)
+  int baseline_harmonics = 6, baseline_samples = 96;  // the baselines'
+  double target_ms = 0.0;                             // 0: none
+  double target_objective = 0.0;                      // J2 at most this (0: none)
+  double target_ratio = 0.0;  // at least this × faster than the exact-gradient baseline
 };
 
 Actuation SeaActuation(int dof, double motor_inertia, double k_min, double k_max) {
@@ -144,6 +159,27 @@ Waypoint PointWaypoint(double time, double x, double y) {
   return w;
 }
 
+// Part A: the paper's Table III arm with uniform-bar links, as the issue states it.
+BenchCase PaperTable3() {
+  BenchCase c;
+  c.name = "table3_auto";
+  c.arm.plane = Plane::kHorizontal;
+  const Link bar{0.10, 0.2, 0.05, 0.2 * 0.10 * 0.10 / 12.0, 0.01};
+  c.arm.links = {bar, bar};
+  c.actuation = SeaActuation(2, 0.01, 1e-4, 10.0);
+  c.task.period = 2.0 * kPi;
+  c.task.waypoints = {JointWaypoint(0.0, {1.4, -1.7}), JointWaypoint(kPi, {1.6, 1.7})};
+  c.harmonics = 0;  // automatic
+  c.samples = 0;
+  c.baseline_harmonics = 7;
+  c.baseline_samples = 128;
+  c.target_ms = 20.0;
+  c.target_objective = 8.945e-4;
+  c.target_ratio = 10.0;
+  return c;
+}
+
+// Part B.
 std::vector<BenchCase> Cases(std::string* arm_source) {
   std::vector<BenchCase> cases;
   ArmModel arm2;
@@ -306,8 +342,9 @@ json FourierToJson(const FourierTrajectory& t) {
 struct RunStats {
   bool ok = false;
   std::string note;
-  std::vector<double> ms;       // per run: the solver's time (springtune: wall of the call)
-  std::vector<double> wall_ms;  // baseline only: popen wall time, interpreter start-up included
+  std::vector<double> ms;         // per run: the solver's time (springtune: wall of the call)
+  std::vector<double> wall_ms;    // baseline only: popen wall time, interpreter start-up included
+  std::vector<double> derive_ms;  // sympy baseline only: the symbolic derivation
   std::vector<double> iterations;
   double objective = std::nan("");  // the solver's own figure (last run)
   double evaluated = std::nan("");  // springtune's converged J2 of the returned trajectory
@@ -318,11 +355,11 @@ struct RunStats {
   json fourier;  // the returned trajectory
 };
 
-RunStats RunSpringtune(const BenchCase& c, int runs, int harmonics, int samples) {
+RunStats RunSpringtune(const BenchCase& c, int runs) {
   RunStats st;
   OptimizeOptions options;
-  options.harmonics = harmonics;
-  options.samples = samples;
+  options.harmonics = c.harmonics;
+  options.samples = c.samples;
   OptimizeResult last;
   try {
     last = OptimizeTrajectory(c.arm, c.actuation, CostIndex::kJ2, c.task, options);  // warm-up
@@ -369,8 +406,9 @@ std::string ShellQuote(const std::string& s) {
   return out + "'";
 }
 
-RunStats RunBaseline(const BenchCase& c, const std::string& python, int runs, int harmonics,
-                     int samples) {
+// script: bench/baselines/scipy_optimize.py or sympy_optimize.py (the same command line).
+RunStats RunBaseline(const BenchCase& c, const std::string& python, const std::string& script_name,
+                     int runs) {
   RunStats st;
   std::vector<Waypoint> joint_wps;
   try {
@@ -381,6 +419,8 @@ RunStats RunBaseline(const BenchCase& c, const std::string& python, int runs, in
   }
   const std::string task_path =
       "/tmp/springtune_bench_optimize_" + std::to_string(getpid()) + "_" + c.name + ".json";
+  const int harmonics = c.baseline_harmonics;
+  const int samples = c.baseline_samples;
   {
     std::ofstream out(task_path);
     out << TaskDocument(c, joint_wps).dump(1) << "\n";
@@ -389,8 +429,7 @@ RunStats RunBaseline(const BenchCase& c, const std::string& python, int runs, in
       return st;
     }
   }
-  const std::string script =
-      std::string(SPRINGTUNE_SOURCE_DIR) + "/bench/baselines/scipy_optimize.py";
+  const std::string script = std::string(SPRINGTUNE_SOURCE_DIR) + "/bench/baselines/" + script_name;
   const std::string cmd = ShellQuote(python) + " " + ShellQuote(script) + " " +
                           ShellQuote(task_path) + " --harmonics " + std::to_string(harmonics) +
                           " --samples " + std::to_string(samples);
@@ -421,6 +460,7 @@ RunStats RunBaseline(const BenchCase& c, const std::string& python, int runs, in
     st.ms.push_back(last.at("time_ms").get<double>());
     st.wall_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     st.iterations.push_back(last.at("iterations").get<double>());
+    if (last.contains("derive_ms")) st.derive_ms.push_back(last.at("derive_ms").get<double>());
   }
   std::remove(task_path.c_str());
   if (st.ms.size() != static_cast<size_t>(runs)) return st;
@@ -453,18 +493,22 @@ std::string Stiffness(const std::vector<double>& k) {
 
 void PrintRow(const std::string& name, const char* solver, const RunStats& st) {
   if (st.ms.empty()) {
-    std::printf("%-10s %-12s  (no runs: %s)\n", name.c_str(), solver, st.note.c_str());
+    std::printf("%-12s %-12s  (no runs: %s)\n", name.c_str(), solver, st.note.c_str());
     return;
   }
-  std::printf("%-10s %-12s %4zu %10.1f %9.1f %9.1f %6.0f %13.6g %13.6g %9.1e  %s  %s\n",
+  std::printf("%-12s %-12s %4zu %10.2f %9.2f %9.2f %6.0f %13.7g %13.7g %9.1e  %s  %s\n",
               name.c_str(), solver, st.ms.size(), Percentile(st.ms, 0.5), Percentile(st.ms, 0.1),
               Percentile(st.ms, 0.9), Percentile(st.iterations, 0.5), st.objective, st.evaluated,
               st.violation, Stiffness(st.stiffness).c_str(), st.status.c_str());
   if (!st.wall_ms.empty()) {
-    std::printf("%-10s %-12s      wall incl. interpreter start-up: median %.1f ms\n", "", "",
+    std::printf("%-12s %-12s      wall incl. interpreter start-up: median %.1f ms", "", "",
                 Percentile(st.wall_ms, 0.5));
+    if (!st.derive_ms.empty()) {
+      std::printf(" (of which the symbolic derivation %.1f ms)", Percentile(st.derive_ms, 0.5));
+    }
+    std::printf("\n");
   }
-  if (!st.note.empty()) std::printf("%-10s %-12s      note: %s\n", "", "", st.note.c_str());
+  if (!st.note.empty()) std::printf("%-12s %-12s      note: %s\n", "", "", st.note.c_str());
 }
 
 int IntArg(int argc, char** argv, int* i) {
@@ -477,14 +521,89 @@ int IntArg(int argc, char** argv, int* i) {
 
 }  // namespace
 
+// Part C: one example task, parsed as the daemon parses it (URDF files inlined).
+proto::Task LoadExample(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string task = text.str();
+  if (auto bad = proto::InlineUrdfFile(&task, path.parent_path().string())) {
+    throw std::runtime_error(path.filename().string() + ": " + bad->message);
+  }
+  proto::ParsedTask parsed = proto::ParseTask(task);
+  if (!parsed.ok())
+    throw std::runtime_error(path.filename().string() + ": " + parsed.error->message);
+  return std::move(*parsed.task);
+}
+
+// Part C's targets: 2 s for every task, tighter for the ones the issue names.
+double ExampleTargetMs(const std::string& name) {
+  if (name == "table3_torque_limited_optimize.json" || name == "jt_high_gear_optimize.json" ||
+      name == "three_link_optimize.json") {
+    return 100.0;
+  }
+  if (name == "urdf_ur5_optimize.json") return 1000.0;
+  return 2000.0;
+}
+
+bool RunExamples(int runs, const std::string& only) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(SPRINGTUNE_SOURCE_DIR) + "/examples")) {
+    const std::string name = e.path().filename().string();
+    if (e.path().extension() == ".json" && name.find("optimize") != std::string::npos &&
+        (only.empty() || name.rfind(only, 0) == 0)) {
+      files.push_back(e.path());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  std::printf("\n(C) every optimize task of examples/, %d runs each\n", runs);
+  std::printf("%-36s %5s %10s %9s %9s %6s %5s %11s %14s  %s\n", "task", "index", "median_ms",
+              "p10_ms", "p90_ms", "iters", "harm", "status", "objective", "target");
+  bool all_met = true;
+  for (const auto& path : files) {
+    const std::string name = path.filename().string();
+    proto::Task task;
+    try {
+      task = LoadExample(path);
+    } catch (const std::exception& e) {
+      std::printf("%-36s %s\n", name.c_str(), e.what());
+      all_met = false;
+      continue;
+    }
+    OptimizeResult last = OptimizeTrajectory(task.robot, task.actuation, task.index,
+                                             task.optimize_task, task.optimize_options);
+    std::vector<double> ms;
+    for (int r = 0; r < runs; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      last = OptimizeTrajectory(task.robot, task.actuation, task.index, task.optimize_task,
+                                task.optimize_options);
+      ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+    const double target = ExampleTargetMs(name);
+    const OptimizeStatus status = last.summary.status;
+    const bool ended = status == OptimizeStatus::kSolved || status == OptimizeStatus::kAcceptable;
+    const bool met = ended && Percentile(ms, 0.5) <= target;
+    all_met &= met;
+    std::printf("%-36s %5s %10.2f %9.2f %9.2f %6d %5d %11s %14.8g  <= %.0f ms, solved: %s\n",
+                name.c_str(), ToString(task.index), Percentile(ms, 0.5), Percentile(ms, 0.1),
+                Percentile(ms, 0.9), last.summary.iterations, last.summary.harmonics,
+                ToString(status), last.summary.objective, target, met ? "ok" : "MISSED");
+    std::fflush(stdout);
+  }
+  return all_met;
+}
+
 int main(int argc, char** argv) {
   mallopt(M_TRIM_THRESHOLD, 256 << 20);  // keep the heap, as the daemon's workers do
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
-  int runs = 10, baseline_runs = 3, harmonics = 6, samples = 0;
+  int runs = 10, baseline_runs = 3;
   bool baseline = true;
   std::string python = SPRINGTUNE_BENCH_PYTHON;
   std::string dump_dir;
   std::string only;  // run one task only
+  std::string part;  // A, B or C; all when empty
   if (const char* env = std::getenv("SPRINGTUNE_PYTHON")) python = env;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -492,10 +611,6 @@ int main(int argc, char** argv) {
       runs = std::max(1, IntArg(argc, argv, &i));
     else if (a == "--baseline-runs")
       baseline_runs = std::max(1, IntArg(argc, argv, &i));
-    else if (a == "--harmonics")
-      harmonics = std::max(1, IntArg(argc, argv, &i));
-    else if (a == "--samples")
-      samples = IntArg(argc, argv, &i);
     else if (a == "--no-baseline")
       baseline = false;
     else if (a == "--python" && i + 1 < argc)
@@ -504,51 +619,59 @@ int main(int argc, char** argv) {
       dump_dir = argv[++i];
     else if (a == "--task" && i + 1 < argc)
       only = argv[++i];
+    else if (a == "--part" && i + 1 < argc)
+      part = argv[++i];
     else {
       std::fprintf(stderr,
-                   "usage: %s [--runs N] [--baseline-runs N] [--harmonics H] [--samples M] "
-                   "[--python PATH] [--no-baseline] [--dump DIR] [--task NAME]\n",
+                   "usage: %s [--runs N] [--baseline-runs N] [--python PATH] [--no-baseline] "
+                   "[--dump DIR] [--task NAME] [--part A|B|C]\n",
                    argv[0]);
       return 2;
     }
   }
-  // One grid for both: springtune's default (16 per harmonic, at least 64) unless given.
-  if (samples <= 0) samples = std::max(64, 16 * harmonics);
 
   std::string arm_source;
-  const std::vector<BenchCase> cases = Cases(&arm_source);
-  std::printf("springtune co-optimisation (SEA, J2, %d harmonics, %d samples), one thread\n",
-              harmonics, samples);
-  std::printf("Table III arm: %s\n", arm_source.c_str());
-  std::printf("baseline: %s %s/bench/baselines/scipy_optimize.py (SLSQP, finite differences)\n\n",
-              baseline ? python.c_str() : "(skipped)", SPRINGTUNE_SOURCE_DIR);
-  std::printf("%-10s %-12s %4s %10s %9s %9s %6s %13s %13s %9s  %s\n", "task", "solver", "runs",
+  std::vector<BenchCase> cases;
+  if (part.empty() || part == "A") cases.push_back(PaperTable3());
+  if (part.empty() || part == "B") {
+    for (BenchCase& c : Cases(&arm_source)) cases.push_back(std::move(c));
+  }
+  std::printf("springtune co-optimisation (SEA, J2), one thread\n");
+  if (!arm_source.empty()) std::printf("(B) Table III arm: %s\n", arm_source.c_str());
+  std::printf(
+      "baselines: %s %s/bench/baselines/{sympy,scipy}_optimize.py (SLSQP; exact gradients "
+      "by sympy, finite differences)\n\n",
+      baseline ? python.c_str() : "(skipped)", SPRINGTUNE_SOURCE_DIR);
+  std::printf("%-12s %-12s %4s %10s %9s %9s %6s %13s %13s %9s  %s\n", "task", "solver", "runs",
               "median_ms", "p10_ms", "p90_ms", "iters", "objective", "J2_evaluated", "waypt_err",
               "K_opt / status");
 
   struct Summary {
-    std::string name;
-    double target_ms;
-    RunStats st, py;
+    const BenchCase* c;
+    RunStats st, exact, fd;
   };
   std::vector<Summary> summaries;
   for (const BenchCase& c : cases) {
     if (!only.empty() && c.name != only) continue;
-    Summary s{c.name, c.target_ms, RunSpringtune(c, runs, harmonics, samples), {}};
-    PrintRow(c.name, "springtune", s.st);
+    Summary s{&c, RunSpringtune(c, runs), {}, {}};
+    const std::string grid = c.harmonics == 0 ? "auto" : std::to_string(c.harmonics) + "H";
+    PrintRow(c.name, ("springtune/" + grid).c_str(), s.st);
     if (baseline) {
-      s.py = RunBaseline(c, python, baseline_runs, harmonics, samples);
-      PrintRow(c.name, "scipy-SLSQP", s.py);
+      s.exact = RunBaseline(c, python, "sympy_optimize.py", baseline_runs);
+      PrintRow(c.name, ("sympy/" + std::to_string(c.baseline_harmonics) + "H").c_str(), s.exact);
+      s.fd = RunBaseline(c, python, "scipy_optimize.py", baseline_runs);
+      PrintRow(c.name, ("scipy-fd/" + std::to_string(c.baseline_harmonics) + "H").c_str(), s.fd);
     }
     try {
       const std::string note = RepresentativeNote(c);
-      if (!note.empty()) std::printf("%-10s note: 2π representatives: %s\n", "", note.c_str());
+      if (!note.empty()) std::printf("%-12s note: 2π representatives: %s\n", "", note.c_str());
     } catch (const std::exception& e) {
-      std::printf("%-10s note: %s\n", "", e.what());
+      std::printf("%-12s note: %s\n", "", e.what());
     }
     if (!dump_dir.empty()) {
-      for (const auto& [solver, st] :
-           {std::pair<const char*, const RunStats*>{"springtune", &s.st}, {"scipy", &s.py}}) {
+      for (const auto& [solver, st] : {std::pair<const char*, const RunStats*>{"springtune", &s.st},
+                                       {"sympy", &s.exact},
+                                       {"scipy", &s.fd}}) {
         if (st->fourier.is_null()) continue;
         std::ofstream(dump_dir + "/" + c.name + "_" + solver + ".json")
             << st->fourier.dump(1) << "\n";
@@ -558,39 +681,47 @@ int main(int argc, char** argv) {
     summaries.push_back(std::move(s));
   }
 
-  std::printf("\n%-10s %10s %11s %11s %15s %13s %9s   %s\n", "task", "springtune", "time_ratio",
-              "wall_ratio", "objective_ratio", "sinusoid_J2", "vs_sinus", "targets");
-  std::printf("%-10s %10s %11s %11s %15s %13s %9s   %s\n", "", "median_ms", "scipy/st",
-              "(start-up)", "st/scipy", "(evaluated)", "st",
-              "(<100 ms Table III; >=20x; ratio <= 1)");
   bool all_met = true;
-  for (const Summary& s : summaries) {
-    const double st_ms = s.st.ms.empty() ? std::nan("") : Percentile(s.st.ms, 0.5);
-    const double time_ratio = s.py.ms.empty() ? std::nan("") : Percentile(s.py.ms, 0.5) / st_ms;
-    const double wall_ratio =
-        s.py.wall_ms.empty() ? std::nan("") : Percentile(s.py.wall_ms, 0.5) / st_ms;
-    const double obj_ratio = s.st.evaluated / s.py.evaluated;
-    std::string targets;
-    if (s.target_ms > 0.0) {
-      const bool met = st_ms < s.target_ms;
-      all_met &= met;
-      targets += std::string(met ? "time ok" : "time MISSED");
-    }
-    if (baseline) {
-      const bool fast = time_ratio >= 20.0;
-      const bool good = obj_ratio <= 1.0 + 1e-6;
-      all_met &= fast && good && s.st.ok && s.py.ok;
-      targets += std::string(targets.empty() ? "" : ", ") + (fast ? ">=20x ok" : "<20x MISSED") +
-                 ", " + (good ? "objective ok" : "objective WORSE");
-    }
-    const double vs_sinus = 1.0 - s.st.evaluated / s.st.sinusoid;
-    std::printf("%-10s %10.1f %10.1fx %10.1fx %15.6f %13.6g %8.1f%%   %s\n", s.name.c_str(), st_ms,
-                time_ratio, wall_ratio, obj_ratio, s.st.sinusoid, -100.0 * vs_sinus,
-                targets.c_str());
+  if (!summaries.empty()) {
+    std::printf("\n%-12s %10s %11s %11s %11s %13s %13s %9s   %s\n", "task", "springtune",
+                "vs_sympy", "vs_scipy_fd", "wall_ratio", "J2_ratio", "sinusoid_J2", "vs_sinus",
+                "targets");
+    std::printf("%-12s %10s %11s %11s %11s %13s %13s %9s\n", "", "median_ms", "time ratio",
+                "time ratio", "(sympy)", "st/sympy", "(evaluated)", "st");
   }
-  std::printf(
-      "\n(objective_ratio: springtune's converged J2 of both returned trajectories, each "
-      "with its optimal springs; time_ratio: the baseline's own optimisation timer)\n");
+  for (const Summary& s : summaries) {
+    const BenchCase& c = *s.c;
+    const double st_ms = s.st.ms.empty() ? std::nan("") : Percentile(s.st.ms, 0.5);
+    auto ratio = [&](const RunStats& b) {
+      return b.ms.empty() ? std::nan("") : Percentile(b.ms, 0.5) / st_ms;
+    };
+    const double wall_ratio =
+        s.exact.wall_ms.empty() ? std::nan("") : Percentile(s.exact.wall_ms, 0.5) / st_ms;
+    const double obj_ratio = s.st.evaluated / s.exact.evaluated;
+    std::string targets;
+    auto add = [&](bool met, const std::string& what) {
+      all_met &= met;
+      targets += (targets.empty() ? "" : ", ") + what + (met ? " ok" : " MISSED");
+    };
+    if (c.target_ms > 0.0)
+      add(st_ms <= c.target_ms, "<= " + std::to_string(int(c.target_ms)) + " ms");
+    if (c.target_objective > 0.0) add(s.st.evaluated <= c.target_objective, "J2 target");
+    if (baseline && c.target_ratio > 0.0) {
+      add(ratio(s.exact) >= c.target_ratio,
+          ">= " + std::to_string(int(c.target_ratio)) + "x sympy");
+    }
+    if (baseline) add(obj_ratio <= 1.0 + 1e-6 && s.st.ok && s.exact.ok, "J2 no worse than sympy's");
+    const double vs_sinus = 1.0 - s.st.evaluated / s.st.sinusoid;
+    std::printf("%-12s %10.2f %10.1fx %10.1fx %10.1fx %13.6f %13.6g %8.1f%%   %s\n", c.name.c_str(),
+                st_ms, ratio(s.exact), ratio(s.fd), wall_ratio, obj_ratio, s.st.sinusoid,
+                -100.0 * vs_sinus, targets.c_str());
+  }
+  if (!summaries.empty()) {
+    std::printf(
+        "\n(J2_ratio: springtune's converged J2 of both returned trajectories, each with its "
+        "optimal springs; time ratios: each baseline's own optimisation timer)\n");
+  }
+  if (part.empty() || part == "C") all_met &= RunExamples(runs, only);
   std::printf("%s\n", all_met ? "all targets met" : "some targets MISSED");
   return 0;
 }

@@ -33,20 +33,38 @@ double SmoothLossCurvature(double x, double eta, double eps) {
 
 CoOptimizationObjective::CoOptimizationObjective(const RobotModel& arm, const Actuation& actuation,
                                                  CostIndex index, double period, int harmonics,
-                                                 int samples)
+                                                 int samples, bool half_wave)
     : arm_(arm),
       actuation_(actuation),
       index_(index),
       period_(period),
       harmonics_(harmonics),
-      samples_(samples) {
+      samples_(half_wave ? samples / 2 : samples) {
   if (index == CostIndex::kJT && actuation.type == ActuatorType::kPea) {
     throw std::invalid_argument(
         "the trajectory optimiser supports JT for SEA actuators only (PEA: use J1 or J2)");
   }
-  for (int r = 0; r < 5; ++r) {
-    basis_[r].resize(samples, coefficients_per_joint());
-    for (int m = 0; m < samples; ++m) basis_[r].row(m) = Basis(period * m / samples, r);
+  // Rows of d^r/dt^r [1, cos kΩt.., sin kΩt..] at t_m = T m / samples, the sines and cosines
+  // of each sample computed once for the five orders.
+  const int P = coefficients_per_joint();
+  for (auto& b : basis_) b.setZero(samples_, P);
+  basis_[0].col(0).setOnes();
+  const double w = kTwoPi / period;
+  for (int m = 0; m < samples_; ++m) {
+    const double t = period * m / samples;
+    for (int k = 1; k <= harmonics; ++k) {
+      const double kw = k * w;
+      const double c = std::cos(kw * t);
+      const double sn = std::sin(kw * t);
+      // d^r/dt^r of cos and sin cycle through (c, −s, −c, s) and (s, c, −s, −c), times (kΩ)^r.
+      const double cyc_cos[4] = {c, -sn, -c, sn};
+      const double cyc_sin[4] = {sn, c, -sn, -c};
+      double scale = 1.0;
+      for (int r = 0; r < 5; ++r, scale *= kw) {
+        basis_[r](m, k) = scale * cyc_cos[r % 4];
+        basis_[r](m, harmonics + k) = scale * cyc_sin[r % 4];
+      }
+    }
   }
 }
 

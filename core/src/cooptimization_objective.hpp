@@ -27,8 +27,11 @@ namespace springtune::internal {
 
 class CoOptimizationObjective {
  public:
+  // half_wave: the trajectories are half-wave symmetric, q(t + T/2) = 2c − q(t), and so is the
+  // robot (f(2c − q, −q̇, −q̈) = −f(q, q̇, q̈)): every integrand is then T/2-periodic, and the
+  // grid holds the first half of the `samples` (with the full period's weight doubled).
   CoOptimizationObjective(const RobotModel& arm, const Actuation& actuation, CostIndex index,
-                          double period, int harmonics, int samples);
+                          double period, int harmonics, int samples, bool half_wave = false);
 
   int dof() const { return arm_.dof(); }
   int harmonics() const { return harmonics_; }

@@ -137,9 +137,11 @@ class Newton {
         B = Eigen::MatrixXd::Identity(n, n) *
             (gg > 0.0 ? gg / (0.02 * std::fabs(x.f) + 1e-300) : 1.0);
       }
-      const Eigen::MatrixXd N = NullSpace(x, n);
-      const Eigen::MatrixXd Br = N.transpose() * B * N;
-      const Eigen::VectorXd gr = N.transpose() * x.g;
+      // In the equalities' null space N (all of R^n without equalities).
+      const bool reduced = m_ > 0;
+      const Eigen::MatrixXd N = reduced ? NullSpace(x, n) : Eigen::MatrixXd();
+      const Eigen::MatrixXd Br = reduced ? Eigen::MatrixXd(N.transpose() * B * N) : B;
+      const Eigen::VectorXd gr = reduced ? Eigen::VectorXd(N.transpose() * x.g) : x.g;
       // Marquardt's scaling: damping in proportion to each direction's own curvature.
       Eigen::VectorXd D = Br.diagonal().cwiseAbs();
       const double dmax = D.size() > 0 ? D.maxCoeff() : 1.0;
@@ -155,7 +157,8 @@ class Newton {
           lambda = std::max(4.0 * lambda, 1e-6);
           continue;
         }
-        const Eigen::VectorXd s = N * (-llt.solve(gr));
+        const Eigen::VectorXd d = -llt.solve(gr);
+        const Eigen::VectorXd s = reduced ? Eigen::VectorXd(N * d) : d;
         const double slope = x.g.dot(s);  // < 0
         const double decrement = -0.5 * slope;
         if (!(decrement * scale > enough)) {

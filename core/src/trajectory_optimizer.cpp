@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -387,7 +388,10 @@ class Optimizer {
         task_(task),
         wps_(std::move(wps)),
         options_(options),
-        deadline_(deadline) {}
+        deadline_(deadline),
+        centre_(HalfWaveCentre()) {}
+
+  bool half_wave() const { return centre_.has_value(); }
 
   // The problem with H harmonics on its grid, the waypoint equalities A x = b eliminated:
   // x = x0 + Z y for every y.
@@ -399,10 +403,35 @@ class Optimizer {
   };
 
   Reduced Reduce(int H, int samples) const {
-    Reduced r{
-        CoOptimizationObjective(arm_, act_, index_, task_.period, H, samples), {}, {}, {}, {}, {}};
+    Reduced r{CoOptimizationObjective(arm_, act_, index_, task_.period, H, samples,
+                                      half_wave() && samples % 2 == 0),
+              {},
+              {},
+              {},
+              {},
+              {}};
     const CoOptimizationObjective& obj = r.obj;
     LinearEqualities(obj, wps_, &r.A, &r.b);
+    if (half_wave()) {
+      // The symmetric trajectories: offset c, no even harmonic.
+      const int P = obj.coefficients_per_joint();
+      std::vector<std::pair<int, double>> fixed;  // (coefficient, value)
+      for (int j = 0; j < obj.dof(); ++j) {
+        fixed.push_back({j * P, (*centre_)(j)});
+        for (int k = 2; k <= H; k += 2) {
+          fixed.push_back({j * P + k, 0.0});
+          fixed.push_back({j * P + H + k, 0.0});
+        }
+      }
+      const Eigen::Index rows = r.A.rows();
+      r.A.conservativeResize(rows + static_cast<Eigen::Index>(fixed.size()), Eigen::NoChange);
+      r.b.conservativeResize(r.A.rows());
+      r.A.bottomRows(static_cast<Eigen::Index>(fixed.size())).setZero();
+      for (std::size_t i = 0; i < fixed.size(); ++i) {
+        r.A(rows + static_cast<Eigen::Index>(i), fixed[i].first) = 1.0;
+        r.b(rows + static_cast<Eigen::Index>(i)) = fixed[i].second;
+      }
+    }
     // Harmonic k moves q̈ by k² and f̈ by k⁴ times as much as harmonic 1: the free variables are
     // the coefficients scaled by k^p, which conditions the problem for the quasi-Newton method
     // (measured: bench/optimize_bench).
@@ -416,22 +445,93 @@ class Optimizer {
     r.x0 = Eigen::VectorXd::Zero(obj.num_coefficients());
     r.Z = D.asDiagonal();
     if (r.A.rows() > 0) {
+      // The null space of A D from a rank-revealing QR of its transpose, the particular
+      // solution of least norm from a complete orthogonal decomposition (both cheaper than an
+      // SVD on these few dense rows).
       const Eigen::MatrixXd AD = r.A * D.asDiagonal();
-      Eigen::JacobiSVD<Eigen::MatrixXd> svd(AD, Eigen::ComputeFullU | Eigen::ComputeFullV);
-      const Eigen::VectorXd& sv = svd.singularValues();
-      int rank = 0;
-      while (rank < sv.size() && sv(rank) > 1e-10 * sv(0)) ++rank;
-      r.x0 = D.asDiagonal() *
-             (svd.matrixV().leftCols(rank) * (sv.head(rank).cwiseInverse().asDiagonal() *
-                                              (svd.matrixU().leftCols(rank).transpose() * r.b)));
+      Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(AD.transpose());
+      qr.setThreshold(1e-10);
+      const Eigen::Index N = obj.num_coefficients();
+      const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(N, N);
+      Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(AD);
+      cod.setThreshold(1e-10);
+      r.x0 = D.asDiagonal() * cod.solve(r.b);
       const double residual = (r.A * r.x0 - r.b).cwiseAbs().maxCoeff();
       if (residual > 1e-9 * (1.0 + r.b.cwiseAbs().maxCoeff())) {
         r.infeasible = "no trajectory with " + std::to_string(H) +
                        " harmonic(s) passes through the waypoints (residual " + Num(residual) + ")";
       }
-      r.Z = D.asDiagonal() * svd.matrixV().rightCols(obj.num_coefficients() - rank);
+      r.Z = D.asDiagonal() * Q.rightCols(N - qr.rank());
     }
     return r;
+  }
+
+  // The centre c of a half-wave symmetry, q(t + T/2) = 2c − q(t), that the task and the robot
+  // share, if they do: the waypoints come in pairs half a period apart, mirrored about c (the
+  // rests too), the joint limits are symmetric about c, and the objective of a trajectory
+  // equals that of its mirror image (tried on two trajectories: a horizontal arm is symmetric
+  // about c2 = 0, a vertical one about c = (π/2, 0), a PEA and JT alike). Then the optimum the
+  // continuation reaches from the (symmetric) sinusoid is symmetric too — the gradient has no
+  // antisymmetric part at a symmetric point — and the optimiser searches the symmetric
+  // trajectories only: the offset fixed, no even harmonic, half the grid (Table III: the
+  // pairs 1 = 2, 3 = 4, … of the objective by harmonic count).
+  std::optional<Eigen::VectorXd> HalfWaveCentre() const {
+    const double T = task_.period;
+    if (wps_.empty()) return std::nullopt;
+    std::optional<Eigen::VectorXd> centre;
+    for (const Waypoint& w : wps_) {
+      if (!w.q) return std::nullopt;
+      const double mirror_time = std::fmod(w.time + 0.5 * T, T);
+      const Waypoint* mate = nullptr;
+      for (const Waypoint& v : wps_) {
+        const double dt = std::fabs(v.time - mirror_time);
+        if (v.q && std::min(dt, T - dt) <= 1e-12 * T) mate = &v;
+      }
+      if (!mate || mate->rest != w.rest) return std::nullopt;
+      const Eigen::VectorXd c = 0.5 * (*w.q + *mate->q);
+      if (!centre) {
+        centre = c;
+      } else if ((*centre - c).cwiseAbs().maxCoeff() > 1e-12 * (1.0 + c.cwiseAbs().maxCoeff())) {
+        return std::nullopt;
+      }
+    }
+    for (int j = 0; j < static_cast<int>(task_.joint_limits.size()); ++j) {
+      const JointLimit& l = task_.joint_limits[j];
+      if (!std::isfinite(l.min) && !std::isfinite(l.max)) continue;
+      if (!std::isfinite(l.min) || !std::isfinite(l.max) ||
+          std::fabs(l.min + l.max - 2.0 * (*centre)(j)) >
+              1e-12 * (1.0 + std::fabs(l.min) + std::fabs(l.max))) {
+        return std::nullopt;
+      }
+    }
+    const int n = arm_.dof();
+    const int H = 3;
+    CoOptimizationObjective obj(arm_, act_, index_, T, H, 64);
+    for (int trial = 0; trial < 2; ++trial) {
+      FourierTrajectory t;
+      t.period = T;
+      t.offset = *centre;
+      t.cos_coeff.resize(n, H);
+      t.sin_coeff.resize(n, H);
+      for (int j = 0; j < n; ++j) {
+        t.offset(j) += 0.1 * std::sin(1.3 * j + 0.7 * trial);
+        for (int k = 0; k < H; ++k) {
+          t.cos_coeff(j, k) = 0.4 / (k + 1) * std::sin(1.7 * j + 2.3 * k + trial + 0.5);
+          t.sin_coeff(j, k) = 0.4 / (k + 1) * std::cos(0.9 * j + 1.1 * k + 2.0 * trial);
+        }
+      }
+      FourierTrajectory mirror = t;  // 2c − q(t + T/2): harmonic k changes sign (−1)^(k+1)
+      mirror.offset = 2.0 * *centre - t.offset;
+      for (int k = 0; k < H; ++k) {
+        const double sign = (k + 1) % 2 == 0 ? -1.0 : 1.0;
+        mirror.cos_coeff.col(k) *= sign;
+        mirror.sin_coeff.col(k) *= sign;
+      }
+      const double a = obj.ExactValue(obj.FromTrajectory(t));
+      const double b = obj.ExactValue(obj.FromTrajectory(mirror));
+      if (!(std::fabs(a - b) <= 1e-9 * std::fabs(a))) return std::nullopt;
+    }
+    return centre;
   }
 
   // J1 and J2 have a Gauss–Newton model: the harmonic continuation asks it what the next
@@ -461,7 +561,7 @@ class Optimizer {
   // its optimum is the optimum; where one binds (Newton stops at the boundary) Ipopt
   // finishes from there. Iterations go to the history numbered on from earlier stages.
   NlpOutcome Solve(const Reduced& reduced, CoOptimizationNlp& nlp, const Eigen::VectorXd& y0, int H,
-                   bool polish) {
+                   bool polish, double tolerance_factor = 1.0) {
     const CoOptimizationObjective& obj = reduced.obj;
     NlpOutcome out;
     const double remaining = std::chrono::duration<double>(deadline_ - Clock::now()).count();
@@ -473,7 +573,7 @@ class Optimizer {
     }
     NlpSettings settings;
     settings.max_iterations = options_.max_iterations;
-    settings.tolerance = options_.tolerance;
+    settings.tolerance = std::min(options_.tolerance * tolerance_factor, 1e-2);
     settings.time_limit_s = remaining;
     settings.derivative_test = derivative_test_;
     // Indices span many decades (J2 of a small arm is ~1e-3): scale by the start's value so
@@ -572,20 +672,23 @@ class Optimizer {
       st.message = out.message;
       y = out.x;
       if (index_ == CostIndex::kJT && polish && out.status == NlpStatus::kSolved) {
-        // Tighten the smoothing while the exact JT still improves: each round starts at the
-        // last optimum, where the smoothed and exact problems differ least.
-        double best_exact = obj.ExactValue(x0 + Z * y);
+        // Tighten the smoothing (ε/10 a round, from the last optimum) while its bias, the
+        // smoothed JT less the exact one, is at least min_improvement of the objective: a
+        // smaller bias cannot move the optimum by more.
         double eps = epsilon_;
-        for (int round = 0; round < 2; ++round) {
+        double exact = obj.ExactValue(x0 + Z * y);
+        for (int round = 0; round < 3; ++round) {
+          const double bias = obj.Evaluate(x0 + Z * y, nullptr) - exact;
+          if (!(std::fabs(bias) >= options_.min_improvement * std::fabs(exact))) break;
           eps *= 0.1;
           reduced.obj.SetSmoothing(eps);
           CoOptimizationNlp tighter(obj, arm_, task_, wps_, x0, Z);
           const NlpOutcome next = Solve(reduced, tighter, y, H, polish);
           st.iterations += next.iterations;
-          const double exact = obj.ExactValue(x0 + Z * next.x);
-          if (next.status != NlpStatus::kSolved && next.status != NlpStatus::kAcceptable) break;
-          if (!(exact < best_exact) || tighter.MaxViolation(next.x) > kFeasibilityTolerance) break;
-          best_exact = exact;
+          if (next.status != NlpStatus::kSolved) break;
+          const double next_exact = obj.ExactValue(x0 + Z * next.x);
+          if (!(next_exact < exact) || tighter.MaxViolation(next.x) > kFeasibilityTolerance) break;
+          exact = next_exact;
           y = next.x;
         }
         reduced.obj.SetSmoothing(epsilon_);
@@ -685,6 +788,7 @@ class Optimizer {
   std::vector<Waypoint> wps_;
   const OptimizeOptions& options_;
   Clock::time_point deadline_;
+  std::optional<Eigen::VectorXd> centre_;  // of the half-wave symmetry, when there is one
   double epsilon_ = 0.0;
 };
 
