@@ -41,6 +41,8 @@ add_library(springtune_proto
   src/json_text.cpp
   src/task.cpp
   src/driver_protocol.cpp
+  src/model_check.cpp
+  src/spring_choice.cpp
   src/result.cpp
   src/solve.cpp
   src/urdf_robot.cpp

@@ -21,8 +21,10 @@
 
 #include "json_reader.hpp"
 #include "json_text.hpp"
+#include "spring_choice.hpp"
 #include "springtune/core/kinematics.hpp"
 #include "springtune/core/model.hpp"
+#include "springtune/proto/model_check.hpp"
 #include "springtune/proto/task.hpp"
 #include "urdf_robot.hpp"
 
@@ -398,9 +400,10 @@ int ReadProtocol(const json& document) {
 Hello ReadHello(const json& document) {
   Hello h;
   h.protocol = ReadProtocol(document);
-  const ObjectReader r(document, "",
-                       {"type", "protocol", "name", "joints", "actuator", "springs", "limits",
-                        "adjustable_springs", "spring_tolerance", "software"});
+  const ObjectReader r(
+      document, "",
+      {"type", "protocol", "name", "joints", "actuator", "springs", "limits", "adjustable_springs",
+       "spring_tolerance", "software", "model", "model_tolerance"});
   h.name = ReadId(r.Require("name"), "/name", "a name");
   const std::int64_t joints = detail::ReadInteger(r.Require("joints"), "/joints");
   Expect(joints >= 1, "/joints", "at least 1 joint", std::to_string(joints));
@@ -431,6 +434,31 @@ Hello ReadHello(const json& document) {
     h.spring_tolerance = *tolerance;
   }
   if (const json* software = r.Find("software")) h.software = ReadText(*software, "/software");
+  if (const json* model = r.Find("model"); model != nullptr && !model->is_null()) {
+    const ObjectReader m(*model, "/model", {"robot", "actuator"});
+    CheckRobot(m.Require("robot"), "/model/robot", h.joints, "/joints");
+    if (const json* actuator = m.Find("actuator")) {
+      const ObjectReader a(*actuator, "/model/actuator", {"type", "joints"});
+      if (const json* joints = a.Find("joints")) {
+        ReadArray(*joints, "/model/actuator/joints");
+        CheckJoints(*joints, "/model/actuator/joints", h.joints, "/joints");
+        for (std::size_t j = 0; j < joints->size(); ++j) {
+          const ObjectReader jr((*joints)[j], Child("/model/actuator/joints", j),
+                                {"motor_inertia", "stiffness", "preload", "motor"});
+          if (const auto jm = jr.OptionalNumber("motor_inertia", "kg·m²")) {
+            Expect(*jm >= 0.0, jr.PathOf("motor_inertia"), "a motor inertia >= 0 kg·m²",
+                   FormatNumber(*jm));
+          }
+        }
+      }
+    }
+    h.model = *model;
+  }
+  if (const auto tolerance = r.OptionalNumber("model_tolerance", "")) {
+    Expect(*tolerance > 0.0 && *tolerance <= 1.0, "/model_tolerance",
+           "a relative tolerance per model parameter in (0, 1]", FormatNumber(*tolerance));
+    h.model_tolerance = *tolerance;
+  }
   return h;
 }
 
@@ -464,14 +492,16 @@ Refused ReadRefused(const json& document) {
   Refused f;
   f.execution = ReadId(r.Require("execution"), "/execution", "an execution id");
   const json& code = r.Require("code");
-  ReadChoice(code, "/code", {"joint_count", "springs", "limits", "busy", "invalid"});
+  ReadChoice(code, "/code", {"joint_count", "springs", "limits", "model", "busy", "invalid"});
   f.code = code.get<std::string>();
   f.reason = ReadText(r.Require("reason"), "/reason");
   return f;
 }
 
 Telemetry ReadTelemetry(const json& document) {
-  const ObjectReader r(document, "", {"type", "execution", "t", "q", "theta", "current"});
+  const ObjectReader r(
+      document, "",
+      {"type", "execution", "t", "q", "theta", "current", "q_d", "theta_d", "tau_d", "tau"});
   Telemetry m;
   m.execution = ReadId(r.Require("execution"), "/execution", "an execution id");
   const json& t = ReadArray(r.Require("t"), "/t");
@@ -491,6 +521,10 @@ Telemetry ReadTelemetry(const json& document) {
   m.q = ReadSampleRows(r.Require("q"), "/q", "rad", &shape);
   m.theta = ReadSampleRows(r.Require("theta"), "/theta", "rad", &shape);
   m.current = ReadSampleRows(r.Require("current"), "/current", "A", &shape);
+  if (const json* v = r.Find("q_d")) m.q_d = ReadSampleRows(*v, "/q_d", "rad", &shape);
+  if (const json* v = r.Find("theta_d")) m.theta_d = ReadSampleRows(*v, "/theta_d", "rad", &shape);
+  if (const json* v = r.Find("tau_d")) m.tau_d = ReadSampleRows(*v, "/tau_d", "N·m", &shape);
+  if (const json* v = r.Find("tau")) m.tau = ReadSampleRows(*v, "/tau", "N·m", &shape);
   return m;
 }
 
@@ -555,7 +589,7 @@ Dispatch ReadDispatch(const json& document) {
   const ObjectReader r(
       document, "",
       {"type", "execution", "job", "cycles", "period", "rate_hz", "actuator", "theta", "q", "tau",
-       "springs", "waypoints", "predicted", "robot", "motors", "motor_inertia"});
+       "springs", "waypoints", "predicted", "robot", "motors", "motor_inertia", "spring_set"});
   Dispatch d;
   d.execution = ReadId(r.Require("execution"), "/execution", "an execution id");
   d.job = ReadId(r.Require("job"), "/job", "a job id");
@@ -593,6 +627,11 @@ Dispatch ReadDispatch(const json& document) {
   std::string from = "/theta";
   d.motor_inertia =
       ReadPerJoint(r.Require("motor_inertia"), "/motor_inertia", "kg·m²", &inertia_joints, &from);
+  if (const json* set = r.Find("spring_set")) {
+    ReadChoice(*set, "/spring_set",
+               {"optimal", "rigid", "stiffness_min", "stiffness_max", "catalogue", "custom"});
+    d.spring_set = set->get<std::string>();
+  }
   return d;
 }
 
@@ -686,6 +725,10 @@ json ToJson(const Hello& m) {
   }
   if (m.adjustable_springs) out["adjustable_springs"] = true;
   if (!m.software.empty()) out["software"] = m.software;
+  if (!m.model.is_null()) {
+    out["model"] = m.model;
+    out["model_tolerance"] = m.model_tolerance;
+  }
   return out;
 }
 
@@ -706,8 +749,13 @@ json ToJson(const Refused& m) {
 }
 
 json ToJson(const Telemetry& m) {
-  return {{"type", "telemetry"}, {"execution", m.execution}, {"t", m.t}, {"q", m.q},
-          {"theta", m.theta},    {"current", m.current}};
+  json out = {{"type", "telemetry"}, {"execution", m.execution}, {"t", m.t}, {"q", m.q},
+              {"theta", m.theta},    {"current", m.current}};
+  if (!m.q_d.empty()) out["q_d"] = m.q_d;
+  if (!m.theta_d.empty()) out["theta_d"] = m.theta_d;
+  if (!m.tau_d.empty()) out["tau_d"] = m.tau_d;
+  if (!m.tau.empty()) out["tau"] = m.tau;
+  return out;
 }
 
 json ToJson(const Report& m) {
@@ -745,7 +793,8 @@ json ToJson(const Dispatch& m) {
               {"predicted", m.predicted},
               {"robot", m.robot},
               {"motors", m.motors},
-              {"motor_inertia", m.motor_inertia}};
+              {"motor_inertia", m.motor_inertia},
+              {"spring_set", m.spring_set}};
   if (!m.waypoints.empty()) {
     json waypoints = json::array();
     for (const Waypoint& w : m.waypoints) {
@@ -830,7 +879,7 @@ std::vector<Waypoint> TaskWaypoints(const Task& task) {
 }
 
 Dispatch BuildDispatch(const json& task, const json& result, const std::string& execution,
-                       const std::string& job, int cycles) {
+                       const std::string& job, int cycles, const SpringChoice& choice) {
   Expect(cycles >= 1 && cycles <= kMaxCycles, "/cycles",
          "a number of cycles in [1, " + std::to_string(kMaxCycles) + "]", std::to_string(cycles));
   Dispatch d;
@@ -910,6 +959,7 @@ Dispatch BuildDispatch(const json& task, const json& result, const std::string& 
     d.springs.push_back(s);
   }
   d.predicted = ReadIndices(Member(result, "/result", "indices"), "/result/indices");
+  detail::ReplanForSprings(t, result, choice, &d);
 
   // The last line: the dispatch must pass the check the driver makes of it. The execution may
   // be left for the caller to fill in (it is created once the job is known to be dispatchable);
@@ -989,7 +1039,14 @@ const char* TypeOf(const DaemonMessage& message) {
 
 Parsed<Dispatch> DispatchFromJob(const nlohmann::json& task, const nlohmann::json& result,
                                  const std::string& execution, const std::string& job, int cycles) {
-  return Guard<Dispatch>([&] { return BuildDispatch(task, result, execution, job, cycles); });
+  return DispatchFromJob(task, result, execution, job, cycles, SpringChoice{});
+}
+
+Parsed<Dispatch> DispatchFromJob(const nlohmann::json& task, const nlohmann::json& result,
+                                 const std::string& execution, const std::string& job, int cycles,
+                                 const SpringChoice& springs) {
+  return Guard<Dispatch>(
+      [&] { return BuildDispatch(task, result, execution, job, cycles, springs); });
 }
 
 }  // namespace springtune::proto::driver

@@ -43,6 +43,10 @@ inline constexpr double kRateTolerance = 1e-9;  // relative
 
 inline constexpr int kMaxTelemetrySamples = 100000;  // per batch
 
+// The relative difference per model parameter (a link's length, mass, ...) within which the
+// job's robot is taken for the arm's, unless the hello states another.
+inline constexpr double kDefaultModelTolerance = 0.02;
+
 // Welcome: the heartbeat interval, s.
 inline constexpr double kMinHeartbeat = 0.01;
 inline constexpr double kMaxHeartbeat = 3600.0;
@@ -69,6 +73,11 @@ struct Hello {
   bool adjustable_springs = false;       // the arm sets its springs to what a dispatch asks
   double spring_tolerance = 0.1;         // relative stiffness mismatch the arm accepts, (0, 1]
   std::string software;                  // free text, e.g. "springtune-sim-arm 0.1.0"
+  // The arm as a task document expresses it (model_check.hpp): {"robot": the task's robot
+  // block, "actuator": {"joints": [{"motor_inertia", "motor"}...]} (optional)}; null when the
+  // arm does not say. A dispatch for another robot is refused "model" by daemon and SDK.
+  nlohmann::json model;
+  double model_tolerance = kDefaultModelTolerance;  // relative, per parameter, (0, 1]
 };
 
 struct Heartbeat {
@@ -110,6 +119,9 @@ struct Dispatch {
   nlohmann::json robot;                    // the task's robot block, for a simulator
   nlohmann::json motors;                   // per joint the task's motor block or null
   std::vector<double> motor_inertia;       // per joint, kg·m²
+  // Which springs this reference was planned for (POST /v1/jobs/{id}/dispatch "springs"):
+  // "optimal", "rigid", "stiffness_min", "stiffness_max", "catalogue" or "custom".
+  std::string spring_set = "optimal";
 };
 
 struct Accepted {
@@ -119,7 +131,7 @@ struct Accepted {
 
 struct Refused {
   std::string execution;
-  std::string code;  // "joint_count", "springs", "limits", "busy", "invalid"
+  std::string code;  // "joint_count", "springs", "limits", "model", "busy", "invalid"
   std::string reason;
 };
 
@@ -129,6 +141,10 @@ struct Telemetry {
   std::vector<std::vector<double>> q;        // [joint][sample]
   std::vector<std::vector<double>> theta;    // [joint][sample]
   std::vector<std::vector<double>> current;  // [joint][sample], A (motor side)
+  // Optional, each empty or of the shape of q: the reference at the sample times (q_d, θ_d,
+  // the feed-forward τ_d) and the measured motor torque τ (link side, N·m), so that desired
+  // and measured can be overlaid.
+  std::vector<std::vector<double>> q_d, theta_d, tau_d, tau;
 };
 
 struct Report {
@@ -190,5 +206,27 @@ const char* TypeOf(const DaemonMessage& message);
 // every other field is then final. Never throws.
 Parsed<Dispatch> DispatchFromJob(const nlohmann::json& task, const nlohmann::json& result,
                                  const std::string& execution, const std::string& job, int cycles);
+
+// Which springs a dispatch runs: the body's "springs" of POST /v1/jobs/{id}/dispatch.
+struct SpringChoice {
+  // "optimal" | "rigid" | "stiffness_min" | "stiffness_max" | "catalogue" | "custom"
+  std::string set = "optimal";
+  std::vector<InstalledSpring> custom;  // set == "custom": one per joint (checked with the job)
+};
+
+// `"optimal"`, `"rigid"`, `"stiffness_min"`, `"stiffness_max"`, `"catalogue"`, `[K, ...]`
+// (a SEA: K > 0 N·m/rad, null for a rigid joint) or `[{"stiffness", "preload"}, ...]` (a PEA).
+// Errors point at /springs. Never throws.
+Parsed<SpringChoice> ReadSpringChoice(const nlohmann::json& value);
+
+// The dispatch of a job for the chosen springs. For "optimal" this is DispatchFromJob above;
+// otherwise the springs are the result's comparison entry of that label (or the custom ones,
+// one per joint of the job's actuator type), and the motor reference θ_d, the feed-forward τ
+// and the predicted indices are recomputed for them on the job's link trajectory (the task's,
+// or an optimize task's result `fourier`): θ = q + f/K, τ = a + b/K (physics.md §2), the
+// indices at the result's integration samples. Errors of the choice point at /springs.
+Parsed<Dispatch> DispatchFromJob(const nlohmann::json& task, const nlohmann::json& result,
+                                 const std::string& execution, const std::string& job, int cycles,
+                                 const SpringChoice& springs);
 
 }  // namespace springtune::proto::driver
