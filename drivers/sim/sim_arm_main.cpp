@@ -5,6 +5,9 @@
 // are fixed (--springs) or set to whatever a dispatch asks (the default: a variable-stiffness
 // test bench), and each accepted dispatch is integrated for its cycles, streaming telemetry
 // and reporting J1, J2, JT, I_RMS, tracking error and waypoint distances at steady state.
+// Its hello announces the arm's model (the task's robot block and motors, so that a job solved
+// for another robot is refused "model") and its joint limits (the task's optimize joint_limits,
+// else the URDF's), which the SDK enforces before anything moves ("limits").
 #include <signal.h>
 
 #include <Eigen/Core>
@@ -19,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "springtune/core/trajectory.hpp"
 #include "springtune/drivers/arm.hpp"
 #include "springtune/drivers/driver_client.hpp"
 #include "springtune/drivers/sim_arm.hpp"
@@ -47,6 +51,7 @@ constexpr const char* kUsage =
     "  --springs K1,K2,...   fixed springs installed (N·m/rad; 'rigid' for none; PEA: K:q_e);\n"
     "                        default: adjustable springs, set to each dispatch's\n"
     "  --spring-tolerance F  relative stiffness mismatch accepted (default 0.1)\n"
+    "  --model-tolerance F   relative difference per robot parameter accepted (default 0.02)\n"
     "  --stiffness-error F   the real springs are (1 + F) x the announced ones (default 0)\n"
     "  --noise STD           Gaussian sensor noise on q and theta, rad (default 0)\n"
     "  --friction TAU        Coulomb friction at every joint, N·m (default 0)\n"
@@ -69,11 +74,49 @@ double Number(const std::string& flag, const std::string& text) {
   Die(flag + " needs a number, not \"" + text + "\"");
 }
 
+// The arm's model as the hello announces it: the task's robot block, and per joint the motor
+// inertia and motor of its actuator block.
+nlohmann::json ModelOf(const nlohmann::json& task) {
+  nlohmann::json joints = nlohmann::json::array();
+  for (const auto& joint : task.at("actuator").at("joints")) {
+    nlohmann::json one = {{"motor_inertia", joint.at("motor_inertia")}};
+    if (joint.contains("motor")) one["motor"] = joint.at("motor");
+    joints.push_back(one);
+  }
+  return {{"robot", task.at("robot")},
+          {"actuator", {{"type", task.at("actuator").at("type")}, {"joints", joints}}}};
+}
+
+// Position limits per joint: the optimize task's joint_limits, else the URDF's; none when no
+// joint has a finite bound.
+std::vector<driver::JointLimits> LimitsOf(const springtune::proto::Task& task) {
+  std::vector<driver::JointLimits> limits(static_cast<std::size_t>(task.robot.dof()));
+  bool any = false;
+  for (int j = 0; j < task.robot.dof(); ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    double low = task.robot.bodies[jj].lower;
+    double high = task.robot.bodies[jj].upper;
+    if (jj < task.optimize_task.joint_limits.size()) {
+      low = task.optimize_task.joint_limits[jj].min;
+      high = task.optimize_task.joint_limits[jj].max;
+    }
+    if (std::isfinite(low)) limits[jj].position_min = low;
+    if (std::isfinite(high)) limits[jj].position_max = high;
+    any = any || std::isfinite(low) || std::isfinite(high);
+  }
+  if (!any) limits.clear();
+  return limits;
+}
+
 class SimulatedArm : public springtune::drivers::Arm {
  public:
-  SimulatedArm(springtune::proto::Task arm, std::vector<driver::InstalledSpring> fixed,
-               double tolerance, springtune::drivers::SimArmOptions options, double pace)
+  SimulatedArm(springtune::proto::Task arm, nlohmann::json model, double model_tolerance,
+               std::vector<driver::InstalledSpring> fixed, double tolerance,
+               springtune::drivers::SimArmOptions options, double pace)
       : task_(std::move(arm)),
+        model_(std::move(model)),
+        model_tolerance_(model_tolerance),
+        limits_(LimitsOf(task_)),
         fixed_(std::move(fixed)),
         tolerance_(tolerance),
         options_(std::move(options)),
@@ -93,6 +136,9 @@ class SimulatedArm : public springtune::drivers::Arm {
     h.springs = installed_;
     h.adjustable_springs = fixed_.empty();
     h.spring_tolerance = tolerance_;
+    h.limits = limits_;
+    h.model = model_;
+    h.model_tolerance = model_tolerance_;
     h.software = std::string("springtune-sim-arm ") + SPRINGTUNE_VERSION;
     return h;
   }
@@ -137,29 +183,37 @@ class SimulatedArm : public springtune::drivers::Arm {
     options.warmup_cycles = 1;
 
     driver::Telemetry batch;
-    batch.q.resize(static_cast<std::size_t>(n));
-    batch.theta.resize(static_cast<std::size_t>(n));
-    batch.current.resize(static_cast<std::size_t>(n));
+    for (auto* rows : {&batch.q, &batch.theta, &batch.current, &batch.q_d, &batch.theta_d,
+                       &batch.tau_d, &batch.tau}) {
+      rows->resize(static_cast<std::size_t>(n));
+    }
     const auto wall_start = std::chrono::steady_clock::now();
     auto flush = [&] {
       if (batch.t.empty()) return;
       sink.Push(batch);
       batch.t.clear();
-      for (int j = 0; j < n; ++j) {
-        const auto jj = static_cast<std::size_t>(j);
-        batch.q[jj].clear();
-        batch.theta[jj].clear();
-        batch.current[jj].clear();
+      for (auto* rows : {&batch.q, &batch.theta, &batch.current, &batch.q_d, &batch.theta_d,
+                         &batch.tau_d, &batch.tau}) {
+        for (auto& row : *rows) row.clear();
       }
     };
     const auto summary = SimulateArm(model, reference, options, [&](const auto& s) {
       if (stop.load()) return false;
       batch.t.push_back(s.t);
+      // The reference the loop follows at this time, beside what the sensors read.
+      const double phase = std::fmod(s.t, d.period);
+      const Eigen::MatrixXd q_d = springtune::EvaluateAt(reference.q, phase);
+      const Eigen::MatrixXd theta_d = springtune::EvaluateAt(reference.theta, phase);
+      const Eigen::MatrixXd tau_d = springtune::EvaluateAt(reference.tau, phase);
       for (int j = 0; j < n; ++j) {
         const auto jj = static_cast<std::size_t>(j);
         batch.q[jj].push_back(s.q(j));
         batch.theta[jj].push_back(s.theta(j));
         batch.current[jj].push_back(std::isfinite(s.current(j)) ? s.current(j) : 0.0);
+        batch.q_d[jj].push_back(q_d(j, 0));
+        batch.theta_d[jj].push_back(theta_d(j, 0));
+        batch.tau_d[jj].push_back(tau_d(j, 0));
+        batch.tau[jj].push_back(s.torque(j));
       }
       if (batch.t.size() >= 200) flush();
       if (pace_ > 0.0) {  // hold the simulated clock to the wall clock
@@ -188,6 +242,9 @@ class SimulatedArm : public springtune::drivers::Arm {
 
  private:
   springtune::proto::Task task_;
+  nlohmann::json model_;
+  double model_tolerance_;
+  std::vector<driver::JointLimits> limits_;
   std::vector<driver::InstalledSpring> fixed_;
   std::vector<driver::InstalledSpring> installed_;
   double tolerance_;
@@ -204,6 +261,7 @@ int main(int argc, char** argv) {
                                           {"token", ""},
                                           {"springs", ""},
                                           {"spring-tolerance", "0.1"},
+                                          {"model-tolerance", "0.02"},
                                           {"stiffness-error", "0"},
                                           {"noise", "0"},
                                           {"friction", "0"},
@@ -246,6 +304,10 @@ int main(int argc, char** argv) {
     Die("--arm " + v["arm"] + ": " + parsed.error->message + " (at " + parsed.error->path + ")");
   }
   const int dof = parsed.task->robot.dof();
+  const nlohmann::json model = ModelOf(nlohmann::json::parse(task_text));
+  const double model_tolerance = Number("--model-tolerance", v["model-tolerance"]);
+  if (!(model_tolerance > 0.0 && model_tolerance <= 1.0))
+    Die("--model-tolerance must be in (0, 1]");
 
   std::vector<driver::InstalledSpring> fixed;
   if (!v["springs"].empty()) {
@@ -281,7 +343,8 @@ int main(int argc, char** argv) {
   const double pace = Number("--pace", v["pace"]);
   if (pace < 0.0) Die("--pace must be 0 or more");
 
-  SimulatedArm arm(std::move(*parsed.task), fixed, tolerance, options, pace);
+  SimulatedArm arm(std::move(*parsed.task), model, model_tolerance, fixed, tolerance, options,
+                   pace);
   springtune::drivers::DriverOptions driver_options;
   driver_options.server = v["server"];
   driver_options.name = v["name"];

@@ -198,7 +198,7 @@ TEST(DriverClientTest, RefusesSpringsOutOfTolerance) {
   const auto refused = daemon.WaitForType<Refused>(kWait);
   ASSERT_TRUE(refused);
   EXPECT_EQ(refused->As<Refused>()->code, "springs");
-  EXPECT_NE(refused->As<Refused>()->reason.find("joint 0"), std::string::npos)
+  EXPECT_NE(refused->As<Refused>()->reason.find("joint 1 has"), std::string::npos)
       << refused->As<Refused>()->reason;
   EXPECT_EQ(arm.runs, 0);
   EXPECT_EQ(arm.set_springs_calls(), 0);  // a fixed arm is never asked to set them

@@ -44,11 +44,12 @@ TEST(DispatchCheckTest, RefusesAnotherActuatorAsASpringsQuestion) {
 
 TEST(DispatchCheckTest, RefusesAPositionBeyondTheLimitNamingJointAndTime) {
   driver::Dispatch dispatch = TestDispatch("e");
-  dispatch.q[1][4] = 3.2;  // limit 3 rad; sample 4 of 16 per second
+  dispatch.q[1][4] = 3.2;  // limit 3 rad; the 5th sample of 16 per second, of the 2nd joint
   const CheckOutcome outcome = CheckLimits(TestHello(), dispatch);
   EXPECT_EQ(outcome.code, kRefusedLimits);
-  EXPECT_TRUE(Mentions(outcome, "joint 1's position")) << outcome.reason;
-  EXPECT_TRUE(Mentions(outcome, "sample 4 (t = 0.25 s)")) << outcome.reason;
+  // For people, joints and samples count from 1 (issue 15).
+  EXPECT_TRUE(Mentions(outcome, "joint 2's position")) << outcome.reason;
+  EXPECT_TRUE(Mentions(outcome, "sample 5 (t = 0.25 s)")) << outcome.reason;
   EXPECT_TRUE(Mentions(outcome, "above its limit 3")) << outcome.reason;
 }
 
@@ -75,7 +76,7 @@ TEST(DispatchCheckTest, TheSpeedCheckWrapsAroundThePeriod) {
   for (std::size_t i = 0; i < 16; ++i) dispatch.theta[0][i] = 3.5 * static_cast<double>(i) / 15;
   const CheckOutcome outcome = CheckLimits(TestHello(), dispatch);
   EXPECT_EQ(outcome.code, kRefusedLimits);
-  EXPECT_TRUE(Mentions(outcome, "sample 15")) << outcome.reason;
+  EXPECT_TRUE(Mentions(outcome, "sample 16")) << outcome.reason;
 }
 
 TEST(DispatchCheckTest, AReferenceExactlyAtABoundPasses) {
@@ -96,7 +97,7 @@ TEST(DispatchCheckTest, NoLimitsNoLimitChecks) {
 TEST(DispatchCheckTest, RefusesSpringsOutOfToleranceWithTheFigures) {
   const CheckOutcome outcome = CheckSprings(TestHello(), TestDispatch("e", 2, 12.0));
   EXPECT_EQ(outcome.code, kRefusedSprings);
-  EXPECT_TRUE(Mentions(outcome, "joint 0 has K = 10")) << outcome.reason;
+  EXPECT_TRUE(Mentions(outcome, "joint 1 has K = 10")) << outcome.reason;
   EXPECT_TRUE(Mentions(outcome, "wants K = 12")) << outcome.reason;
   EXPECT_TRUE(Mentions(outcome, "16.7 % > tolerance 10 %")) << outcome.reason;
 }
@@ -170,6 +171,34 @@ TEST(DispatchCheckTest, AnAdjustableArmIsSetThenReadBack) {
   const CheckOutcome cannot = arm.CheckDispatch(TestDispatch("e", 2, 40.0));
   EXPECT_EQ(cannot.code, kRefusedSprings);
   EXPECT_TRUE(Mentions(cannot, "could not set")) << cannot.reason;
+}
+
+// Safe dispatch on the arm (issue 15): an arm that announces its model refuses, before anything
+// moves, a dispatch for another robot ("model", the fields named); within the tolerance, or with
+// no model announced, it goes on to the other checks.
+TEST(DispatchCheckTest, AnArmWithAModelRefusesADispatchForAnotherRobot) {
+  driver::Hello hello = TestHello();
+  const driver::Dispatch dispatch = TestDispatch("e");
+  EXPECT_TRUE(CheckModel(hello, dispatch).accepted);  // no model: nothing to compare
+  nlohmann::json model = {{"robot", dispatch.robot}};
+  model["robot"]["links"][1]["length"] = 0.1;
+  hello.model = model;
+  const CheckOutcome outcome = CheckModel(hello, dispatch);
+  EXPECT_FALSE(outcome.accepted);
+  EXPECT_EQ(outcome.code, kRefusedModel);
+  EXPECT_TRUE(Mentions(outcome, "robot/links/1/length (link 2): the arm has 0.1, the job 0.3"))
+      << outcome.reason;
+  // The default CheckDispatch makes it, before springs are set.
+  TestArm arm(hello);
+  arm.can_set_springs = true;
+  const CheckOutcome composed = arm.CheckDispatch(dispatch);
+  EXPECT_EQ(composed.code, kRefusedModel) << composed.reason;
+  // Within the tolerance (1 % against 2 %) the dispatch is the arm's.
+  model["robot"]["links"][1]["length"] = 0.303;
+  hello.model = model;
+  EXPECT_TRUE(CheckModel(hello, dispatch).accepted);
+  hello.model_tolerance = 0.005;
+  EXPECT_FALSE(CheckModel(hello, dispatch).accepted);
 }
 
 }  // namespace

@@ -21,6 +21,7 @@ ExecutionReport ExecutionReport::Failed(std::string reason) {
 CheckOutcome Arm::CheckDispatch(const proto::driver::Dispatch& dispatch) {
   const proto::driver::Hello self = Describe();
   if (CheckOutcome joints = CheckJoints(self, dispatch); !joints.accepted) return joints;
+  if (CheckOutcome model = CheckModel(self, dispatch); !model.accepted) return model;
   if (CheckOutcome limits = CheckLimits(self, dispatch); !limits.accepted) return limits;
   if (!self.adjustable_springs) return CheckSprings(self, dispatch);
 

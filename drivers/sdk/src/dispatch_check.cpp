@@ -7,6 +7,8 @@
 #include <sstream>
 #include <utility>
 
+#include "springtune/proto/model_check.hpp"
+
 namespace springtune::drivers {
 namespace {
 
@@ -42,7 +44,7 @@ CheckOutcome CheckRange(const std::vector<double>& samples, double low, double h
     const bool above = value > high + Slack(high, tolerances);
     if (!below && !above) continue;
     std::ostringstream out;
-    out << what << " reaches " << value << " " << unit << " at sample " << i;
+    out << what << " reaches " << value << " " << unit << " at sample " << i + 1;
     if (rate_hz > 0.0) out << " (t = " << static_cast<double>(i) / rate_hz << " s)";
     out << ", " << (below ? "below its limit " : "above its limit ") << (below ? low : high) << " "
         << unit;
@@ -99,12 +101,21 @@ CheckOutcome CheckJoints(const Hello& arm, const Dispatch& dispatch) {
   return CheckOutcome::Accept();
 }
 
+CheckOutcome CheckModel(const Hello& arm, const Dispatch& dispatch) {
+  if (arm.model.is_null()) return CheckOutcome::Accept();
+  const std::vector<std::string> differences = proto::ModelDifferences(
+      arm.model, dispatch.robot, dispatch.motor_inertia, dispatch.motors, arm.model_tolerance);
+  if (differences.empty()) return CheckOutcome::Accept();
+  return CheckOutcome::Refuse(kRefusedModel,
+                              proto::DescribeModelDifferences(differences, arm.model_tolerance));
+}
+
 CheckOutcome CheckLimits(const Hello& arm, const Dispatch& dispatch,
                          const CheckTolerances& tolerances) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < arm.limits.size(); ++j) {
     const proto::driver::JointLimits& limits = arm.limits[j];
-    const std::string joint = "joint " + std::to_string(j);
+    const std::string joint = "joint " + std::to_string(j + 1);
 
     // The link's position: q_d where the dispatch has it, else θ_d (equal for a PEA).
     const std::vector<std::vector<double>>& position =
@@ -150,8 +161,8 @@ CheckOutcome CheckSprings(const Hello& arm, const Dispatch& dispatch,
     mismatch[j] = StiffnessMismatch(installed, wanted);
     if (!(mismatch[j] <= arm.spring_tolerance)) {
       std::ostringstream out;
-      out << "joint " << j << " has " << Describe(installed) << " installed, the dispatch wants "
-          << Describe(wanted);
+      out << "joint " << j + 1 << " has " << Describe(installed)
+          << " installed, the dispatch wants " << Describe(wanted);
       if (std::isfinite(mismatch[j])) {
         out << " (mismatch " << Percent(mismatch[j]) << " > tolerance "
             << Percent(arm.spring_tolerance) << ")";
@@ -163,7 +174,7 @@ CheckOutcome CheckSprings(const Hello& arm, const Dispatch& dispatch,
           std::abs(installed.preload.value_or(0.0) - wanted.preload.value_or(0.0));
       if (!(preload_gap <= tolerances.preload)) {
         std::ostringstream out;
-        out << "joint " << j << "'s spring preload is " << installed.preload.value_or(0.0)
+        out << "joint " << j + 1 << "'s spring preload is " << installed.preload.value_or(0.0)
             << " rad, the dispatch wants " << wanted.preload.value_or(0.0) << " rad (off by "
             << preload_gap << " rad > " << tolerances.preload << " rad)";
         return CheckOutcome::Refuse(kRefusedSprings, out.str());

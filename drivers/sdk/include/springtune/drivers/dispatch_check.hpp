@@ -11,6 +11,8 @@
 // without a parallel spring) matches only 0. PEA preloads are compared absolutely, within
 // CheckTolerances::preload rad (the hello has no field for it).
 //
+// Joints and samples are counted from 1 in the reasons (they are for people).
+//
 // Limits: the link reference q_d within [position_min, position_max]; the feed-forward torque
 // |τ| within `torque`; the motor speed |θ̇_d|, by the periodic forward difference at the
 // reference's rate (what the arm will command streaming it), within `speed`.
@@ -27,6 +29,7 @@ namespace springtune::drivers {
 inline constexpr const char* kRefusedJointCount = "joint_count";
 inline constexpr const char* kRefusedSprings = "springs";
 inline constexpr const char* kRefusedLimits = "limits";
+inline constexpr const char* kRefusedModel = "model";
 inline constexpr const char* kRefusedBusy = "busy";
 inline constexpr const char* kRefusedInvalid = "invalid";
 
@@ -50,6 +53,11 @@ struct CheckTolerances {
 
 // The dispatch has as many joints as the arm (θ, q, τ and springs), and its actuator type.
 CheckOutcome CheckJoints(const proto::driver::Hello& arm, const proto::driver::Dispatch& dispatch);
+
+// The dispatch's robot (and motors) against the model the arm announces (hello.model), within
+// hello.model_tolerance per parameter (proto/model_check.hpp); nothing to check without one.
+// The daemon checks the same before it sends; this is the arm's own last line.
+CheckOutcome CheckModel(const proto::driver::Hello& arm, const proto::driver::Dispatch& dispatch);
 
 // The reference within the arm's limits (nothing to check when the hello has none).
 CheckOutcome CheckLimits(const proto::driver::Hello& arm, const proto::driver::Dispatch& dispatch,
