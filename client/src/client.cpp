@@ -285,14 +285,36 @@ Outcome<json> Client::OpenApi() {
   return impl_->Call(impl_->MakeRequest(http::verb::get, "/v1/openapi.json"), true);
 }
 
+Outcome<std::string> Client::GetTask(std::string_view id) {
+  if (id.empty()) return Invalid("the job id is empty");
+  const detail::Request request =
+      impl_->MakeRequest(http::verb::get, "/v1/jobs/" + PercentEncode(id) + "/task");
+  Outcome<detail::Answer> answer = impl_->Send(request, true);
+  if (!answer) return answer.error();
+  return std::move(answer->body);
+}
+
+Outcome<json> Client::Executions(std::string_view job) {
+  if (job.empty()) return Invalid("the job id is empty");
+  return impl_->Call(
+      impl_->MakeRequest(http::verb::get, "/v1/jobs/" + PercentEncode(job) + "/executions"), true);
+}
+
 Outcome<json> Client::Dispatch(std::string_view job, std::string_view driver, int cycles) {
+  return Dispatch(job, driver, cycles, json());
+}
+
+Outcome<json> Client::Dispatch(std::string_view job, std::string_view driver, int cycles,
+                               const json& springs) {
   if (job.empty()) return Invalid("the job id is empty");
   if (driver.empty()) return Invalid("the driver name is empty");
   if (cycles < 1) return Invalid("cycles must be at least 1");
   detail::Request request =
       impl_->MakeRequest(http::verb::post, "/v1/jobs/" + PercentEncode(job) + "/dispatch");
   request.set(http::field::content_type, "application/json");
-  request.body() = json{{"driver", std::string(driver)}, {"cycles", cycles}}.dump();
+  json body = {{"driver", std::string(driver)}, {"cycles", cycles}};
+  if (!springs.is_null()) body["springs"] = springs;
+  request.body() = body.dump();
   request.prepare_payload();
   // Not resent: a second dispatch would run the arm twice.
   Outcome<json> doc = impl_->Call(request, false);

@@ -5,6 +5,8 @@
 
 #include <utility>
 
+#include "springtune/proto/model_check.hpp"
+
 namespace springtune::server {
 namespace {
 
@@ -18,6 +20,20 @@ std::int64_t NowMs() {
 }
 
 // The execution a driver message is about ("" for a heartbeat or hello).
+std::string Text(const json& document) {
+  return document.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+json SpringsList(const std::vector<driver::InstalledSpring>& springs) {
+  json list = json::array();
+  for (const auto& s : springs) {
+    json one = {{"stiffness", s.rigid ? json() : json(s.stiffness)}, {"rigid", s.rigid}};
+    if (s.preload) one["preload"] = *s.preload;
+    list.push_back(one);
+  }
+  return list;
+}
+
 std::string ExecutionOf(const driver::DriverMessage& m) {
   return std::visit(
       [](const auto& v) -> std::string {
@@ -71,13 +87,17 @@ std::optional<driver::Rejected> DriverHub::Register(const driver::Hello& hello,
 }
 
 void DriverHub::EndExecution(Driver& d, ExecutionState state, const std::string& reason,
-                             const std::string& report) {
+                             const json& report) {
   if (d.execution.empty()) return;
-  if (store_.UpdateExecution(d.execution, state, reason, report)) {
+  json record = report.is_object() ? report : json::object();
+  if (const auto it = pending_.find(d.execution); it != pending_.end()) {
+    for (const auto& [key, value] : it->second.record.items()) record[key] = value;
+  }
+  if (store_.UpdateExecution(d.execution, state, reason, Text(record))) {
     spdlog::info("execution {} on {}: {}{}{}", d.execution, d.hello.name, ToString(state),
                  reason.empty() ? "" : ": ", reason);
   }
-  predicted_.erase(d.execution);
+  pending_.erase(d.execution);
   d.execution.clear();
   d.state = "idle";
 }
@@ -97,11 +117,18 @@ void DriverHub::OnMessage(const std::string& name, const driver::DriverMessage& 
   if (const auto* beat = std::get_if<driver::Heartbeat>(&message)) {
     (void)beat;  // liveness only: the daemon's own state of the driver is authoritative
   } else if (std::get_if<driver::Accepted>(&message)) {
-    store_.UpdateExecution(execution, ExecutionState::kRunning, "", "");
+    const auto pending = pending_.find(execution);
+    store_.UpdateExecution(execution, ExecutionState::kRunning, "",
+                           pending == pending_.end() ? "" : Text(pending->second.record));
+    if (pending != pending_.end()) {
+      // An adjustable arm set its springs to the dispatch's; a fixed one runs what it has.
+      if (d.hello.adjustable_springs) d.hello.springs = pending->second.springs;
+      d.spring_set = pending->second.spring_set;
+    }
     d.state = "running";
     spdlog::info("execution {} accepted by {}", execution, name);
   } else if (const auto* refused = std::get_if<driver::Refused>(&message)) {
-    EndExecution(d, ExecutionState::kRefused, refused->code + ": " + refused->reason, "");
+    EndExecution(d, ExecutionState::kRefused, refused->code + ": " + refused->reason, json());
   } else if (const auto* telemetry = std::get_if<driver::Telemetry>(&message)) {
     const auto samples = static_cast<std::int64_t>(telemetry->t.size());
     if (!store_.AppendTelemetry(execution, driver::Serialize(driver::DriverMessage(*telemetry)),
@@ -110,16 +137,15 @@ void DriverHub::OnMessage(const std::string& name, const driver::DriverMessage& 
                     options_.max_telemetry_samples);
     }
   } else if (const auto* report = std::get_if<driver::Report>(&message)) {
-    json doc = {{"cycles", report->cycles},
-                {"measured", report->measured},
-                {"predicted", predicted_.count(execution) ? predicted_[execution] : json()},
-                {"i_rms", report->i_rms},
-                {"tracking_error", report->tracking_error},
-                {"waypoint_distance", report->waypoint_distance}};
-    EndExecution(d, ExecutionState::kCompleted, "",
-                 doc.dump(-1, ' ', false, json::error_handler_t::replace));
+    const json doc = {{"cycles", report->cycles},
+                      {"measured", report->measured},
+                      {"predicted", json()},
+                      {"i_rms", report->i_rms},
+                      {"tracking_error", report->tracking_error},
+                      {"waypoint_distance", report->waypoint_distance}};
+    EndExecution(d, ExecutionState::kCompleted, "", doc);
   } else if (const auto* failed = std::get_if<driver::Failed>(&message)) {
-    EndExecution(d, ExecutionState::kAborted, "the driver failed: " + failed->reason, "");
+    EndExecution(d, ExecutionState::kAborted, "the driver failed: " + failed->reason, json());
   } else {
     spdlog::warn("driver {}: an unexpected {} ignored", name, driver::TypeOf(message));
   }
@@ -131,34 +157,64 @@ void DriverHub::Unregister(const std::string& name, const DriverLink* link,
   const auto it = drivers_.find(name);
   if (it == drivers_.end() || it->second.link.get() != link) return;
   EndExecution(it->second, ExecutionState::kAborted,
-               "the driver disconnected during the run (" + why + ")", "");
+               "the driver disconnected during the run (" + why + ")", json());
   spdlog::info("driver {} disconnected: {}", name, why);
   drivers_.erase(it);
 }
 
-DispatchOutcome DriverHub::Dispatch(const JobRecord& job, const std::string& name, int cycles) {
+DispatchOutcome DriverHub::Dispatch(const JobRecord& job, const std::string& name, int cycles,
+                                    const driver::SpringChoice& springs) {
   const json task = json::parse(job.task, nullptr, false);
   const json result = json::parse(job.result, nullptr, false);
-  auto built = driver::DispatchFromJob(task, result, "", job.id, cycles);
+  // Re-planning for other springs is a solve of the link trajectory: outside the lock.
+  auto built = driver::DispatchFromJob(task, result, "", job.id, cycles, springs);
   if (!built.ok()) {
+    if (built.error->path.rfind("/springs", 0) == 0) {
+      return {400, "", built.error->code, built.error->message, built.error->path};
+    }
     return {409, "", "not_dispatchable",
-            "job " + job.id + " cannot be dispatched: " + built.error->message};
+            "job " + job.id + " cannot be dispatched: " + built.error->message, ""};
   }
   std::lock_guard<std::mutex> lock(mutex_);
   const auto it = drivers_.find(name);
-  if (it == drivers_.end()) return {404, "", "not_found", "no driver \"" + name + "\" connected"};
+  if (it == drivers_.end())
+    return {404, "", "not_found", "no driver \"" + name + "\" connected", ""};
   Driver& d = it->second;
+  // Safe dispatch: a reference computed for one robot must not move another. Another joint
+  // count is the driver's to refuse ("joint_count"), as it always was.
+  const bool same_joints = built.message->theta.size() == static_cast<std::size_t>(d.hello.joints);
+  if (!d.hello.model.is_null() && same_joints) {
+    const std::vector<std::string> differences =
+        proto::ModelDifferences(d.hello.model, built.message->robot, built.message->motor_inertia,
+                                built.message->motors, d.hello.model_tolerance);
+    if (!differences.empty()) {
+      spdlog::warn("job {} not dispatched to {}: {} model difference(s)", job.id, name,
+                   differences.size());
+      return {409, "", "model",
+              "job " + job.id + " cannot run on driver \"" + name +
+                  "\": " + proto::DescribeModelDifferences(differences, d.hello.model_tolerance),
+              ""};
+    }
+  }
   if (!d.execution.empty()) {
-    return {409, "", "busy", "driver \"" + name + "\" is running execution " + d.execution};
+    return {409, "", "busy", "driver \"" + name + "\" is running execution " + d.execution, ""};
   }
   const ExecutionRecord e = store_.CreateExecution(job.id, name, cycles);
   built.message->execution = e.id;
-  predicted_[e.id] = built.message->predicted;
+  Pending pending;
+  pending.springs = built.message->springs;
+  pending.spring_set = built.message->spring_set;
+  pending.record = {
+      {"springs",
+       {{"set", built.message->spring_set}, {"springs", SpringsList(built.message->springs)}}},
+      {"predicted", built.message->predicted}};
+  store_.UpdateExecution(e.id, ExecutionState::kDispatched, "", Text(pending.record));
+  pending_[e.id] = std::move(pending);
   d.execution = e.id;
   d.executions += 1;
   d.link->Send(driver::Serialize(driver::DaemonMessage(*built.message)));
   spdlog::info("execution {}: job {} dispatched to {} for {} cycle(s)", e.id, job.id, name, cycles);
-  return {202, e.id, "", ""};
+  return {202, e.id, "", "", ""};
 }
 
 bool DriverHub::Abort(const std::string& execution, const std::string& reason) {
@@ -166,7 +222,7 @@ bool DriverHub::Abort(const std::string& execution, const std::string& reason) {
   for (auto& [name, d] : drivers_) {
     if (d.execution == execution) {
       d.link->Send(driver::Serialize(driver::DaemonMessage(driver::Abort{execution, reason})));
-      EndExecution(d, ExecutionState::kAborted, reason, "");
+      EndExecution(d, ExecutionState::kAborted, reason, json());
       return true;
     }
   }
@@ -177,12 +233,7 @@ json DriverHub::List() const {
   std::lock_guard<std::mutex> lock(mutex_);
   json list = json::array();
   for (const auto& [name, d] : drivers_) {
-    json springs = json::array();
-    for (const auto& s : d.hello.springs) {
-      json one = {{"stiffness", s.rigid ? json() : json(s.stiffness)}, {"rigid", s.rigid}};
-      if (s.preload) one["preload"] = *s.preload;
-      springs.push_back(one);
-    }
+    const json springs = SpringsList(d.hello.springs);
     json entry = {{"name", name},
                   {"joints", d.hello.joints},
                   {"actuator", d.hello.actuator},
@@ -194,6 +245,20 @@ json DriverHub::List() const {
                   {"connected_ms", d.connected_ms},
                   {"executions", d.executions}};
     if (!d.execution.empty()) entry["execution"] = d.execution;
+    if (!d.spring_set.empty()) entry["spring_set"] = d.spring_set;
+    entry["model"] = !d.hello.model.is_null();
+    if (!d.hello.limits.empty()) {
+      json limits = json::array();
+      for (const auto& l : d.hello.limits) {
+        json one = json::object();
+        if (l.position_min) one["position_min"] = *l.position_min;
+        if (l.position_max) one["position_max"] = *l.position_max;
+        if (l.torque) one["torque"] = *l.torque;
+        if (l.speed) one["speed"] = *l.speed;
+        limits.push_back(one);
+      }
+      entry["limits"] = limits;
+    }
     list.push_back(entry);
   }
   return list;
@@ -214,7 +279,7 @@ void DriverHub::Watchdog() {
     for (auto it = drivers_.begin(); it != drivers_.end();) {
       if (now - it->second.last_seen > allowed) {
         EndExecution(it->second, ExecutionState::kAborted,
-                     "the driver missed its heartbeats during the run", "");
+                     "the driver missed its heartbeats during the run", json());
         spdlog::warn("driver {} dropped: no heartbeat for {} intervals", it->first,
                      options_.missed_heartbeats);
         it->second.link->Close("missed heartbeats");

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "springtune/proto/driver_protocol.hpp"
 #include "springtune/proto/error.hpp"
 #include "springtune/proto/openapi.hpp"
 #include "springtune/proto/task.hpp"
@@ -77,6 +78,8 @@ std::string JobDocumentText(const JobRecord& job) {
   if (job.started_ms) doc["started_ms"] = job.started_ms;
   if (job.finished_ms) doc["finished_ms"] = job.finished_ms;
   if (job.state == JobState::kFailed) doc["error"] = ErrorOf(job);
+  // The task document as submitted is one GET away (it may carry a large URDF).
+  doc["task_url"] = "/v1/jobs/" + job.id + "/task";
   std::string text = doc.dump(-1, ' ', false, json::error_handler_t::replace);
   text.pop_back();  // the closing brace
   text += ",\"progress\":";
@@ -87,6 +90,30 @@ std::string JobDocumentText(const JobRecord& job) {
   }
   text += '}';
   return text;
+}
+
+json ExecutionDocument(const ExecutionRecord& e) {
+  json doc = {{"id", e.id},
+              {"job", e.job},
+              {"driver", e.driver},
+              {"status", ToString(e.state)},
+              {"cycles", e.cycles},
+              {"reason", e.reason},
+              {"created_ms", e.created_ms},
+              {"telemetry_samples", e.telemetry_samples}};
+  if (e.finished_ms) doc["finished_ms"] = e.finished_ms;
+  // The stored record holds the springs and predictions from the dispatch on, and the driver's
+  // figures once it reported (records of older daemons: the report alone).
+  json record = e.report.empty() ? json() : json::parse(e.report, nullptr, false);
+  if (record.is_object() && record.contains("springs")) {
+    doc["springs"] = record["springs"];
+    record.erase("springs");
+  } else {
+    doc["springs"] = {{"set", "optimal"}};
+  }
+  if (record.is_object() && record.contains("predicted")) doc["predicted"] = record["predicted"];
+  doc["report"] = record.is_object() && record.contains("measured") ? record : json();
+  return doc;
 }
 
 // "/v1/jobs?limit=5&before=x" -> ("/v1/jobs", {limit: 5, before: x}). No percent-decoding:
@@ -263,9 +290,11 @@ HttpResponse Router::Route(const HttpRequest& request) {
   const std::size_t slash = under_job ? path.find('/', prefix.size()) : std::string::npos;
   const bool job = under_job && slash == std::string::npos;
   const bool events = under_job && slash != std::string::npos && path.substr(slash) == "/events";
-  const bool dispatch =
-      under_job && slash != std::string::npos && path.substr(slash) == "/dispatch";
-  if (!jobs && !job && !events && !dispatch) {
+  const std::string tail = under_job && slash != std::string::npos ? path.substr(slash) : "";
+  const bool dispatch = tail == "/dispatch";
+  const bool task = tail == "/task";
+  const bool executions = tail == "/executions";
+  if (!jobs && !job && !events && !dispatch && !task && !executions) {
     return ErrorResponse(404, "not_found", "no such resource: " + path);
   }
 
@@ -278,6 +307,10 @@ HttpResponse Router::Route(const HttpRequest& request) {
   if (dispatch) {
     if (request.method != "POST") return not_allowed("POST");
     return DispatchJob(id, request);
+  }
+  if (task || executions) {
+    if (request.method != "GET") return not_allowed("GET");
+    return task ? GetTask(id) : ListExecutions(id);
   }
   if (events) {
     if (request.method != "GET") return not_allowed("GET");
@@ -297,13 +330,15 @@ HttpResponse Router::DispatchJob(const std::string& id, const HttpRequest& reque
   }
   const json body = json::parse(request.body, nullptr, false);
   if (body.is_discarded() || !body.is_object()) {
-    return ErrorResponse(400, "parse_error",
-                         "the body must be a JSON object {\"driver\": NAME, \"cycles\": N}");
+    return ErrorResponse(
+        400, "parse_error",
+        "the body must be a JSON object {\"driver\": NAME, \"cycles\": N, \"springs\": S}");
   }
   for (const auto& [key, value] : body.items()) {
-    if (key != "driver" && key != "cycles") {
+    if (key != "driver" && key != "cycles" && key != "springs") {
       return ErrorResponse(400, "unknown_field",
-                           "/" + key + ": unknown field (allowed: driver, cycles)", "/" + key);
+                           "/" + key + ": unknown field (allowed: driver, cycles, springs)",
+                           "/" + key);
     }
   }
   if (!body.contains("driver")) {
@@ -321,6 +356,12 @@ HttpResponse Router::DispatchJob(const std::string& id, const HttpRequest& reque
     }
     cycles = c.get<int>();
   }
+  proto::driver::SpringChoice springs;
+  if (body.contains("springs")) {
+    const auto choice = proto::driver::ReadSpringChoice(body["springs"]);
+    if (!choice.ok()) return Json(400, proto::ErrorDocument(*choice.error));
+    springs = *choice.message;
+  }
   const auto job = store_.Get(id);
   if (!job) return ErrorResponse(404, "not_found", "no job " + id);
   if (job->state != JobState::kSucceeded) {
@@ -328,8 +369,8 @@ HttpResponse Router::DispatchJob(const std::string& id, const HttpRequest& reque
                          "job " + id + " is " + ToString(job->state) +
                              ": only a succeeded job has a motor reference to run");
   }
-  const DispatchOutcome out = config_.drivers->Dispatch(*job, body["driver"], cycles);
-  if (out.status != 202) return ErrorResponse(out.status, out.code, out.message);
+  const DispatchOutcome out = config_.drivers->Dispatch(*job, body["driver"], cycles, springs);
+  if (out.status != 202) return ErrorResponse(out.status, out.code, out.message, out.path);
   HttpResponse r = Json(202, {{"execution", out.execution}, {"status", "dispatched"}});
   r.headers.emplace_back("Location", "/v1/executions/" + out.execution);
   return r;
@@ -340,16 +381,14 @@ HttpResponse Router::GetExecution(const std::string& id, bool telemetry) {
   if (!e) return ErrorResponse(404, "not_found", "no execution " + id);
   if (telemetry) {
     // The stored batches joined into one series per signal.
-    json merged = {{"execution", id},
-                   {"t", json::array()},
-                   {"q", json::array()},
-                   {"theta", json::array()},
-                   {"current", json::array()}};
+    constexpr const char* kSeries[] = {"q", "theta", "current", "q_d", "theta_d", "tau_d", "tau"};
+    json merged = {{"execution", id}, {"t", json::array()}};
+    for (const char* key : kSeries) merged[key] = json::array();
     for (const std::string& text : store_.Telemetry(id)) {
       const json batch = json::parse(text, nullptr, false);
       if (!batch.is_object()) continue;
       for (const auto& v : batch.value("t", json::array())) merged["t"].push_back(v);
-      for (const char* key : {"q", "theta", "current"}) {
+      for (const char* key : kSeries) {
         json& series = merged[key];
         const json joints = batch.value(key, json::array());
         for (std::size_t j = 0; j < joints.size(); ++j) {
@@ -360,17 +399,25 @@ HttpResponse Router::GetExecution(const std::string& id, bool telemetry) {
     }
     return Json(200, merged);
   }
-  json doc = {{"id", e->id},
-              {"job", e->job},
-              {"driver", e->driver},
-              {"status", ToString(e->state)},
-              {"cycles", e->cycles},
-              {"reason", e->reason},
-              {"created_ms", e->created_ms},
-              {"telemetry_samples", e->telemetry_samples}};
-  if (e->finished_ms) doc["finished_ms"] = e->finished_ms;
-  doc["report"] = e->report.empty() ? json() : json::parse(e->report, nullptr, false);
-  return Json(200, doc);
+  return Json(200, ExecutionDocument(*e));
+}
+
+HttpResponse Router::GetTask(const std::string& id) {
+  const auto job = store_.Get(id);
+  if (!job) return ErrorResponse(404, "not_found", "no job " + id);
+  HttpResponse r;
+  r.body = job->task;  // byte for byte as submitted
+  return r;
+}
+
+HttpResponse Router::ListExecutions(const std::string& id) {
+  if (!store_.Get(id)) return ErrorResponse(404, "not_found", "no job " + id);
+  std::vector<ExecutionRecord> list = store_.ExecutionsOf(id);
+  json executions = json::array();
+  for (auto it = list.rbegin(); it != list.rend(); ++it) {
+    executions.push_back(ExecutionDocument(*it));
+  }
+  return Json(200, {{"job", id}, {"executions", executions}});
 }
 
 std::optional<std::string> Router::StateEventOf(const std::string& id) {
@@ -478,7 +525,10 @@ HttpResponse Router::GetJob(const std::string& id) {
   if (job->state == JobState::kSucceeded) {
     json executions = json::array();
     for (const ExecutionRecord& e : store_.ExecutionsOf(id)) {
-      executions.push_back({{"id", e.id}, {"driver", e.driver}, {"status", ToString(e.state)}});
+      executions.push_back({{"id", e.id},
+                            {"driver", e.driver},
+                            {"status", ToString(e.state)},
+                            {"springs", ExecutionDocument(e)["springs"].value("set", "optimal")}});
     }
     r.body.pop_back();
     r.body += ",\"executions\":" + executions.dump() + "}";

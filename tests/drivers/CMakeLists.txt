@@ -20,6 +20,15 @@ target_compile_definitions(drivers_e2e_test PRIVATE
   SPRINGTUNED="$<TARGET_FILE:springtuned>" SPRINGTUNE_SIM_ARM="$<TARGET_FILE:springtune-sim-arm>")
 add_dependencies(drivers_e2e_test springtuned springtune-worker springtune-sim-arm)
 
+# The lab's loop made safe and complete (issue 15): model refusals, Table IV from one job,
+# limits, the springs a run set, telemetry references, the task read back.
+springtune_add_test(drivers_lab_loop_test SOURCES lab_loop_e2e_test.cpp
+  LIBS springtune::client springtune::proto)
+target_include_directories(drivers_lab_loop_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
+target_compile_definitions(drivers_lab_loop_test PRIVATE
+  SPRINGTUNED="$<TARGET_FILE:springtuned>" SPRINGTUNE_SIM_ARM="$<TARGET_FILE:springtune-sim-arm>")
+add_dependencies(drivers_lab_loop_test springtuned springtune-worker springtune-sim-arm)
+
 # The CLI's arm commands (drivers, dispatch, execution) against the real daemon and sim arm.
 springtune_add_test(drivers_cli_dispatch_test SOURCES cli_dispatch_test.cpp
   LIBS nlohmann_json::nlohmann_json)

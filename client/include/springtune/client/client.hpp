@@ -122,6 +122,14 @@ class Client {
   // Arm drivers (issue 5). POST /v1/jobs/{id}/dispatch: {"execution", "status": "dispatched"};
   // 409 when the job has not succeeded or the driver is busy, 404 for an unknown driver.
   Outcome<nlohmann::json> Dispatch(std::string_view job, std::string_view driver, int cycles);
+  // The same with the springs to run ("optimal", "rigid", "stiffness_min", "stiffness_max",
+  // "catalogue", or an array of them; null: the daemon's default, the optimal ones).
+  Outcome<nlohmann::json> Dispatch(std::string_view job, std::string_view driver, int cycles,
+                                   const nlohmann::json& springs);
+  // GET /v1/jobs/{id}/task: the task document as submitted, byte for byte.
+  Outcome<std::string> GetTask(std::string_view id);
+  // GET /v1/jobs/{id}/executions: {"job", "executions": [...]}, newest first.
+  Outcome<nlohmann::json> Executions(std::string_view job);
   // GET /v1/executions/{id}: the execution document (status, reason, report).
   Outcome<nlohmann::json> GetExecution(std::string_view id);
   // GET /v1/executions/{id}/telemetry: {"t", "q", "theta", "current"}.

@@ -43,6 +43,7 @@ struct DispatchOutcome {
   int status = 202;
   std::string execution;
   std::string code, message;
+  std::string path;  // the body's field to blame (400)
 };
 
 class DriverHub {
@@ -62,17 +63,23 @@ class DriverHub {
   // The connection of `name` ended (only if `link` is still its connection).
   void Unregister(const std::string& name, const DriverLink* link, const std::string& why);
 
-  DispatchOutcome Dispatch(const JobRecord& job, const std::string& driver, int cycles);
+  // The job's reference for `springs` (the optimal ones by default) sent to `driver`: 202; 404
+  // no such driver; 409 busy, not dispatchable, or the arm's announced model is not the job's
+  // robot (code "model", the differing fields named); 400 springs the job cannot have.
+  DispatchOutcome Dispatch(const JobRecord& job, const std::string& driver, int cycles,
+                           const proto::driver::SpringChoice& springs = {});
   // Asks the driver running `execution` to stop; false when no driver is running it.
   bool Abort(const std::string& execution, const std::string& reason);
 
-  // GET /v1/drivers: [{"name", "joints", "actuator", "state", ...}].
+  // GET /v1/drivers: [{"name", "joints", "actuator", "state", "springs", ...}]; an adjustable
+  // arm's springs are those the last accepted dispatch set.
   nlohmann::json List() const;
   std::size_t size() const;
 
  private:
   struct Driver {
-    proto::driver::Hello hello;
+    proto::driver::Hello hello;  // springs: as set by the last accepted dispatch, if adjustable
+    std::string spring_set;      // of the last accepted dispatch
     std::shared_ptr<DriverLink> link;
     std::string state = "idle";  // idle | running
     std::string execution;       // dispatched or running
@@ -81,14 +88,22 @@ class DriverHub {
     int executions = 0;
   };
   void Watchdog();
+  // What the hub keeps of a dispatched execution until it ends.
+  struct Pending {
+    nlohmann::json record;  // {"springs": {...}, "predicted": {...}}: stored with every update
+    std::vector<proto::driver::InstalledSpring> springs;
+    std::string spring_set;
+  };
+  // Ends the driver's execution; `report` (the driver's figures, or null) is merged into the
+  // pending record before it is stored.
   void EndExecution(Driver& driver, ExecutionState state, const std::string& reason,
-                    const std::string& report);
+                    const nlohmann::json& report);
 
   JobStore& store_;
   DriverHubOptions options_;
   mutable std::mutex mutex_;
   std::map<std::string, Driver> drivers_;
-  std::map<std::string, nlohmann::json> predicted_;  // execution -> predicted indices
+  std::map<std::string, Pending> pending_;  // by execution
   bool stopping_ = false;
   std::condition_variable stop_;
   std::thread watchdog_;

@@ -103,6 +103,8 @@ class Router {
   HttpResponse Health();
   HttpResponse DispatchJob(const std::string& id, const HttpRequest& request);
   HttpResponse GetExecution(const std::string& id, bool telemetry);
+  HttpResponse GetTask(const std::string& id);
+  HttpResponse ListExecutions(const std::string& id);
   HttpResponse WhoAmI(const HttpRequest& request) const;
   HttpResponse ServeAsset(const HttpRequest& request, const std::string& path) const;
   // 401/403 as an error response, or nothing when the request may go on.
