@@ -42,6 +42,7 @@ add_library(springtune_proto
   src/task.cpp
   src/driver_protocol.cpp
   src/model_check.cpp
+  src/plausibility.cpp
   src/spring_choice.cpp
   src/result.cpp
   src/solve.cpp

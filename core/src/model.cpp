@@ -68,7 +68,7 @@ void Actuation::Validate(int dof) const {
                                                       std::to_string(joints.size()));
   for (std::size_t j = 0; j < joints.size(); ++j) {
     const JointActuator& a = joints[j];
-    const std::string at = "joint " + std::to_string(j) + ": ";
+    const std::string at = "joint " + std::to_string(j + 1) + ": ";  // for people: from 1
     Require(NonNegative(a.motor_inertia), at + "motor_inertia must be >= 0");
     Require(std::isfinite(a.k_min), at + "stiffness min must be finite");
     if (type == ActuatorType::kSea) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "json_reader.hpp"
+#include "plausibility.hpp"
 
 namespace springtune::proto {
 namespace {
@@ -209,7 +210,11 @@ json ResultDocument(const Task& task, const StiffnessSolution& solution,
   doc["index"] = ToString(task.index);
   doc["actuator"] = ToString(task.actuation.type);
   doc["joint_names"] = task.robot.joint_names();
-  doc["warnings"] = task.warnings;
+  json warnings = task.warnings;
+  for (const std::string& w : detail::SolutionWarnings(task, solution, samples)) {
+    warnings.push_back(w);
+  }
+  doc["warnings"] = std::move(warnings);
   doc["stiffness"] = Stiffnesses(solution.springs);
   doc["preload"] = pea ? Preloads(solution.springs) : json(nullptr);
   doc["indices"] = IndicesDocument(solution.indices);

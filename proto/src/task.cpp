@@ -20,6 +20,7 @@
 
 #include "json_reader.hpp"
 #include "json_text.hpp"
+#include "plausibility.hpp"
 #include "springtune/core/dynamics.hpp"
 #include "springtune/core/kinematics.hpp"
 #include "urdf_robot.hpp"
@@ -782,6 +783,8 @@ Task ParseDocument(const json& document) {
   }
   const std::string options = task.stiffness_options.Validate();
   if (!options.empty()) Fail("invalid_value", "/integration", "/integration: " + options);
+  for (std::string& warning : detail::TaskWarnings(task))
+    task.warnings.push_back(std::move(warning));
   return task;
 }
 

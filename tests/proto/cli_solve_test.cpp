@@ -435,4 +435,40 @@ TEST(CliSolveTest, BadUsageExitsTwoWithUsageOnStderr) {
   }
 }
 
+// Finding 8: a Fourier trajectory in degrees, and a robot in grams and millimetres, solve (exit
+// 0) with warnings that name the likely slip; joints and links counted from 1.
+TEST(CliSolveTest, DegreesGramsAndMillimetresAreWarned) {
+  json degrees = Example("table2_sea_j1.json");
+  degrees["trajectory"]["fourier"]["joints"][0] = {
+      {"offset", 30.0}, {"cos", json::array({45.0})}, {"sin", json::array({0.0})}};
+  const TempFile degrees_file(degrees.dump());
+  const Outcome d = Springtune("solve " + Quote(degrees_file.path()));
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  const json dw = ParseOrFail(d.out)["warnings"];
+  ASSERT_FALSE(dw.empty());
+  EXPECT_NE(dw[0].get<std::string>().find("joint 1"), std::string::npos) << dw;
+  EXPECT_NE(dw.dump().find("degrees?"), std::string::npos) << dw;
+  EXPECT_EQ(dw.dump().find("joint 2 reaches"), std::string::npos) << dw;  // joint 2 is in rad
+
+  json grams = Example("table2_sea_j1.json");
+  for (auto& link : grams["robot"]["links"]) {
+    link["length"] = link["length"].get<double>() * 1000.0;
+    link["mass"] = link["mass"].get<double>() * 1000.0 + 600.0;
+    link["com"] = link["com"].get<double>() * 1000.0;
+  }
+  const TempFile grams_file(grams.dump());
+  const Outcome g = Springtune("solve " + Quote(grams_file.path()));
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  const std::string gw = ParseOrFail(g.out)["warnings"].dump();
+  EXPECT_NE(gw.find("link 1: length 100 m"), std::string::npos) << gw;
+  EXPECT_NE(gw.find("millimetres?"), std::string::npos) << gw;
+  EXPECT_NE(gw.find("grams?"), std::string::npos) << gw;
+  EXPECT_NE(gw.find("link 2"), std::string::npos) << gw;
+  // The examples themselves are plausible: no unit warnings.
+  const Outcome plain = Springtune(
+      "solve " + Quote(std::string(SPRINGTUNE_SOURCE_DIR) + "/examples/table2_sea_j1.json"));
+  const std::string pw = ParseOrFail(plain.out)["warnings"].dump();
+  EXPECT_EQ(pw.find("?"), std::string::npos) << pw;
+}
+
 }  // namespace
