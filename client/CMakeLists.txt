@@ -24,6 +24,7 @@ add_library(springtune_cli STATIC
   src/solve_command.cpp
   src/remote_commands.cpp
   src/progress_display.cpp
+  src/output_format.cpp
 )
 target_include_directories(springtune_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(springtune_cli PUBLIC springtune::proto springtune::client Threads::Threads)

@@ -72,10 +72,36 @@ int ReportCancelled(std::ostream& err, const std::string& id) {
   return ReportError(err, kExitFailed, "cancelled", "job " + id + " was cancelled");
 }
 
+OutputFormat FormatOf(const RemoteArgs& args, const RemoteIo& io) {
+  return args.format.value_or(io.out_is_terminal ? OutputFormat::kSummary : OutputFormat::kJson);
+}
+
+// A document in the chosen format: JSON as it is, else the summary or CSV of its kind.
+void PrintAs(const RemoteIo& io, OutputFormat format, const json& doc,
+             std::string (*summary)(const json&), std::string (*csv)(const json&)) {
+  if (format == OutputFormat::kJson || (format == OutputFormat::kSummary && summary == nullptr) ||
+      (format == OutputFormat::kCsv && csv == nullptr)) {
+    Print(io.out, doc);
+    return;
+  }
+  io.out << (format == OutputFormat::kSummary ? summary(doc) : csv(doc));
+  io.out.flush();
+}
+
+// Table IV from one job: measured against predicted per spring set.
+std::string ExecutionsSummary(const json& doc) {
+  std::string out;
+  for (const json& e : doc.value("executions", json::array())) {
+    out += ExecutionSummary(e) + "\n";
+  }
+  return out.empty() ? "no executions\n" : out;
+}
+
 // What `result` and `submit --wait` print for a job.
-int ReportResult(const JobResult& job, const std::string& id, const RemoteIo& io) {
+int ReportResult(const JobResult& job, const std::string& id, const RemoteIo& io,
+                 OutputFormat format = OutputFormat::kJson) {
   if (job.status == "succeeded") {
-    Print(io.out, job.result);
+    PrintAs(io, format, job.result, ResultSummary, TrajectoryCsv);
     return kExitOk;
   }
   if (job.status == "failed") return ReportFailedJob(io.err, job.error, id);
@@ -130,7 +156,7 @@ int Submit(Client& client, const RemoteArgs& args, const RemoteIo& io) {
   if (!last) return Report(io.err, last.error());
   const Outcome<JobResult> result = client.Result(job->id);
   if (!result) return Report(io.err, result.error());
-  return ReportResult(*result, job->id, io);
+  return ReportResult(*result, job->id, io, FormatOf(args, io));
 }
 
 int Watch(Client& client, const RemoteArgs& args, const RemoteIo& io) {
@@ -164,7 +190,15 @@ std::optional<RemoteArgs> Fail(std::string* why, std::string message) {
 bool IsRemoteCommand(std::string_view command) {
   return command == "submit" || command == "status" || command == "result" || command == "cancel" ||
          command == "list" || command == "watch" || command == "health" || command == "dispatch" ||
-         command == "execution" || command == "drivers";
+         command == "execution" || command == "drivers" || command == "telemetry" ||
+         command == "task" || command == "executions";
+}
+
+const std::vector<std::string>& CommandNames() {
+  static const std::vector<std::string> names = {
+      "solve",  "help",    "submit",   "status",    "result",     "cancel",    "list", "watch",
+      "health", "drivers", "dispatch", "execution", "executions", "telemetry", "task"};
+  return names;
 }
 
 std::optional<RemoteArgs> ParseRemoteArgs(const std::vector<std::string>& args,
@@ -198,9 +232,18 @@ std::optional<RemoteArgs> ParseRemoteArgs(const std::vector<std::string>& args,
       value = args[++i];
       return true;
     };
+    if (name == "--csv" && command == "telemetry") {
+      parsed.format = OutputFormat::kCsv;
+      continue;
+    }
     const bool flag = name == "--wait" && (command == "submit" || command == "dispatch");
+    const bool formatted = command == "result" || command == "list" || command == "execution" ||
+                           command == "executions" || command == "telemetry" ||
+                           command == "submit" || command == "dispatch";
     const bool valued = name == "--server" || name == "--token" ||
-                        ((name == "--driver" || name == "--cycles") && command == "dispatch") ||
+                        (name == "--format" && formatted) ||
+                        ((name == "--driver" || name == "--cycles" || name == "--springs") &&
+                         command == "dispatch") ||
                         (name == "--idempotency-key" && command == "submit") ||
                         ((name == "--limit" || name == "--before") && command == "list");
     if (flag) {
@@ -223,6 +266,14 @@ std::optional<RemoteArgs> ParseRemoteArgs(const std::vector<std::string>& args,
     } else if (name == "--idempotency-key") {
       if (value->empty()) return Fail(why, "--idempotency-key needs a non-empty key");
       parsed.idempotency_key = *value;
+    } else if (name == "--format") {
+      parsed.format = ParseOutputFormat(*value);
+      if (!parsed.format) {
+        return Fail(why, "--format needs json, summary or csv, got \"" + *value + "\"");
+      }
+    } else if (name == "--springs") {
+      if (value->empty()) return Fail(why, "--springs needs a spring set or a JSON array");
+      parsed.springs = *value;
     } else if (name == "--driver") {
       if (value->empty()) return Fail(why, "--driver needs a driver name");
       parsed.driver = *value;
@@ -258,14 +309,18 @@ std::optional<RemoteArgs> ParseRemoteArgs(const std::vector<std::string>& args,
   if (parsed.help) return parsed;
 
   const bool takes_id = command == "status" || command == "result" || command == "cancel" ||
-                        command == "watch" || command == "dispatch" || command == "execution";
+                        command == "watch" || command == "dispatch" || command == "execution" ||
+                        command == "telemetry" || command == "task" || command == "executions";
   if (command == "dispatch" && parsed.driver.empty()) {
     return Fail(why, "dispatch needs --driver NAME (see springtune drivers)");
   }
   if (command == "submit" && operands.size() != 1) {
     return Fail(why, "submit takes exactly one task file (or - for standard input)");
   }
-  if (takes_id && operands.size() != 1) return Fail(why, command + " takes exactly one job id");
+  if (takes_id && operands.size() != 1) {
+    const bool execution = command == "execution" || command == "telemetry";
+    return Fail(why, command + " takes exactly one " + (execution ? "execution" : "job") + " id");
+  }
   if ((command == "list" || command == "health" || command == "drivers") && !operands.empty()) {
     return Fail(why, command + " takes no arguments, got \"" + operands[0] + "\"");
   }
@@ -287,28 +342,61 @@ int RunRemote(const RemoteArgs& args, const RemoteIo& io) {
   if (command == "status") {
     return PrintOrReport(client.GetJob(args.operand), io, [](const json& doc) { return doc; });
   }
+  const OutputFormat format = FormatOf(args, io);
   if (command == "result") {
     const Outcome<JobResult> job = client.Result(args.operand);
     if (!job) return Report(io.err, job.error());
-    return ReportResult(*job, args.operand, io);
+    return ReportResult(*job, args.operand, io, format);
+  }
+  if (command == "task") {
+    const Outcome<std::string> task = client.GetTask(args.operand);
+    if (!task) return Report(io.err, task.error());
+    io.out << *task;  // as submitted: `springtune task ID > task.json` edits and resubmits it
+    io.out.flush();
+    return kExitOk;
+  }
+  if (command == "executions") {
+    const Outcome<json> list = client.Executions(args.operand);
+    if (!list) return Report(io.err, list.error());
+    PrintAs(io, format, *list, ExecutionsSummary, nullptr);
+    return kExitOk;
+  }
+  if (command == "telemetry") {
+    const Outcome<json> telemetry = client.Telemetry(args.operand);
+    if (!telemetry) return Report(io.err, telemetry.error());
+    PrintAs(io, format, *telemetry, TelemetrySummary, TelemetryCsv);
+    return kExitOk;
   }
   if (command == "cancel") {
     return PrintOrReport(client.Cancel(args.operand), io,
                          [](const JobRef& ref) { return ref.document; });
   }
   if (command == "list") {
-    return PrintOrReport(client.List(args.limit, args.before), io,
-                         [](const JobPage& page) { return page.document; });
+    const Outcome<JobPage> page = client.List(args.limit, args.before);
+    if (!page) return Report(io.err, page.error());
+    PrintAs(io, format, page->document, JobListSummary, JobListCsv);
+    return kExitOk;
   }
   if (command == "drivers") {
     return PrintOrReport(client.Drivers(), io, [](const json& doc) { return doc; });
   }
   if (command == "execution") {
-    return PrintOrReport(client.GetExecution(args.operand), io,
-                         [](const json& doc) { return doc; });
+    const Outcome<json> doc = client.GetExecution(args.operand);
+    if (!doc) return Report(io.err, doc.error());
+    PrintAs(io, format, *doc, ExecutionSummary, ExecutionCsv);
+    return kExitOk;
   }
   if (command == "dispatch") {
-    const Outcome<json> sent = client.Dispatch(args.operand, args.driver, args.cycles);
+    json springs;
+    if (!args.springs.empty()) {
+      springs =
+          args.springs[0] == '[' ? json::parse(args.springs, nullptr, false) : json(args.springs);
+      if (springs.is_discarded()) {
+        return ReportError(io.err, kExitInvalid, "usage",
+                           "--springs: not a JSON array: " + args.springs);
+      }
+    }
+    const Outcome<json> sent = client.Dispatch(args.operand, args.driver, args.cycles, springs);
     if (!sent) return Report(io.err, sent.error());
     if (!args.wait) {
       Print(io.out, *sent);
@@ -321,7 +409,7 @@ int RunRemote(const RemoteArgs& args, const RemoteIo& io) {
       if (!doc) return Report(io.err, doc.error());
       const std::string status = doc->value("status", "");
       if (status == "completed" || status == "refused" || status == "aborted") {
-        Print(io.out, *doc);
+        PrintAs(io, format, *doc, ExecutionSummary, ExecutionCsv);
         if (status == "completed") return kExitOk;
         return ReportError(io.err, kExitFailed, status, doc->value("reason", status));
       }

@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "output_format.hpp"
 #include "solve_command.hpp"
 
 namespace springtune::client {
@@ -36,7 +37,11 @@ struct RemoteArgs {
   std::string before;           // list --before
   std::string driver;           // dispatch --driver
   int cycles = 1;               // dispatch --cycles
-  bool help = false;            // -h or --help anywhere
+  std::string springs;          // dispatch --springs: a set's name or a JSON array
+  // --format (result, list, execution, executions, telemetry, submit/dispatch --wait); unset:
+  // summary on a terminal, JSON otherwise. telemetry --csv is --format csv.
+  std::optional<OutputFormat> format;
+  bool help = false;  // -h or --help anywhere
 };
 
 // Where a command reads and writes; the terminal facts decide the progress display.
@@ -46,9 +51,12 @@ struct RemoteIo {
   std::ostream& err;
   bool err_is_terminal = false;
   std::size_t columns = 80;
+  bool out_is_terminal = false;  // the default --format: summary on a terminal, else json
 };
 
 bool IsRemoteCommand(std::string_view command);
+// Every command of the CLI, for "did you mean".
+const std::vector<std::string>& CommandNames();
 
 // `args` from the command on ("submit", "task.json", "--wait"). Options may come anywhere
 // after the command, as `--name VALUE` or `--name=VALUE`. The defaults of --server and --token

@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "progress_display.hpp"
 #include "springtune/proto/error.hpp"
 #include "springtune/proto/solve.hpp"
 #include "springtune/proto/task.hpp"
@@ -88,8 +89,12 @@ int RunSolve(const std::string& source, std::FILE* input, std::ostream& out, std
   std::function<bool(const IterationInfo&)> progress;
   if (flags.progress) {
     progress = [&err](const IterationInfo& info) {
-      err << "harmonics " << info.harmonics << " iter " << info.iteration << " objective "
-          << info.objective << " infeasibility " << info.infeasibility << '\n';
+      // The line of a daemon's progress event, so that one format reads both.
+      const nlohmann::json event = {{"harmonics", info.harmonics},
+                                    {"iteration", info.iteration},
+                                    {"objective", info.objective},
+                                    {"infeasibility", info.infeasibility}};
+      err << PlainEventLine("progress", event) << '\n';
       err.flush();
       return true;
     };
@@ -99,7 +104,18 @@ int RunSolve(const std::string& source, std::FILE* input, std::ostream& out, std
     // An infeasible task is the task's fault (exit 2), anything else the solver's.
     return Report(err, outcome.task_at_fault ? kExitInvalid : kExitSolverFailed, *outcome.error);
   }
-  Print(out, *outcome.result);
+  switch (flags.format.value_or(OutputFormat::kJson)) {
+    case OutputFormat::kSummary:
+      out << ResultSummary(*outcome.result);
+      break;
+    case OutputFormat::kCsv:
+      out << TrajectoryCsv(*outcome.result);
+      break;
+    case OutputFormat::kJson:
+      Print(out, *outcome.result);
+      break;
+  }
+  out.flush();
   return kExitOk;
 }
 

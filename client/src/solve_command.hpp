@@ -10,6 +10,7 @@
 #include <ostream>
 #include <string>
 
+#include "output_format.hpp"
 #include "springtune/proto/error.hpp"
 
 namespace springtune::client {
@@ -19,8 +20,10 @@ inline constexpr int kExitSolverFailed = 1;
 inline constexpr int kExitInvalid = 2;
 
 struct SolveFlags {
-  // One line per optimiser iteration on `err`: "harmonics H iter I objective X infeasibility Y".
+  // One line per optimiser iteration on `err`, as `submit --wait` prints a progress event:
+  // "harmonics H iteration I objective X infeasibility Y".
   bool progress = false;
+  std::optional<OutputFormat> format;  // unset: JSON
 };
 
 // `source` is a file name, or "-" for `input` (stdin in the CLI).

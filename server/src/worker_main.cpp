@@ -88,9 +88,29 @@ void ReadInput(Inbox& inbox) {
   inbox.ready.notify_one();
 }
 
+constexpr const char* kUsage =
+    "usage: springtune-worker\n"
+    "\n"
+    "The process springtuned runs each solve in; not meant to be started by hand. It reads\n"
+    "JSON lines on standard input and answers JSON lines on standard output:\n"
+    "  in   {\"job\": ID, \"task\": {...}}   solve this task (one at a time, in order)\n"
+    "       {\"cancel\": ID}                stop job ID\n"
+    "  out  {\"job\": ID, \"event\": \"progress\" | \"succeeded\" | \"failed\" | \"cancelled\", "
+    "...}\n"
+    "End of input: the running job finishes, then the worker exits 0.\n";
+
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      std::cout << kUsage;
+      return 0;
+    }
+    std::cerr << "springtune-worker: unknown argument \"" << arg << "\"\n\n" << kUsage;
+    return 2;
+  }
   // Ipopt and MUMPS may write to stdout (fd 1) on their own: the protocol gets a private copy
   // of the pipe, and fd 1 is pointed at stderr so that library output cannot corrupt a line.
   const int pipe_fd = dup(1);

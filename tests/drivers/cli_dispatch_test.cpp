@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -153,6 +154,94 @@ TEST_F(CliDispatchTest, ARefusalExitsOneAndBadArgumentsAreNamed) {
   const CliRun no_execution = Cli("execution 0123456789abcdef");
   EXPECT_NE(no_execution.exit_code, 0);
   EXPECT_NE(no_execution.err.find("not_found"), std::string::npos) << no_execution.err;
+}
+
+// Issue 15's human output against the daemon: options before the command, `list` as a table of
+// local times with the failed job marked, `result --format csv` parsed back into the result's
+// samples, `dispatch --springs rigid` and `executions` as the measured-vs-predicted table, the
+// execution summary parsed back, `telemetry --csv` with the reference columns, `task` byte-equal.
+TEST_F(CliDispatchTest, HumanOutputOfTheDaemonCommandsParsesBack) {
+  StartArm("arm-1", "table2_sea_j1.json");
+  WaitDrivers({"arm-1"});
+  const std::string job = SucceededJob("table2_sea_j1.json");
+  // A failed job, for the list (an unreachable Cartesian waypoint).
+  json bad = json::parse(Read(Example("three_link_optimize.json")));
+  bad["trajectory"]["optimize"]["waypoints"][0]["point"] = {9.0, 9.0};
+  const std::string bad_file = data_ + "/bad.json";
+  std::ofstream(bad_file) << bad.dump();
+  Cli("submit " + bad_file + " --wait");
+
+  // The global option before the command (Cli appends another --server after it, the same).
+  const std::string before = std::string(SPRINGTUNE_CLI) + " --server " + url_ +
+                             " list --format summary > " + data_ + "/list 2>&1";
+  ASSERT_EQ(std::system(before.c_str()), 0) << Read(data_ + "/list");
+  const std::string table = Read(data_ + "/list");
+  std::istringstream lines(table);
+  std::string header, first, second;
+  std::getline(lines, header);
+  std::getline(lines, first);
+  std::getline(lines, second);
+  EXPECT_EQ(header.rfind("id", 0), 0u) << table;
+  EXPECT_NE(header.find("created"), std::string::npos) << table;
+  EXPECT_NE(first.find("FAILED"), std::string::npos) << table;  // newest first
+  EXPECT_EQ(second.rfind(job, 0), 0u) << table;
+  EXPECT_NE(second.find("succeeded"), std::string::npos) << table;
+  // A local time "YYYY-MM-DD HH:MM:SS", not Unix ms.
+  EXPECT_TRUE(std::regex_search(second, std::regex(R"(\d{4}-\d{2}-\d{2} \d{2}:\d{2}:\d{2})")))
+      << second;
+
+  const CliRun csv = Cli("result " + job + " --format csv");
+  ASSERT_EQ(csv.exit_code, 0) << csv.err;
+  const json result = json::parse(Cli("result " + job).out);
+  std::istringstream rows(csv.out);
+  std::string line;
+  std::getline(rows, line);
+  EXPECT_EQ(line, "t,q1,q2,qd1,qd2,qdd1,qdd2,theta1,theta2,tau1,tau2");
+  std::size_t k = 0;
+  while (std::getline(rows, line)) {
+    std::vector<double> cells;
+    std::stringstream cell(line);
+    std::string value;
+    while (std::getline(cell, value, ',')) cells.push_back(std::stod(value));
+    ASSERT_EQ(cells.size(), 11u) << line;
+    EXPECT_EQ(cells[0], result["trajectory"]["t"][k].get<double>());
+    EXPECT_EQ(cells[2], result["trajectory"]["q"][1][k].get<double>());
+    EXPECT_EQ(cells[8], result["trajectory"]["theta"][1][k].get<double>());
+    ++k;
+  }
+  EXPECT_EQ(k, result["trajectory"]["t"].size());
+
+  const CliRun rigid = Cli("dispatch " + job + " --driver arm-1 --springs rigid --wait");
+  ASSERT_EQ(rigid.exit_code, 0) << rigid.err;
+  const json execution = json::parse(rigid.out);
+  EXPECT_EQ(execution["springs"]["set"], "rigid");
+  const std::string eid = execution["id"];
+  const CliRun summary = Cli("execution " + eid + " --format summary");
+  ASSERT_EQ(summary.exit_code, 0) << summary.err;
+  EXPECT_NE(summary.out.find("springs: rigid"), std::string::npos) << summary.out;
+  // The J1 row: "  J1  MEASURED  PREDICTED  DIFF %", the figures those of the document.
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(summary.out, m, std::regex(R"(J1\s+(\S+)\s+(\S+)\s+(\S+) %)")))
+      << summary.out;
+  EXPECT_NEAR(std::stod(m[1]), execution["report"]["measured"]["J1"].get<double>(),
+              1e-5 * execution["report"]["measured"]["J1"].get<double>());
+  EXPECT_NEAR(std::stod(m[2]), execution["report"]["predicted"]["J1"].get<double>(),
+              1e-5 * execution["report"]["predicted"]["J1"].get<double>());
+  const CliRun list = Cli("executions " + job + " --format summary");
+  ASSERT_EQ(list.exit_code, 0) << list.err;
+  EXPECT_NE(list.out.find("springs: rigid"), std::string::npos) << list.out;
+
+  const CliRun telemetry = Cli("telemetry " + eid + " --csv");
+  ASSERT_EQ(telemetry.exit_code, 0) << telemetry.err;
+  std::istringstream telemetry_lines(telemetry.out);
+  std::getline(telemetry_lines, line);
+  EXPECT_EQ(line,
+            "t,q1,q2,theta1,theta2,current1,current2,q_d1,q_d2,theta_d1,theta_d2,tau_d1,tau_d2,"
+            "tau1,tau2");
+
+  const CliRun task = Cli("task " + job);
+  ASSERT_EQ(task.exit_code, 0) << task.err;
+  EXPECT_EQ(task.out, Read(Example("table2_sea_j1.json")));
 }
 
 }  // namespace

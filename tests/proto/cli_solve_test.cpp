@@ -399,7 +399,8 @@ TEST(CliSolveTest, ProgressPrintsOneLinePerIteration) {
   const Outcome run = Springtune("solve --progress " + Quote(file.path()));
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const json result = ParseOrFail(run.out);
-  const std::regex line(R"(harmonics [13] iter \d+ objective \S+ infeasibility \S+)");
+  // The line `submit --wait` prints for a progress event: one format for both.
+  const std::regex line(R"(harmonics [13] iteration \d+ objective \S+ infeasibility \S+)");
   std::istringstream lines(run.err);
   std::string text;
   int count = 0;
@@ -426,13 +427,110 @@ TEST(CliSolveTest, HelpAndVersion) {
 }
 
 TEST(CliSolveTest, BadUsageExitsTwoWithUsageOnStderr) {
-  for (const char* args : {"", "frobnicate", "solve", "solve a.json b.json", "solve --progress",
-                           "solve --fast a.json"}) {
+  for (const char* args :
+       {"", "solve", "solve a.json b.json", "solve --progress", "solve --fast a.json"}) {
     const Outcome run = Springtune(args);
     EXPECT_EQ(run.exit_code, 2) << args;
     EXPECT_TRUE(run.out.empty()) << args;
     EXPECT_NE(run.err.find("usage: springtune"), std::string::npos) << args;
   }
+}
+
+// Issue 15: a mistyped command gets one line with the nearest command, not the usage.
+TEST(CliSolveTest, AMistypedCommandSuggestsTheNearestOne) {
+  const Outcome run = Springtune("sovle x.json");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("did you mean \"solve\""), std::string::npos) << run.err;
+  EXPECT_EQ(run.err.find("usage:"), std::string::npos) << run.err;
+  const Outcome far = Springtune("frobnicate");
+  EXPECT_EQ(far.exit_code, 2);
+  EXPECT_NE(far.err.find("unknown command \"frobnicate\""), std::string::npos) << far.err;
+}
+
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream in(line);
+  std::string cell;
+  while (std::getline(in, cell, ',')) cells.push_back(cell);
+  return cells;
+}
+
+// `--format csv` writes the result's samples with the contract's header (joint names for a URDF
+// robot), every number at full precision: parsed back, they are the JSON document's.
+TEST(CliSolveTest, FormatCsvParsesBackIntoTheResultsSamples) {
+  for (const char* name : {"table2_sea_j1.json", "urdf_three_dof_fourier.json"}) {
+    const std::string file = std::string(SPRINGTUNE_SOURCE_DIR) + "/examples/" + name;
+    const Outcome as_json = Springtune("solve " + Quote(file));
+    ASSERT_EQ(as_json.exit_code, 0) << as_json.err;
+    const json result = ParseOrFail(as_json.out);
+    const Outcome csv = Springtune("solve --format csv " + Quote(file));
+    ASSERT_EQ(csv.exit_code, 0) << csv.err;
+    std::istringstream lines(csv.out);
+    std::string line;
+    std::getline(lines, line);
+    const std::vector<std::string> header = SplitCsv(line);
+    const json& names = result["joint_names"];
+    const std::size_t n = names.size();
+    ASSERT_EQ(header.size(), 1 + 5 * n) << line;
+    EXPECT_EQ(header[0], "t");
+    const bool urdf = std::string(name).rfind("urdf", 0) == 0;
+    for (std::size_t j = 0; j < n; ++j) {
+      const std::string suffix = urdf ? "_" + names[j].get<std::string>() : std::to_string(j + 1);
+      EXPECT_EQ(header[1 + j], "q" + suffix);
+      EXPECT_EQ(header[1 + n + j], "qd" + suffix);
+      EXPECT_EQ(header[1 + 2 * n + j], "qdd" + suffix);
+      EXPECT_EQ(header[1 + 3 * n + j], "theta" + suffix);
+      EXPECT_EQ(header[1 + 4 * n + j], "tau" + suffix);
+    }
+    const json& traj = result["trajectory"];
+    std::size_t k = 0;
+    while (std::getline(lines, line)) {
+      const std::vector<std::string> cells = SplitCsv(line);
+      ASSERT_EQ(cells.size(), header.size());
+      EXPECT_EQ(std::stod(cells[0]), traj["t"][k].get<double>());
+      const char* keys[] = {"q", "qd", "qdd", "theta", "tau"};
+      for (std::size_t b = 0; b < 5; ++b) {
+        for (std::size_t j = 0; j < n; ++j) {
+          EXPECT_EQ(std::stod(cells[1 + b * n + j]), traj[keys[b]][j][k].get<double>())
+              << name << " " << keys[b] << " joint " << j + 1 << " sample " << k;
+        }
+      }
+      ++k;
+    }
+    EXPECT_EQ(k, traj["t"].size()) << name;
+  }
+}
+
+// `--format summary`: the springs (flagged on a bound), the indices, the savings and the
+// comparison as an aligned table whose figures are the document's.
+TEST(CliSolveTest, FormatSummaryShowsSpringsIndicesAndTheComparison) {
+  json task = Example("table2_sea_j1.json");
+  // A narrow range above the optimum: the springs end on their lower bound.
+  for (auto& joint : task["actuator"]["joints"]) joint["stiffness"] = {{"min", 0.9}, {"max", 1.2}};
+  const TempFile file(task.dump());
+  const json result = ParseOrFail(Springtune("solve " + Quote(file.path())).out);
+  const Outcome run = Springtune("solve --format summary " + Quote(file.path()));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("solver solved"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("on its lower bound K_min"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("savings vs rigid:"), std::string::npos) << run.out;
+  for (const json& entry : result["comparison"]) {
+    const std::string label = entry["label"];
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(run.out, m, std::regex("\\n  " + label + R"(\s+(\S+)\s+(\S+))")))
+        << label << "\n"
+        << run.out;
+    const double j1 = entry["indices"]["J1"], j2 = entry["indices"]["J2"];
+    EXPECT_NEAR(std::stod(m[1]), j1, 1e-5 * j1) << label;
+    EXPECT_NEAR(std::stod(m[2]), j2, 1e-5 * j2) << label;
+  }
+  // The bound is a warning of the result too, and the summary shows the warnings.
+  bool warned = false;
+  for (const json& w : result["warnings"]) {
+    warned = warned || w.get<std::string>().find("lower bound") != std::string::npos;
+  }
+  EXPECT_TRUE(warned) << result["warnings"];
+  EXPECT_NE(run.out.find("warnings:"), std::string::npos) << run.out;
 }
 
 // Finding 8: a Fourier trajectory in degrees, and a robot in grams and millimetres, solve (exit
