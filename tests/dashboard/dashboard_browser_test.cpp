@@ -332,6 +332,11 @@ TEST_F(DashboardBrowserTest, DispatchToASimArmShowsItsReport) {
 
 TEST_F(DashboardBrowserTest, TheJobListIsLive) { Scenario("TheJobListIsLive"); }
 
+// Issue 15: the paper's Table IV from one job on its page, the task read back and resubmitted.
+TEST_F(DashboardBrowserTest, RunsOnTheArmCompareSpringSets) {
+  Scenario("RunsOnTheArmCompareSpringSets", "sim1");
+}
+
 TEST_F(DashboardBrowserTest, SubmitUrdfThroughTheForm) { Scenario("SubmitUrdfThroughTheForm"); }
 
 }  // namespace

@@ -102,19 +102,41 @@ export function mount(root, [eid], ctx) {
       replaceChildren(telemetryBox, card('Telemetry', null, muted('No telemetry yet.')));
       return;
     }
+    // Issue 15: where the arm sends its reference, desired and measured are overlaid.
+    const qd = Array.isArray(t.q_d) && t.q_d.length ? t.q_d : null;
+    const thetaD = Array.isArray(t.theta_d) && t.theta_d.length ? t.theta_d : null;
+    const tau = Array.isArray(t.tau) && t.tau.length ? t.tau : null;
+    const tauD = Array.isArray(t.tau_d) && t.tau_d.length ? t.tau_d : null;
     const qEl = h('div', { id: 'plot-telemetry-q', class: 'plot' });
     const iEl = h('div', { id: 'plot-telemetry-current', class: 'plot' });
+    const thEl = qd || thetaD ? h('div', { id: 'plot-telemetry-theta', class: 'plot' }) : null;
+    const tauEl = tau ? h('div', { id: 'plot-telemetry-tau', class: 'plot' }) : null;
     replaceChildren(telemetryBox, card('Telemetry', { class: 'telemetry-card' },
       muted(`${t.t.length} samples over ${fmt.sig(t.t[t.t.length - 1] - t.t[0], 3)} s, sensor readings (noise included).`),
       h('div', { class: 'plot-grid' },
-        h('div', { class: 'plot-cell' }, h('h3', null, 'link angle q (solid) and motor angle θ (dashed) [rad]'), qEl),
-        h('div', { class: 'plot-cell' }, h('h3', null, 'motor current [A]'), iEl))));
+        h('div', { class: 'plot-cell' }, h('h3', null, qd ? 'link angle: measured q (solid), desired q_d (dashed) [rad]' : 'link angle q (solid) and motor angle θ (dashed) [rad]'), qEl),
+        thEl ? h('div', { class: 'plot-cell' }, h('h3', null, 'motor angle: measured θ (solid), desired θ_d (dashed) [rad]'), thEl) : null,
+        h('div', { class: 'plot-cell' }, h('h3', null, 'motor current [A]'), iEl),
+        tauEl ? h('div', { class: 'plot-cell' }, h('h3', null, 'motor torque: measured τ (solid), feed-forward τ_d (dashed) [N·m]'), tauEl) : null)));
     const sync = `tele-${eid}`;
     charts.push(jointLines(qEl, {
       x: t.t, ys: q, xLabel: 't [s]', yLabel: 'angle [rad]', name: (j) => `q${j + 1}`,
-      extra: theta.length ? [{ name: (j) => `θ${j + 1}`, ys: theta }] : [], sync, height: 240,
+      extra: qd ? [{ name: (j) => `q_d${j + 1}`, ys: qd }] : theta.length ? [{ name: (j) => `θ${j + 1}`, ys: theta }] : [],
+      sync, height: 240,
     }));
+    if (thEl) {
+      charts.push(jointLines(thEl, {
+        x: t.t, ys: theta, xLabel: 't [s]', yLabel: 'angle [rad]', name: (j) => `θ${j + 1}`,
+        extra: thetaD ? [{ name: (j) => `θ_d${j + 1}`, ys: thetaD }] : [], sync, height: 240,
+      }));
+    }
     charts.push(jointLines(iEl, { x: t.t, ys: current, xLabel: 't [s]', yLabel: 'current [A]', name: (j) => `i${j + 1}`, sync, height: 240 }));
+    if (tauEl) {
+      charts.push(jointLines(tauEl, {
+        x: t.t, ys: tau, xLabel: 't [s]', yLabel: 'torque [N·m]', name: (j) => `τ${j + 1}`,
+        extra: tauD ? [{ name: (j) => `τ_d${j + 1}`, ys: tauD }] : [], sync, height: 240,
+      }));
+    }
   }
 
   async function loadTelemetry(x, force) {
@@ -158,6 +180,7 @@ export function mount(root, [eid], ctx) {
       h('span', null, 'job ', h('a', { href: `#/jobs/${encodeURIComponent(x.job)}`, class: 'mono' }, fmt.shortId(x.job))),
       h('span', null, 'arm ', h('strong', null, x.driver ?? fmt.DASH)),
       h('span', null, `${x.cycles ?? '?'} cycle(s)`),
+      x.springs && x.springs.set ? h('span', { id: 'execution-springs', dataset: { value: x.springs.set } }, `springs ${x.springs.set}`) : null,
       h('span', null, `started ${fmt.time(x.created_ms)}`),
       num(x.finished_ms) ? h('span', null, `took ${fmt.duration(x.finished_ms - x.created_ms)}`) : null,
       h('span', null, `${x.telemetry_samples ?? 0} telemetry samples`));

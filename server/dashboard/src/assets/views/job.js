@@ -4,12 +4,17 @@
 // against K per joint, the solver's objective by iteration (live while it runs), cancel, and
 // dispatch to a connected arm with the list of the job's executions. Joints are labelled by the
 // result's `joint_names` (URDF joint names; "joint1", ... for a planar arm), else "joint 1", ...;
-// the result's `warnings` are listed above the springs.
+// the result's `warnings` are listed above the springs. Issue 15: the dispatch chooses the
+// springs (optimal, rigid, K_min, K_max, catalogue or custom K per joint) and offers only arms
+// of the job's joint count; "Runs on the arm" compares measured and predicted J and I_RMS per
+// spring set (GET /v1/jobs/{id}/executions: the paper's Table IV from one job, table and bar
+// chart); the task as submitted (GET /v1/jobs/{id}/task) is shown, with "Edit and resubmit".
 
 import { get, post, del, liveEvents } from '../api.js';
 import { h, replaceChildren, card, muted, errorLine, statusBadge } from '../dom.js';
 import * as fmt from '../format.js';
 import { jointLines, sweepChart, barChart, objectiveChart } from '../plots.js';
+import { setDraft } from './submit.js';
 
 const FINAL = new Set(['succeeded', 'failed', 'cancelled']);
 const INDICES = ['J1', 'J2', 'JT'];
@@ -303,8 +308,16 @@ export function mount(root, [id], ctx) {
     if (note) note.textContent = `iteration ${p.iteration} · ${p.harmonics} harmonic(s) · objective ${fmt.sig(p.objective)} · infeasibility ${fmt.sig(p.infeasibility, 2)}`;
   }
 
-  function dispatchCard() {
+  function dispatchCard(r) {
+    const joints = Array.isArray(r.stiffness) ? r.stiffness.length : null;
     const select = h('select', { id: 'dispatch-driver', 'data-needs': 'submit' }, h('option', { value: '' }, 'loading arms…'));
+    const hasCatalogue = (r.comparison || []).some((e) => e.label === 'catalogue');
+    const springs = h('select', { id: 'dispatch-springs', 'data-needs': 'submit' },
+      ['optimal', 'rigid', 'stiffness_min', 'stiffness_max'].concat(hasCatalogue ? ['catalogue'] : []).concat(['custom'])
+        .map((v) => h('option', { value: v }, v === 'custom' ? 'custom K per joint' : LABELS[v] || v)));
+    const custom = h('input', { id: 'dispatch-custom', type: 'text', placeholder: r.actuator === 'pea' ? 'K:preload, … per joint' : 'K per joint, e.g. 0.2, 0.1', hidden: true, 'data-needs': 'submit' });
+    springs.addEventListener('change', () => { custom.hidden = springs.value !== 'custom'; });
+    const hidden = h('p', { class: 'muted', id: 'dispatch-hidden' });
     const cycles = h('input', { id: 'dispatch-cycles', type: 'number', min: '1', max: '100000', step: '1', value: '1', 'data-needs': 'submit' });
     const button = h('button', { id: 'dispatch-button', type: 'button', class: 'primary', 'data-needs': 'submit', disabled: true }, 'Dispatch');
     const refresh = h('button', { type: 'button', class: 'secondary small', 'data-needs': 'submit', title: 'read the connected arms again' }, '↻');
@@ -313,9 +326,13 @@ export function mount(root, [id], ctx) {
     async function loadDrivers() {
       try {
         const list = await get('/v1/drivers');
-        const drivers = Array.isArray(list) ? list : [];
+        const all = Array.isArray(list) ? list : [];
+        // An arm of another joint count cannot run this job: not offered.
+        const drivers = joints === null ? all : all.filter((d) => d.joints === joints);
+        hidden.textContent = all.length > drivers.length
+          ? `${all.length - drivers.length} connected arm(s) of another joint count not offered (the job has ${joints}).` : '';
         const keep = select.value;
-        replaceChildren(select, drivers.length ? null : h('option', { value: '' }, 'no arm connected'),
+        replaceChildren(select, drivers.length ? null : h('option', { value: '' }, all.length ? 'no arm of this joint count' : 'no arm connected'),
           drivers.map((d) => h('option', { value: d.name },
             `${d.name} — ${d.state || '?'}, ${d.joints ?? '?'} joint(s), ${(d.actuator || '').toUpperCase()}`)));
         if (drivers.some((d) => d.name === keep)) select.value = keep;
@@ -340,9 +357,22 @@ export function mount(root, [id], ctx) {
         return;
       }
       const n = Number(cycles.value);
+      const body = { driver, cycles: Number.isFinite(n) && cycles.value !== '' ? n : 1 };
+      if (springs.value === 'custom') {
+        const items = custom.value.split(',').map((x) => x.trim()).filter((x) => x !== '');
+        body.springs = items.map((x) => {
+          if (r.actuator === 'pea') {
+            const [k, q] = x.split(':');
+            return { stiffness: Number(k), preload: Number(q || 0) };
+          }
+          return x === 'rigid' ? null : Number(x);
+        });
+      } else if (springs.value !== 'optimal') {
+        body.springs = springs.value;
+      }
       button.disabled = true;
       try {
-        const answer = await post(`${base}/dispatch`, { driver, cycles: Number.isFinite(n) && cycles.value !== '' ? n : 1 });
+        const answer = await post(`${base}/dispatch`, body);
         ctx.go(`#/executions/${encodeURIComponent(answer.execution)}`);
       } catch (err) {
         replaceChildren(status, errorLine(err));
@@ -357,7 +387,100 @@ export function mount(root, [id], ctx) {
         h('div', { class: 'field wide' }, h('label', { for: 'dispatch-driver' }, 'arm'), h('div', { class: 'with-button' }, select, refresh)),
         h('div', { class: 'field narrow' }, h('label', { for: 'dispatch-cycles' }, 'cycles'), cycles),
         h('div', { class: 'field button-field' }, button)),
+      h('div', { class: 'row' },
+        h('div', { class: 'field wide' }, h('label', { for: 'dispatch-springs' }, 'springs'), springs, custom)),
+      muted('Other springs than the optimal ones: the motor reference and the predicted indices are re-planned for them on the same link trajectory.'),
+      hidden,
       status);
+  }
+
+  // The job's runs on arms, as the paper's Table IV: per spring set, measured against predicted.
+  function runsCard(r, later) {
+    const box = h('div', { id: 'runs-box' }, muted('loading the runs…'));
+    const index = r.index || 'J1';
+    get(`${base}/executions`).then((answer) => {
+      if (!alive) return;
+      const done = (answer && Array.isArray(answer.executions) ? answer.executions : [])
+        .filter((e) => e.status === 'completed' && e.report).reverse();
+      if (!done.length) {
+        replaceChildren(box, muted('No completed run yet: dispatch the job with different springs to compare them.'));
+        return;
+      }
+      const setName = (e) => {
+        const s = e.springs || {};
+        const ks = Array.isArray(s.springs) ? s.springs.map((x) => (x.rigid ? 'rigid' : fmt.sig(x.stiffness))).join(' · ') : '';
+        return s.set === 'custom' ? `K = ${ks}` : `${LABELS[s.set] || s.set || 'optimal'}`;
+      };
+      const irms = (e) => (Array.isArray(e.report.i_rms) ? e.report.i_rms.reduce((a, b) => a + (num(b) ? b : 0), 0) : null);
+      const rows = done.map((e) => {
+        const m = e.report.measured || {};
+        const p = e.report.predicted || e.predicted || {};
+        const diff = num(m[index]) && num(p[index]) && p[index] !== 0 ? m[index] / p[index] - 1 : null;
+        return h('tr', { dataset: { execution: e.id, springs: (e.springs || {}).set || 'optimal' } },
+          h('th', { scope: 'row' }, h('a', { href: `#/executions/${encodeURIComponent(e.id)}` }, setName(e))),
+          h('td', null, e.driver || ''),
+          ['J1', 'J2'].map((name) => [
+            numCell(m[name], fmt.sig(m[name]), `measured-${name}`),
+            numCell(p[name], fmt.sig(p[name]), `predicted-${name}`)]),
+          numCell(diff, diff === null ? fmt.DASH : fmt.percent(diff, 2), 'difference'),
+          numCell(irms(e), fmt.sig(irms(e)), 'i-rms'));
+      });
+      const plot = h('div', { id: 'plot-runs', class: 'plot' });
+      replaceChildren(box,
+        h('div', { class: 'table-wrap' },
+          h('table', { id: 'runs-table', class: 'table' },
+            h('thead', null, h('tr', null, h('th', null, 'springs'), h('th', null, 'arm'),
+              ['J1', 'J2'].map((name) => [h('th', { class: 'num' }, `${name} measured`, h('span', { class: 'unit' }, fmt.INDEX_UNITS[name])),
+                h('th', { class: 'num' }, `${name} predicted`, h('span', { class: 'unit' }, fmt.INDEX_UNITS[name]))]),
+              h('th', { class: 'num' }, `${index} measured − predicted`),
+              h('th', { class: 'num' }, 'I_RMS total', h('span', { class: 'unit' }, 'A')))),
+            h('tbody', null, rows))),
+        plot);
+      const labels = [];
+      const values = [];
+      const colors = [];
+      for (const e of done) {
+        const m = e.report.measured || {};
+        const p = e.report.predicted || e.predicted || {};
+        labels.push(`${setName(e)} measured`, `${setName(e)} predicted`);
+        values.push(num(m[index]) ? m[index] : null, num(p[index]) ? p[index] : null);
+        colors.push('#2563eb', '#93c5fd');
+      }
+      try {
+        charts.push(barChart(plot, { labels, values, yLabel: `${index} per period`, format: (v) => fmt.sig(v), colors, height: 230 }));
+      } catch (err) {
+        console.error('chart failed', err);
+      }
+    }).catch((err) => {
+      if (!alive) return;
+      replaceChildren(box, errorLine(err));
+    });
+    return card('Runs on the arm', { class: 'runs-card' },
+      muted(`Measured against predicted per spring set (${index} is the job's index): the paper's Table IV from one job.`), box);
+  }
+
+  // The task as it was submitted, to read, or to edit and submit again.
+  function taskCard() {
+    const pre = h('pre', { id: 'job-task', class: 'task-json mono' }, 'loading the task…');
+    const edit = h('button', { id: 'edit-resubmit', type: 'button', class: 'secondary', 'data-needs': 'submit', disabled: true }, 'Edit and resubmit');
+    let task = null;
+    get(`${base}/task`).then((answer) => {
+      if (!alive) return;
+      task = answer;
+      pre.textContent = JSON.stringify(answer, null, 2);
+      edit.disabled = false;
+    }).catch((err) => {
+      if (!alive) return;
+      replaceChildren(pre, errorLine(err));
+    });
+    edit.addEventListener('click', () => {
+      if (!task) return;
+      setDraft(task);
+      ctx.go('#/submit');
+    });
+    const details = h('details', { class: 'task-details', open: job.status === 'failed' ? true : null },
+      h('summary', null, 'Task document'), pre);
+    return card('Task', { class: 'task-card' }, h('div', { class: 'page-tools' }, edit), details);
   }
 
   function executionsCard() {
@@ -403,10 +526,12 @@ export function mount(root, [id], ctx) {
         trajectoryCard(r, later),
         sweepCard(r, later),
         objectiveCard(r, later),
-        h('div', { class: 'two-col' }, dispatchCard(), executionsCard()));
+        h('div', { class: 'two-col' }, dispatchCard(r), executionsCard()),
+        runsCard(r, later));
     } else if (FINAL.has(job.status) && Array.isArray(job.executions) && job.executions.length) {
       parts.push(executionsCard());
     }
+    parts.push(taskCard());
     replaceChildren(body, parts);
     for (const fn of later) {
       try {

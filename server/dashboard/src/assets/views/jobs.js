@@ -94,8 +94,9 @@ export function mount(root, params, ctx) {
     const savings = typeof job.savings_vs_rigid === 'number' ? job.savings_vs_rigid : null;
     const stiff = Array.isArray(job.stiffness) ? job.stiffness.map((k) => fmt.stiffness(k, { unit: false })).join(' · ') : fmt.DASH;
     const error = job.error && job.error.message ? job.error.message : '';
-    const tr = h('tr', { dataset: { jobId: job.id }, class: 'clickable', title: error || null },
-      h('td', { class: 'job-status', dataset: { value: job.status || '' } }, statusBadge(job.status)),
+    // Failed jobs stand out in the list, not only by the colour of their badge.
+    const tr = h('tr', { dataset: { jobId: job.id }, class: ['clickable', job.status === 'failed' && 'job-failed'], title: error || null },
+      h('td', { class: 'job-status', dataset: { value: job.status || '' } }, job.status === 'failed' ? '✗ ' : null, statusBadge(job.status)),
       h('td', { class: 'job-name' }, h('a', { href: link }, job.name || h('span', { class: 'muted' }, 'unnamed task')),
         error ? h('div', { class: 'row-error' }, error) : null),
       h('td', { class: 'job-trajectory' }, job.trajectory || fmt.DASH),

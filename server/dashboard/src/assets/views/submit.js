@@ -16,6 +16,13 @@ let draftSource = '';
 let examples = null; // [{file, name, task, urdfSource}]
 const EXAMPLES = '/assets/examples/';
 
+/** The task the submit page opens with next (a job's "Edit and resubmit"). */
+export function setDraft(task) {
+  draft = task;
+  draftExample = '';
+  draftSource = '';
+}
+
 /** GET of an asset as text. */
 async function getText(path) {
   let response;
