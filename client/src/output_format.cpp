@@ -228,7 +228,7 @@ std::string LocalTime(long long unix_ms) {
 namespace {
 
 std::string JobStatus(const json& job) {
-  const std::string status = Str(job, "status", "?");
+  std::string status = Str(job, "status", "?");
   if (status == "failed") return "FAILED";
   return status;
 }

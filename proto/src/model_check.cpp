@@ -124,7 +124,7 @@ void CompareActuator(const json& actuator, const std::vector<double>& job_inerti
     const std::string at = "actuator/joints/" + std::to_string(j) + "/";
     const std::string label = " (joint " + std::to_string(j + 1) + ")";
     if (const double jm = Get(joints[j], "motor_inertia"); !std::isnan(jm)) {
-      d->Scalar(at + "motor_inertia" + label, jm, job_inertia[j]);
+      d->Scalar(std::string(at).append("motor_inertia").append(label), jm, job_inertia[j]);
     }
     const auto motor = joints[j].find("motor");
     const json* job_motor =
@@ -134,7 +134,8 @@ void CompareActuator(const json& actuator, const std::vector<double>& job_inerti
       continue;  // a motor on one side only: J_T is the job's to compute or not
     }
     for (const char* key : {"resistance", "torque_constant", "gear_ratio"}) {
-      d->Scalar(at + "motor/" + key + label, Get(*motor, key), Get(*job_motor, key));
+      d->Scalar(std::string(at).append("motor/").append(key).append(label), Get(*motor, key),
+                Get(*job_motor, key));
     }
   }
 }

@@ -232,6 +232,7 @@ void ReplanForSprings(const Task& task, const json& result, const driver::Spring
   }
 
   std::vector<SpringSetting> settings;
+  settings.reserve(springs.size());
   for (const InstalledSpring& s : springs) settings.push_back(driver::ToSetting(s, pea));
   const FourierTrajectory trajectory = driver::LinkTrajectory(task, result);
   const int samples = static_cast<int>(d->theta.front().size());
