@@ -14,6 +14,7 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include "daemon_process.hpp"
 
@@ -84,6 +85,37 @@ TEST_F(DaemonCliTest, SubmitWaitPrintsWhatSolvePrintsWithPlainProgressLines) {
   // Not a terminal: one plain line per event, no carriage returns.
   EXPECT_EQ(remote.err.find('\r'), std::string::npos);
   EXPECT_NE(remote.err.find("succeeded"), std::string::npos) << remote.err;
+}
+
+// Issue 15, finding 10: `solve --progress` and `submit --wait` print a progress event as one
+// line of one format, the same lines for the same task; `springtune-worker --help` prints its
+// usage.
+TEST_F(DaemonCliTest, OneProgressLineFormatAndTheWorkersUsage) {
+  url_ = daemon_->Start({"--workers", "1"});
+  const std::string task = ExamplePath("table3_sea_j2_optimize.json");
+  const std::regex progress(R"(harmonics \d+ iteration \d+ objective \S+ infeasibility \S+)");
+  const auto lines = [&](const std::string& text) {
+    std::vector<std::string> out;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) {
+      if (std::regex_match(line, progress)) out.push_back(line);
+    }
+    return out;
+  };
+  const CliRun local = Cli("solve --progress " + task);
+  ASSERT_EQ(local.exit_code, 0) << local.err;
+  const CliRun remote = Cli("submit " + task + " --wait");
+  ASSERT_EQ(remote.exit_code, 0) << remote.err;
+  const std::vector<std::string> solved = lines(local.err);
+  ASSERT_GT(solved.size(), 5u) << local.err;
+  EXPECT_EQ(lines(remote.err), solved) << remote.err;
+
+  const std::string worker =
+      std::filesystem::path(SPRINGTUNED).parent_path().string() + "/springtune-worker";
+  const std::string out = data_ + "/worker-help";
+  const int status = std::system((worker + " --help > " + out + " 2>&1").c_str());
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 0);
+  EXPECT_EQ(Read(out).rfind("usage: springtune-worker", 0), 0u) << Read(out);
 }
 
 TEST_F(DaemonCliTest, StatusResultListAndCancel) {
