@@ -548,20 +548,27 @@ TEST(CliSolveTest, DegreesGramsAndMillimetresAreWarned) {
   EXPECT_NE(dw.dump().find("degrees?"), std::string::npos) << dw;
   EXPECT_EQ(dw.dump().find("joint 2 reaches"), std::string::npos) << dw;  // joint 2 is in rad
 
+  // The slip: the Table II arm in millimetres and grams (J1 of order 1e31 on main, exit
+  // 0 and no word). Its masses become 450 and 50 "kg", under the 500 kg mark: the lengths say it.
   json grams = Example("table2_sea_j1.json");
   for (auto& link : grams["robot"]["links"]) {
-    link["length"] = link["length"].get<double>() * 1000.0;
-    link["mass"] = link["mass"].get<double>() * 1000.0 + 600.0;
-    link["com"] = link["com"].get<double>() * 1000.0;
+    for (const char* key : {"length", "com", "mass"}) link[key] = link[key].get<double>() * 1000.0;
   }
   const TempFile grams_file(grams.dump());
   const Outcome g = Springtune("solve " + Quote(grams_file.path()));
   ASSERT_EQ(g.exit_code, 0) << g.err;
   const std::string gw = ParseOrFail(g.out)["warnings"].dump();
-  EXPECT_NE(gw.find("link 1: length 100 m"), std::string::npos) << gw;
-  EXPECT_NE(gw.find("millimetres?"), std::string::npos) << gw;
-  EXPECT_NE(gw.find("grams?"), std::string::npos) << gw;
-  EXPECT_NE(gw.find("link 2"), std::string::npos) << gw;
+  EXPECT_NE(gw.find("link 1: length 100 m, over 5 m: millimetres?"), std::string::npos) << gw;
+  EXPECT_NE(gw.find("link 2: length 100 m"), std::string::npos) << gw;
+  // A 0.9 kg link written in grams is over the mark.
+  json heavy = Example("table2_sea_j1.json");
+  heavy["robot"]["links"][1]["mass"] = 900.0;
+  const TempFile heavy_file(heavy.dump());
+  const Outcome h = Springtune("solve " + Quote(heavy_file.path()));
+  ASSERT_EQ(h.exit_code, 0) << h.err;
+  const std::string hw = ParseOrFail(h.out)["warnings"].dump();
+  EXPECT_NE(hw.find("link 2: mass 900 kg, over 500 kg: grams?"), std::string::npos) << hw;
+  EXPECT_EQ(hw.find("link 1: mass"), std::string::npos) << hw;
   // The examples themselves are plausible: no unit warnings.
   const Outcome plain = Springtune(
       "solve " + Quote(std::string(SPRINGTUNE_SOURCE_DIR) + "/examples/table2_sea_j1.json"));
