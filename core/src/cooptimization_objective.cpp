@@ -39,7 +39,8 @@ CoOptimizationObjective::CoOptimizationObjective(const RobotModel& arm, const Ac
       index_(index),
       period_(period),
       harmonics_(harmonics),
-      samples_(half_wave ? samples / 2 : samples) {
+      samples_(half_wave ? samples / 2 : samples),
+      half_wave_(half_wave) {
   if (index == CostIndex::kJT && actuation.type == ActuatorType::kPea) {
     throw std::invalid_argument(
         "the trajectory optimiser supports JT for SEA actuators only (PEA: use J1 or J2)");

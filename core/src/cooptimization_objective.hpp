@@ -35,7 +35,8 @@ class CoOptimizationObjective {
 
   int dof() const { return arm_.dof(); }
   int harmonics() const { return harmonics_; }
-  int samples() const { return samples_; }
+  int samples() const { return samples_; }  // of the grid evaluated (half of it: half_wave)
+  bool half_wave() const { return half_wave_; }
   int coefficients_per_joint() const { return 2 * harmonics_ + 1; }
   int num_coefficients() const { return dof() * coefficients_per_joint(); }
   double period() const { return period_; }
@@ -101,6 +102,7 @@ class CoOptimizationObjective {
   double period_;
   int harmonics_;
   int samples_;
+  bool half_wave_;
   double epsilon_ = 0.0;
   Eigen::MatrixXd basis_[5];
 };

@@ -88,14 +88,26 @@ Kinematics SampleKinematics(const FourierTrajectory& trajectory, int samples) {
   kin.period = trajectory.period;
   for (auto& d : kin.d) d.setZero(n, M);
   kin.d[0].colwise() = trajectory.offset;
-  // cos(kΩt_m), sin(kΩt_m) from the exact values of the grid's angle (no recurrence drift).
+  // cos(kΩt_m), sin(kΩt_m) from the exact values of the grid's angle (no recurrence drift):
+  // the M-th roots of unity, computed once per grid size and thread (a stiffness solve samples
+  // the same grid again and again; the libm calls were a fifth of its time, bench_stiffness).
+  thread_local std::vector<double> roots_cos, roots_sin;
+  if (static_cast<int>(roots_cos.size()) != M) {
+    roots_cos.resize(M);
+    roots_sin.resize(M);
+    for (int i = 0; i < M; ++i) {
+      const double angle = kTwoPi * static_cast<double>(i) / M;
+      roots_cos[i] = std::cos(angle);
+      roots_sin[i] = std::sin(angle);
+    }
+  }
   for (int k = 1; k <= H; ++k) {
     const double kw = k * w;
     const double kw2 = kw * kw;
     for (int m = 0; m < M; ++m) {
-      const double angle = kTwoPi * static_cast<double>((static_cast<long long>(k) * m) % M) / M;
-      const double c = std::cos(angle);
-      const double s = std::sin(angle);
+      const auto root = static_cast<std::size_t>((static_cast<long long>(k) * m) % M);
+      const double c = roots_cos[root];
+      const double s = roots_sin[root];
       for (int j = 0; j < n; ++j) {
         const double a = trajectory.cos_coeff(j, k - 1);
         const double b = trajectory.sin_coeff(j, k - 1);

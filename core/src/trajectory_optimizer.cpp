@@ -581,8 +581,9 @@ class Optimizer {
     const double start_value = std::fabs(obj.Evaluate(reduced.x0 + reduced.Z * y0, nullptr));
     settings.objective_scale = start_value > 0.0 ? 1.0 / start_value : 1.0;
     int base = total_iterations_ + stage_iterations_;
+    const int samples = obj.samples() * (obj.half_wave() ? 2 : 1);
     settings.on_iteration = [&](int iter, double f, double inf) {
-      const IterationInfo info{H, base + iter, f, inf};
+      const IterationInfo info{H, base + iter, f, inf, samples};
       if (history_.size() < OptimizeSummary::kMaxHistory) history_.push_back(info);
       if (!options_.on_iteration) return true;
       return options_.on_iteration(info);

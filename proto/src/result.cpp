@@ -142,12 +142,14 @@ void AddOptimizeOutcome(const Task& task, const StiffnessSolution& solution,
   json history = {{"harmonics", json::array()},
                   {"iteration", json::array()},
                   {"objective", json::array()},
-                  {"infeasibility", json::array()}};
+                  {"infeasibility", json::array()},
+                  {"samples", json::array()}};
   for (const IterationInfo& i : summary.history) {
     history["harmonics"].push_back(i.harmonics);
     history["iteration"].push_back(i.iteration);
     history["objective"].push_back(NumberOrNull(i.objective));
     history["infeasibility"].push_back(NumberOrNull(i.infeasibility));
+    history["samples"].push_back(i.samples);
   }
   (*doc)["solver"] = {
       {"status", ToString(summary.status)},

@@ -3,3 +3,11 @@ springtune_add_test(core_test
           stiffness_solver_test.cpp trajectory_optimizer_test.cpp spatial_dynamics_test.cpp
           kinematics_test.cpp
   LIBS springtune::core)
+
+# The optimiser's private parts (core/src: the objective and the Newton method), tested
+# directly as Pinocchio and Crocoddyl test their algorithms: against central differences and
+# known optima.
+springtune_add_test(core_internal_test
+  SOURCES cooptimization_objective_test.cpp newton_solver_test.cpp
+  LIBS springtune::core)
+target_include_directories(core_internal_test PRIVATE ${PROJECT_SOURCE_DIR}/core/src)

@@ -6,8 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <tuple>
 
 #include "springtune/core/kinematics.hpp"
 #include "springtune/core/stiffness_solver.hpp"
@@ -357,6 +359,100 @@ TEST(OptimizeTrajectory, SpatialChainThroughCartesianPoints) {
     const OptimizeResult c = OptimizeTrajectory(robot, act, index, task, check);
     EXPECT_EQ(c.summary.derivative_errors, 0) << ToString(index) << " " << c.summary.BriefReport();
   }
+}
+
+// The paper's Table III arm with uniform-bar links (issue 14's), K in [1e-4, 10].
+ArmModel UniformBarArm() {
+  ArmModel arm;
+  arm.plane = Plane::kHorizontal;
+  const Link bar{0.10, 0.2, 0.05, 0.2 * 0.10 * 0.10 / 12.0, 0.01};
+  arm.links = {bar, bar};
+  return arm;
+}
+
+// The harmonic continuation (1, 3, 7, 10) and its stop, on Table III (its waypoints half a
+// period apart, mirrored about (1.5, 0): half-wave symmetric, searched with odd harmonics only)
+// and on the same waypoints 0.4 T apart (no symmetry). The automatic count must not stop
+// where a fixed count does better by more than twice min_improvement, and the report of the
+// objective by harmonic count must be the best met with at most that many.
+TEST(OptimizeTrajectory, HarmonicContinuationOnASymmetricAndAnAsymmetricTask) {
+  const ArmModel arm = UniformBarArm();
+  const Actuation act = testing::SeaActuation(2, 1e-4, 10.0, 0.01);
+  TrajectoryTask asymmetric = TableIII();
+  asymmetric.waypoints[1].time = 0.4 * asymmetric.period;
+  for (const auto& [name, task, symmetric] :
+       {std::tuple{"symmetric", TableIII(), true}, std::tuple{"asymmetric", asymmetric, false}}) {
+    const OptimizeResult automatic = OptimizeTrajectory(arm, act, CostIndex::kJ2, task);
+    ASSERT_TRUE(automatic.summary.usable()) << name << ": " << automatic.summary.BriefReport();
+    EXPECT_EQ(automatic.summary.status, OptimizeStatus::kSolved) << name;
+    double best_fixed = kInfinity;
+    for (int H = 1; H <= 10; ++H) {
+      OptimizeOptions fixed;
+      fixed.harmonics = H;
+      const OptimizeResult r = OptimizeTrajectory(arm, act, CostIndex::kJ2, task, fixed);
+      if (r.summary.usable()) best_fixed = std::min(best_fixed, r.summary.objective);
+    }
+    EXPECT_LE(automatic.summary.objective, best_fixed * (1.0 + 2e-3)) << name;
+    for (const IterationInfo& i : automatic.summary.history) {
+      EXPECT_TRUE(i.harmonics == 1 || i.harmonics == 3 || i.harmonics == 7 || i.harmonics == 10)
+          << name << ": a stage of " << i.harmonics << " harmonics";
+    }
+    const std::vector<double>& by_h = automatic.summary.objective_by_harmonics;
+    ASSERT_GE(static_cast<int>(by_h.size()), automatic.summary.harmonics) << name;
+    EXPECT_DOUBLE_EQ(by_h[automatic.summary.harmonics - 1], automatic.summary.objective) << name;
+    for (std::size_t h = 1; h < by_h.size(); ++h) {
+      if (std::isnan(by_h[h - 1])) continue;  // none met the task yet (no sinusoid: rest at 0.4 T)
+      EXPECT_LE(by_h[h], by_h[h - 1]) << name;
+    }
+    for (const IterationInfo& i : automatic.summary.history) {
+      if (i.harmonics > static_cast<int>(by_h.size()) || i.infeasibility > 1e-6) continue;
+      EXPECT_LE(by_h[i.harmonics - 1], i.objective * (1.0 + 1e-9)) << name << " at " << i.iteration;
+    }
+    // The symmetric optimum has no even harmonic and the offset c; the other one has both.
+    const FourierTrajectory& t = automatic.trajectory;
+    double even = 0.0;
+    for (int k = 1; k < t.harmonics(); k += 2) {
+      even = std::max({even, t.cos_coeff.col(k).cwiseAbs().maxCoeff(),
+                       t.sin_coeff.col(k).cwiseAbs().maxCoeff()});
+    }
+    if (symmetric) {
+      EXPECT_LE(even, 1e-12) << name;
+      EXPECT_NEAR(t.offset(0), 1.5, 1e-12);
+      EXPECT_NEAR(t.offset(1), 0.0, 1e-12);
+      // The optimum the issue asks for: at most the reference's best at 7 harmonics.
+      EXPECT_LE(automatic.summary.objective, 8.945e-4);
+    } else {
+      EXPECT_GT(even, 1e-4) << name;
+    }
+  }
+}
+
+// The new lab's JT pick-and-place (examples/jt_pick_and_place_optimize.json): the exact JT
+// of the optimum, with its springs, is below that of the best sinusoid, and the objective the
+// optimiser reports is that exact JT (not the smoothed one it searched with).
+TEST(OptimizeTrajectory, JtPickAndPlaceBeatsItsSinusoidExactly) {
+  ArmModel arm;
+  arm.plane = Plane::kVertical;
+  arm.links = {Link{0.3, 1.2, 0.15, 0.009, 0.05},
+               Link{0.25, 0.8, 0.125, 0.8 * 0.25 * 0.25 / 12, 0.03}};
+  Actuation act = testing::SeaActuation(2, 1.0, 500.0, 0.05);
+  act.joints[1].motor_inertia = 0.02;
+  for (JointActuator& a : act.joints) a.motor = MotorModel{1.2, 0.05, 100.0, 0.3};
+  TrajectoryTask task;
+  task.period = 2.0;
+  task.waypoints = {PointWaypoint(0.0, 0.35, -0.2), PointWaypoint(1.0, 0.05, 0.4)};
+  const OptimizeResult r = OptimizeTrajectory(arm, act, CostIndex::kJT, task);
+  ASSERT_TRUE(r.summary.usable()) << r.summary.BriefReport();
+  EXPECT_EQ(r.summary.status, OptimizeStatus::kSolved) << r.summary.BriefReport();
+  ASSERT_TRUE(r.has_sinusoid);
+  StiffnessOptions exact;
+  exact.sweep_points = 0;
+  const double jt = SolveStiffness(arm, act, CostIndex::kJT, r.trajectory, exact).indices.JT;
+  const double jt_sinusoid = SolveStiffness(arm, act, CostIndex::kJT, r.sinusoid, exact).indices.JT;
+  EXPECT_LT(jt, jt_sinusoid);
+  EXPECT_NEAR(r.summary.objective, jt, 1e-3 * jt);
+  EXPECT_NEAR(r.summary.sinusoid_objective, jt_sinusoid, 1e-3 * jt_sinusoid);
+  ExpectWaypointsMet(arm, r.trajectory, task);
 }
 
 }  // namespace

@@ -27,3 +27,8 @@ springtune_add_test(proto_urdf_test
   LIBS springtune::proto)
 target_compile_definitions(proto_urdf_test PRIVATE
   SPRINGTUNE_ROBOTS_DIR="${CMAKE_SOURCE_DIR}/examples/robots")
+
+# Every optimize example solved to its checked-in objective (issue 14).
+springtune_add_test(proto_optimize_examples_test
+  SOURCES optimize_examples_test.cpp
+  LIBS springtune::proto)

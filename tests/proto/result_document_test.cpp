@@ -152,7 +152,7 @@ OptimizeResult FakeOptimizeResult(bool has_sinusoid) {
   s.objective = 7.0;
   s.sinusoid_objective = has_sinusoid ? 9.0 : kNaN;
   s.objective_by_harmonics = {has_sinusoid ? 9.0 : kNaN, 7.5, 7.0};
-  s.history = {{1, 0, 9.5, 0.1}, {1, 1, 9.0, 0.0}, {2, 2, kNaN, 0.0}};
+  s.history = {{1, 0, 9.5, 0.1, 32}, {1, 1, 9.0, 0.0, 32}, {2, 2, kNaN, 0.0, 64}};
   r.trajectory.period = 2.0 * testing::kPi;
   r.trajectory.offset = Eigen::Vector2d(1.5, 0.0);
   r.trajectory.cos_coeff = Eigen::MatrixXd::Zero(2, 3);
@@ -216,7 +216,7 @@ TEST(ResultDocumentTest, OptimizeAddsSinusoidSolverAndFourier) {
   EXPECT_EQ(solver["sinusoid_objective"], 9.0);
   EXPECT_EQ(solver["objective_by_harmonics"], json::parse("[9.0, 7.5, 7.0]"));
   EXPECT_EQ(solver["history"], json::parse(R"({"harmonics": [1, 1, 2], "iteration": [0, 1, 2],
-      "objective": [9.5, 9.0, null], "infeasibility": [0.1, 0.0, 0.0]})"));
+      "objective": [9.5, 9.0, null], "infeasibility": [0.1, 0.0, 0.0], "samples": [32, 32, 64]})"));
   EXPECT_EQ(solver["message"], "Optimal Solution Found.");
   EXPECT_EQ(solver["notes"], json::array());
 

@@ -66,6 +66,7 @@ struct IterationInfo {
   int iteration = 0;
   double objective = 0.0;
   double infeasibility = 0.0;
+  int samples = 0;  // the grid the objective is on (the search's, then the polish's)
 };
 
 struct OptimizeOptions {
@@ -106,8 +107,8 @@ struct OptimizeSummary {
   double time_ms = 0.0;
   double constraint_violation = 0.0;  // of the returned trajectory
   int harmonics = 0;
-  double objective = 0.0;                      // Σ_j min_K J_j of the returned trajectory
-  double sinusoid_objective = 0.0;             // the same for the best sinusoid
+  double objective = 0.0;           // Σ_j min_K J_j of the returned trajectory
+  double sinusoid_objective = 0.0;  // the same for the best sinusoid
   // Entry h − 1: the best objective met with at most h harmonics (the counts the schedule
   // skips carry the last one's; NaN before the first feasible one).
   std::vector<double> objective_by_harmonics;

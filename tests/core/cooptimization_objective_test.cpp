@@ -1,0 +1,137 @@
+// The co-optimisation's objective (core/src/cooptimization_objective.hpp), checked directly:
+// its gradient against central differences on planar and spatial robots (every size of the
+// one-pass dynamics Jacobian, and the per-joint passes beyond seven joints), for J1, J2 and
+// the smoothed JT; its Gauss–Newton Hessian against the exact one where they must agree (a
+// linear joint with its spring on a bound); the half-wave grid against the full one.
+#include "cooptimization_objective.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "test_arms.hpp"
+#include "test_robots.hpp"
+
+namespace springtune::internal {
+namespace {
+
+// Central differences of the objective, step h per coefficient.
+Eigen::VectorXd NumericGradient(const CoOptimizationObjective& obj, const Eigen::VectorXd& x,
+                                double h) {
+  Eigen::VectorXd g(x.size());
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    Eigen::VectorXd a = x, b = x;
+    a(i) += h;
+    b(i) -= h;
+    g(i) = (obj.Evaluate(a, nullptr) - obj.Evaluate(b, nullptr)) / (2.0 * h);
+  }
+  return g;
+}
+
+double RelativeError(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return (a - b).cwiseAbs().maxCoeff() / std::max(b.cwiseAbs().maxCoeff(), 1e-300);
+}
+
+struct GradientCase {
+  std::string name;
+  RobotModel robot;
+  double period;
+};
+
+std::vector<GradientCase> GradientCases() {
+  return {{"planar 2-link horizontal", RobotModel(testing::PaperArm(Plane::kHorizontal)), 2.0},
+          {"planar 3-link vertical", RobotModel(testing::ThreeLinkArm(Plane::kVertical)), 2.0},
+          {"UR5-like 6-DoF", testing::Ur5Like(), 3.0},
+          {"random 8-joint chain (per-joint passes)", testing::RandomChain(8, 5), 2.0}};
+}
+
+TEST(CoOptimizationObjective, GradientMatchesCentralDifferences) {
+  for (const GradientCase& c : GradientCases()) {
+    const int n = c.robot.dof();
+    for (CostIndex index : {CostIndex::kJ2, CostIndex::kJ1, CostIndex::kJT}) {
+      // Stiffness bounds that keep the springs inside (the envelope theorem's case) and a
+      // motor on every joint for JT.
+      Actuation act = testing::SeaActuation(n, 0.5, 5000.0, 0.02);
+      CoOptimizationObjective obj(c.robot, act, index, c.period, 3, 64);
+      const Eigen::VectorXd x =
+          obj.FromTrajectory(testing::RandomTrajectory(n, 3, c.period, 11 + n));
+      if (index == CostIndex::kJT) obj.SetSmoothing(1e-2 * obj.PowerScale(x));
+      Eigen::VectorXd g;
+      obj.Evaluate(x, &g);
+      const double error = RelativeError(g, NumericGradient(obj, x, 1e-6));
+      EXPECT_LT(error, 1e-6) << c.name << ", " << ToString(index);
+      testing::Report("gradient_error_" + std::to_string(n) + "_" + ToString(index), error);
+    }
+  }
+}
+
+// One joint of a horizontal arm: f = (I + m c²) q̈ + d q̇ is linear in the trajectory, so with
+// the spring held on its bound τ is linear in x, and J2 = ∫ τ² is exactly quadratic: its
+// Gauss–Newton Hessian is its Hessian.
+TEST(CoOptimizationObjective, GaussNewtonHessianIsExactWhereTheResidualsAreLinear) {
+  ArmModel arm;
+  arm.plane = Plane::kHorizontal;
+  arm.links = {Link{0.3, 1.0, 0.15, 0.0075, 0.2}};
+  const Actuation act = testing::SeaActuation(1, 50.0, 60.0, 0.05);  // K̂ on a bound
+  CoOptimizationObjective obj(RobotModel(arm), act, CostIndex::kJ2, 2.0, 3, 64);
+  const Eigen::VectorXd x = obj.FromTrajectory(testing::RandomTrajectory(1, 3, 2.0, 3));
+  Eigen::VectorXd g;
+  Eigen::MatrixXd H;
+  obj.Evaluate(x, &g, nullptr, &H);
+  const double h = 1e-5;
+  Eigen::MatrixXd numeric(x.size(), x.size());
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    Eigen::VectorXd a = x, b = x, ga, gb;
+    a(i) += h;
+    b(i) -= h;
+    obj.Evaluate(a, &ga);
+    obj.Evaluate(b, &gb);
+    numeric.col(i) = (ga - gb) / (2.0 * h);
+  }
+  const double error = (H - numeric).cwiseAbs().maxCoeff() / numeric.cwiseAbs().maxCoeff();
+  EXPECT_LT(error, 1e-6);
+  testing::Report("gauss_newton_hessian_error", error);
+}
+
+// A half-wave symmetric trajectory of a horizontal arm about c2 = 0: the objective and its
+// gradient on the first half of the grid equal those on the whole grid.
+TEST(CoOptimizationObjective, HalfWaveGridEqualsTheFullGridOnSymmetricTrajectories) {
+  const RobotModel robot(testing::PaperArm(Plane::kHorizontal));
+  for (CostIndex index : {CostIndex::kJ2, CostIndex::kJ1, CostIndex::kJT}) {
+    const Actuation act = testing::SeaActuation(2, 1e-3, 10.0, 0.01);
+    CoOptimizationObjective full(robot, act, index, 2.0, 5, 64);
+    CoOptimizationObjective half(robot, act, index, 2.0, 5, 64, true);
+    EXPECT_EQ(half.samples(), 32);
+    FourierTrajectory t = testing::RandomTrajectory(2, 5, 2.0, 21);
+    t.offset(1) = 0.0;                // c = (offset 1, 0): the arm's symmetry
+    for (int k = 1; k < 5; k += 2) {  // no even harmonic (columns 1, 3 are harmonics 2, 4)
+      t.cos_coeff.col(k).setZero();
+      t.sin_coeff.col(k).setZero();
+    }
+    const Eigen::VectorXd x = full.FromTrajectory(t);
+    const double eps = 1e-2 * full.PowerScale(x);
+    full.SetSmoothing(eps);
+    half.SetSmoothing(eps);
+    Eigen::VectorXd g_full, g_half;
+    const double f_full = full.Evaluate(x, &g_full);
+    const double f_half = half.Evaluate(x, &g_half);
+    EXPECT_NEAR(f_half, f_full, 1e-12 * std::fabs(f_full)) << ToString(index);
+    EXPECT_NEAR(half.ExactValue(x), full.ExactValue(x), 1e-9 * std::fabs(f_full))
+        << ToString(index);
+    // The gradient agrees in the symmetric directions (odd harmonics); the even ones and the
+    // offset are held by the optimiser's equalities.
+    const int P = full.coefficients_per_joint();
+    for (int j = 0; j < 2; ++j) {
+      for (int k = 1; k <= 5; k += 2) {
+        for (int c : {j * P + k, j * P + 5 + k}) {
+          EXPECT_NEAR(g_half(c), g_full(c), 1e-9 * g_full.cwiseAbs().maxCoeff())
+              << ToString(index) << " coefficient " << c;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace springtune::internal
