@@ -34,8 +34,11 @@ struct NlpSettings {
   double time_limit_s = 60.0;
   double objective_scale = 1.0;  // Ipopt's obj_scaling_factor: brings the objective near 1
   bool derivative_test = false;  // Ipopt's first-order derivative checker (tests only)
-  // The Newton method (newton_solver.hpp) only: learn the curvature the Hessian model misses.
-  bool secant_curvature = true;
+  // The Newton method (newton_solver.hpp) only: whether the steps use the secant term that
+  // learns the curvature the Hessian model misses: never, always, or as NL2SOL chooses (the
+  // model, with or without it, that predicted the last step's decrease better).
+  enum class Secant { kOff, kAdaptive, kAlways };
+  Secant secant = Secant::kAdaptive;
   // Per iteration: (iteration, objective, primal infeasibility); false stops the solve.
   std::function<bool(int, double, double)> on_iteration;
 };

@@ -120,6 +120,8 @@ class Newton {
     const double enough = std::max(1e2 * settings_.tolerance * settings_.tolerance, 1e-15);
     Eigen::MatrixXd S = Eigen::MatrixXd::Zero(n, n);  // the secant term, or B itself (BFGS)
     bool bfgs_started = false;
+    // NL2SOL starts with Gauss–Newton.
+    bool use_secant = settings_.secant == NlpSettings::Secant::kAlways;
     double lambda = 0.0;
     int cuts_in_a_row = 0;
     for (int iter = 0;; ++iter) {
@@ -128,7 +130,7 @@ class Newton {
       }
       Eigen::MatrixXd B;
       if (structured) {
-        B = x.W + S;
+        B = use_secant ? Eigen::MatrixXd(x.W + S) : x.W;
       } else if (bfgs_started) {
         B = S;
       } else {
@@ -235,12 +237,22 @@ class Newton {
       Eigen::VectorXd dg = trial.g - x.g;
       if (m_ > 0) dg += (trial.C - x.C).transpose() * trial.lambda;
       const double sy = step.dot(dg);
+      if (structured && settings_.secant == NlpSettings::Secant::kAdaptive) {
+        // NL2SOL's choice of model for the next step: the one, with or without the secant
+        // term, whose prediction of this step's decrease came nearer to the decrease.
+        const double linear = x.g.dot(step);
+        const double Ws = step.dot(x.W * step);
+        const double actual = x.f - trial.f;
+        const double gauss_newton = -(linear + 0.5 * Ws);
+        const double augmented = -(linear + 0.5 * (Ws + step.dot(S * step)));
+        use_secant = std::fabs(augmented - actual) < std::fabs(gauss_newton - actual);
+      }
       if (structured) {
         // NL2SOL's sized, symmetric secant update of the residual curvature.
         const Eigen::VectorXd ysharp = dg - trial.W * step;
         const double sSs = step.dot(S * step);
         if (sSs != 0.0) S *= std::min(1.0, std::fabs(step.dot(ysharp) / sSs));
-        if (sy > 0.0 && settings_.secant_curvature) {
+        if (sy > 0.0 && settings_.secant != NlpSettings::Secant::kOff) {
           const Eigen::VectorXd r = ysharp - S * step;
           S += (r * dg.transpose() + dg * r.transpose()) / sy -
                (r.dot(step) / (sy * sy)) * (dg * dg.transpose());

@@ -534,6 +534,25 @@ class Optimizer {
     return centre;
   }
 
+  // Whether the search grid already resolves the objective at a stage's optimum: its value on
+  // the converged grid agrees to 1e-9 (then the two objectives are one near it, and the
+  // optimum is that of the converged grid; Table III's is, to the last digits). *fine gets
+  // that value. Tasks with joint or motor limits are always polished: those are met on the
+  // grid, and the converged one has samples the search did not see.
+  bool SearchGridResolves(int H, const Stage& stage, double* fine) const {
+    const bool limits =
+        !task_.torque_limit.empty() || !task_.speed_limit.empty() ||
+        std::any_of(task_.joint_limits.begin(), task_.joint_limits.end(), [](const JointLimit& l) {
+          return std::isfinite(l.min) || std::isfinite(l.max);
+        });
+    if (limits) return false;
+    const int M = GridSamples(options_, H);
+    const CoOptimizationObjective obj(arm_, act_, index_, task_.period, H, M,
+                                      half_wave() && M % 2 == 0);
+    *fine = obj.ExactValue(obj.FromTrajectory(stage.trajectory));
+    return std::fabs(*fine - stage.objective) <= 1e-9 * std::fabs(*fine);
+  }
+
   // J1 and J2 have a Gauss–Newton model: the harmonic continuation asks it what the next
   // count can gain.
   bool has_gain_model() const { return index_ != CostIndex::kJT; }
@@ -593,10 +612,13 @@ class Optimizer {
     Eigen::VectorXd ipopt_start = y0;
     if (!derivative_test_) {
       CoOptimizationNlp equalities(obj, arm_, task_, wps_, reduced.x0, reduced.Z, false);
-      // The secant term measured better without Cartesian equalities and worse with them
-      // (the UR5 example: J2 711 against 424; the three-link example: 45 against 82
-      // iterations to the same optimum).
-      settings.secant_curvature = equalities.num_constraints() == 0;
+      // The secant term, measured (bench_optimize, examples/): NL2SOL's adaptive choice for
+      // J1 and J2 (Table III, automatic harmonics: 20 iterations against 34 with the term
+      // always and 25 without; the UR5 example: 52 against 87 without, the same optimum);
+      // always for the smoothed JT, whose model lacks the kink's cross terms (the JT
+      // pick-and-place: 191 iterations against 300 adaptive).
+      settings.secant =
+          index_ == CostIndex::kJT ? NlpSettings::Secant::kAlways : NlpSettings::Secant::kAdaptive;
       std::function<bool(const Eigen::VectorXd&)> inside;
       if (nlp.num_limit_rows() > 0) {
         inside = [&](const Eigen::VectorXd& yy) {
@@ -1026,20 +1048,29 @@ OptimizeResult OptimizeTrajectory(const RobotModel& arm, const Actuation& act, C
        index == CostIndex::kJT) &&
       last.status != OptimizeStatus::kStopped && last.status != OptimizeStatus::kTimeLimit) {
     // The polish: the best stage again on the converged grid, from its own optimum (JT: with
-    // the smoothing tightened).
-    const Stage st = opt.Run(best_h, &best.trajectory, GridSamples(options, best_h), true);
-    opt.total_iterations_ += st.iterations;
-    sum.iterations += st.iterations;
-    last = st;
-    if (st.usable) {
-      best = st;
+    // the smoothing tightened) — unless the search grid already resolves the objective there.
+    double fine = kNaN;
+    if (index != CostIndex::kJT && opt.SearchGridResolves(best_h, best, &fine)) {
+      best.objective = fine;
       for (auto& stage : stages) {
-        if (stage.first == best_h) stage.second = st.objective;
+        if (stage.first == best_h) stage.second = fine;
       }
-    }
-    if (best_h == 1 && st.usable) {
-      result.sinusoid = st.trajectory;
-      sum.sinusoid_objective = st.objective;
+      if (best_h == 1) sum.sinusoid_objective = fine;
+    } else {
+      const Stage st = opt.Run(best_h, &best.trajectory, GridSamples(options, best_h), true);
+      opt.total_iterations_ += st.iterations;
+      sum.iterations += st.iterations;
+      last = st;
+      if (st.usable) {
+        best = st;
+        for (auto& stage : stages) {
+          if (stage.first == best_h) stage.second = st.objective;
+        }
+      }
+      if (best_h == 1 && st.usable) {
+        result.sinusoid = st.trajectory;
+        sum.sinusoid_objective = st.objective;
+      }
     }
   }
   // Entry h − 1: the best objective met with at most h harmonics (a trajectory with fewer
