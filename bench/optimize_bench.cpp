@@ -598,7 +598,7 @@ bool RunExamples(int runs, const std::string& only) {
 int main(int argc, char** argv) {
   mallopt(M_TRIM_THRESHOLD, 256 << 20);  // keep the heap, as the daemon's workers do
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
-  int runs = 10, baseline_runs = 3;
+  int runs = 30, baseline_runs = 5;
   bool baseline = true;
   std::string python = SPRINGTUNE_BENCH_PYTHON;
   std::string dump_dir;

@@ -25,3 +25,14 @@ if(SPRINGTUNE_DASHBOARD)
 endif()
 # The container image, compose files and systemd unit (deploy/), built and run with podman.
 add_subdirectory(deploy)
+
+# The benchmark's Python baselines check themselves (dynamics against the numeric Newton–Euler,
+# the exact gradient against central differences): a wrong baseline makes every ratio wrong.
+if(SPRINGTUNE_BUILD_BENCH)
+  foreach(_baseline scipy_optimize sympy_optimize)
+    add_test(NAME bench_baseline_${_baseline}_selftest
+             COMMAND ${SPRINGTUNE_BENCH_PYTHON}
+                     ${PROJECT_SOURCE_DIR}/bench/baselines/${_baseline}.py --selftest)
+    set_tests_properties(bench_baseline_${_baseline}_selftest PROPERTIES TIMEOUT 300)
+  endforeach()
+endif()
