@@ -94,6 +94,46 @@ TEST(CoOptimizationObjective, GaussNewtonHessianIsExactWhereTheResidualsAreLinea
   testing::Report("gauss_newton_hessian_error", error);
 }
 
+// The Gauss–Newton Hessian the Newton method steps with, on the Table III arm, the three-link
+// arm and a UR5-like chain: with every spring held on a bound (K in a 1e-9-wide interval), J2's
+// residuals are √w τ_j(x), and the model must be 2 w Σ_j ∂τ_jᵀ ∂τ_j with ∂τ_j by central
+// differences of the motor torque (which checks the motor-motion Jacobian too).
+TEST(CoOptimizationObjective, GaussNewtonHessianIsTwiceTheResidualGramian) {
+  for (const GradientCase& c : GradientCases()) {
+    const int n = c.robot.dof();
+    if (n > 6) continue;
+    const Actuation act = testing::SeaActuation(n, 40.0, 40.0 * (1.0 + 1e-9), 0.02);
+    const int M = 32;
+    CoOptimizationObjective obj(c.robot, act, CostIndex::kJ2, c.period, 2, M);
+    const Eigen::VectorXd x = obj.FromTrajectory(testing::RandomTrajectory(n, 2, c.period, 7 + n));
+    Eigen::VectorXd g;
+    Eigen::MatrixXd H;
+    obj.Evaluate(x, &g, nullptr, &H);
+    const CoOptimizationObjective::MotorMotionJacobian motion = obj.MotorMotionWithJacobian(x);
+    const double h = 1e-6;
+    Eigen::MatrixXd numeric = Eigen::MatrixXd::Zero(x.size(), x.size());
+    double jacobian_error = 0.0;
+    for (int j = 0; j < n; ++j) {
+      Eigen::MatrixXd dtau(M, x.size());
+      for (Eigen::Index i = 0; i < x.size(); ++i) {
+        Eigen::VectorXd a = x, b = x;
+        a(i) += h;
+        b(i) -= h;
+        dtau.col(i) =
+            (obj.MotorMotionWithJacobian(a).tau[j] - obj.MotorMotionWithJacobian(b).tau[j]) /
+            (2.0 * h);
+      }
+      jacobian_error = std::max(jacobian_error, (motion.dtau[j] - dtau).cwiseAbs().maxCoeff() /
+                                                    dtau.cwiseAbs().maxCoeff());
+      numeric += 2.0 * (c.period / M) * dtau.transpose() * dtau;
+    }
+    const double error = (H - numeric).cwiseAbs().maxCoeff() / numeric.cwiseAbs().maxCoeff();
+    EXPECT_LT(jacobian_error, 1e-6) << c.name;
+    EXPECT_LT(error, 1e-6) << c.name;
+    testing::Report("gauss_newton_gramian_error_" + std::to_string(n), error);
+  }
+}
+
 // A half-wave symmetric trajectory of a horizontal arm about c2 = 0: the objective and its
 // gradient on the first half of the grid equal those on the whole grid.
 TEST(CoOptimizationObjective, HalfWaveGridEqualsTheFullGridOnSymmetricTrajectories) {
