@@ -55,6 +55,34 @@ def process_age_ms():
     except (OSError, ValueError, IndexError):
         return None
 
+# ------------------------------------------------------- shared with sympy_optimize.py
+
+def best_sinusoid(n, harmonics, omega, waypoints):
+    """H = 1 least-squares fit through the waypoints, per joint, padded with zeros."""
+    x = np.zeros((n, 2 * harmonics + 1))
+    for j in range(n):
+        rows, rhs = [], []
+        for wp in waypoints:
+            arg = omega * wp["time"]
+            rows.append([1.0, math.cos(arg), math.sin(arg)])
+            rhs.append(wp["q"][j])
+            if wp.get("rest", False):
+                rows.append([0.0, -omega * math.sin(arg), omega * math.cos(arg)])
+                rhs.append(0.0)
+        sol = np.linalg.lstsq(np.array(rows), np.array(rhs), rcond=None)[0]
+        x[j, 0], x[j, 1], x[j, 1 + harmonics] = sol
+    return x.ravel()
+
+
+def fourier_document(c, period, harmonics):
+    """The contract's Fourier form of joint-major coefficients c (n x (2H + 1))."""
+    return {"period": period,
+            "joints": [{"offset": float(c[j, 0]),
+                        "cos": [float(v) for v in c[j, 1:1 + harmonics]],
+                        "sin": [float(v) for v in c[j, 1 + harmonics:]]}
+                       for j in range(c.shape[0])]}
+
+
 
 # ----------------------------------------------------------------------------- the model
 
@@ -203,28 +231,10 @@ class Problem:
         return np.asarray(res)
 
     def best_sinusoid(self):
-        """H = 1 least-squares fit through the waypoints, per joint, padded with zeros."""
-        x = np.zeros((self.n, 2 * self.H + 1))
-        for j in range(self.n):
-            rows, rhs = [], []
-            for wp in self.waypoints:
-                arg = self.W * wp["time"]
-                rows.append([1.0, math.cos(arg), math.sin(arg)])
-                rhs.append(wp["q"][j])
-                if wp.get("rest", False):
-                    rows.append([0.0, -self.W * math.sin(arg), self.W * math.cos(arg)])
-                    rhs.append(0.0)
-            sol = np.linalg.lstsq(np.array(rows), np.array(rhs), rcond=None)[0]
-            x[j, 0], x[j, 1], x[j, 1 + self.H] = sol
-        return x.ravel()
+        return best_sinusoid(self.n, self.H, self.W, self.waypoints)
 
     def fourier_json(self, x):
-        c = self.unpack(x)
-        return {"period": self.T,
-                "joints": [{"offset": float(c[j, 0]),
-                            "cos": [float(v) for v in c[j, 1:1 + self.H]],
-                            "sin": [float(v) for v in c[j, 1 + self.H:]]}
-                           for j in range(self.n)]}
+        return fourier_document(self.unpack(x), self.T, self.H)
 
 
 def load_problem(path, harmonics, samples):

@@ -64,21 +64,12 @@ import numpy as np  # noqa: E402
 import sympy as sp  # noqa: E402
 from scipy.optimize import minimize  # noqa: E402
 
+# The task reading helpers both baselines share live in scipy_optimize.py, beside this file.
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from scipy_optimize import best_sinusoid, fourier_document, process_age_ms  # noqa: E402
+
 GRAVITY = 9.81
 ORDERS = 5  # q, q', q'', q''', q'''': what f'' depends on
-
-
-def process_age_ms():
-    """Milliseconds since this process started (Linux /proc), or None."""
-    try:
-        with open("/proc/self/stat") as fh:
-            fields = fh.read().rsplit(")", 1)[1].split()
-        start_ticks = float(fields[19])  # field 22 of stat, counted after the comm field
-        with open("/proc/uptime") as fh:
-            uptime = float(fh.read().split()[0])
-        return 1000.0 * (uptime - start_ticks / os.sysconf("SC_CLK_TCK"))
-    except (OSError, ValueError, IndexError):
-        return None
 
 
 # ------------------------------------------------------------------ the symbolic model
@@ -265,28 +256,10 @@ class Problem:
         return self.A
 
     def best_sinusoid(self):
-        """H = 1 least-squares fit through the waypoints, per joint, padded with zeros."""
-        x = np.zeros((self.n, 2 * self.H + 1))
-        for j in range(self.n):
-            rows, rhs = [], []
-            for wp in self.waypoints:
-                arg = self.W * wp["time"]
-                rows.append([1.0, math.cos(arg), math.sin(arg)])
-                rhs.append(wp["q"][j])
-                if wp.get("rest", False):
-                    rows.append([0.0, -self.W * math.sin(arg), self.W * math.cos(arg)])
-                    rhs.append(0.0)
-            sol = np.linalg.lstsq(np.array(rows), np.array(rhs), rcond=None)[0]
-            x[j, 0], x[j, 1], x[j, 1 + self.H] = sol
-        return x.ravel()
+        return best_sinusoid(self.n, self.H, self.W, self.waypoints)
 
     def fourier_json(self, x):
-        c = self.unpack(x)
-        return {"period": self.T,
-                "joints": [{"offset": float(c[j, 0]),
-                            "cos": [float(v) for v in c[j, 1:1 + self.H]],
-                            "sin": [float(v) for v in c[j, 1 + self.H:]]}
-                           for j in range(self.n)]}
+        return fourier_document(self.unpack(x), self.T, self.H)
 
 
 def read_task(path):
