@@ -13,7 +13,7 @@ import time
 import pytest
 
 import springtune
-from conftest import TOKENS, binary, example, wait_for_driver
+from conftest import TOKENS, binary, example
 
 np = pytest.importorskip("numpy")
 
@@ -321,7 +321,7 @@ def test_dispatch_to_the_sim_arm_and_read_back(client, arm):
     custom = [2 * k for k in res.stiffness]
     third = client.wait_execution(client.dispatch(job.id, "arm-1", 1, custom).id, timeout=90)
     assert third.springs["set"] == "custom"
-    listed = client.executions_of(job.id)
+    listed = client.executions(job.id)
     assert [e.id for e in listed] == [third.id, rigid.id, ex.id]  # newest first
     assert client.status(job.id).raw["executions"][0]["id"] == ex.id  # oldest first
     # Refusals as ApiError.

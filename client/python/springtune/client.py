@@ -276,7 +276,7 @@ class Client:
             if display is not None:
                 display.close()
 
-    def executions_of(self, job_id: str) -> List[Execution]:
+    def executions(self, job_id: str) -> List[Execution]:
         """The job's executions on arms, newest first (``GET /v1/jobs/{id}/executions``)."""
         doc = self._request("GET", "/v1/jobs/" + _quote(job_id) + "/executions")
         return [Execution(e) for e in doc.get("executions", [])]
