@@ -9,6 +9,7 @@ import os
 import subprocess
 import sys
 import time
+import urllib.request
 
 import pytest
 
@@ -56,6 +57,21 @@ def slow_task(time_limit):
 
 # --- the daemon --------------------------------------------------------------------------
 
+def test_the_default_url_is_springtune_server_as_for_the_cli(monkeypatch):
+    monkeypatch.setenv("SPRINGTUNE_SERVER", "http://127.0.0.1:9")
+    assert springtune.Client().url == "http://127.0.0.1:9"
+    monkeypatch.delenv("SPRINGTUNE_SERVER")
+    assert springtune.Client().url == "http://127.0.0.1:8080"
+    assert springtune.Client("127.0.0.1:7/").url == "http://127.0.0.1:7"
+
+
+def test_the_same_idempotency_key_returns_the_same_job(client):
+    task = read_json(example("table2_sea_j2.json"))
+    first = client.submit(task, idempotency_key="py-key-1")
+    assert client.submit(task, idempotency_key="py-key-1").id == first.id
+    assert client.submit(task).id != first.id
+
+
 def test_health_whoami_and_openapi(client):
     health = client.health()
     assert health["status"] == "ok"
@@ -89,6 +105,12 @@ def test_a_submitted_task_solves_to_the_clis_result_to_the_last_digit(client, na
     res = client.wait(job.id, progress=False, timeout=120)
     assert isinstance(res, springtune.Result)
     assert without_times(res.raw) == without_times(cli_solve(example(name)))
+    # Every number's digits as the daemon wrote them equal the CLI's.
+    as_text = dict(parse_float=str, parse_int=str)
+    with urllib.request.urlopen(client.url + "/v1/jobs/" + job.id, timeout=30) as r:
+        daemon_text = json.loads(r.read(), **as_text)["result"]
+    code, out, err = cli("solve", "--format", "json", example(name))
+    assert without_times(daemon_text) == without_times(json.loads(out, **as_text))
     # The same numbers through the typed accessors.
     assert res.stiffness == res.raw["stiffness"]
     assert res.indices["J2"] == res.raw["indices"]["J2"]
@@ -313,6 +335,12 @@ def test_dispatch_to_the_sim_arm_and_read_back(client, arm):
     assert samples > 100 and tel.t.shape == (samples,)
     assert tel.q.shape == (2, samples) and tel.current.shape == (2, samples)
     assert tel.csv().split("\n", 1)[0].startswith("t,q1,q2,theta1,theta2,current1")
+    code, out, err = cli("telemetry", ex.id, "--csv", "--server", client.url)
+    assert code == 0, err
+    assert tel.csv() == out  # the CLI's columns and digits
+    code, out, err = cli("execution", ex.id, "--format", "csv", "--server", client.url)
+    assert code == 0, err
+    assert done.csv() == out
     # Other springs from the same job; the rigid prediction is the result's own comparison.
     rigid = client.wait_execution(client.dispatch(job.id, "arm-1", 1, "rigid").id, timeout=90)
     assert rigid.status == "completed"

@@ -75,14 +75,17 @@ def inline_urdf_file(task: Dict[str, Any], base_dir: str = "") -> Dict[str, Any]
 class Client:
     """A connection to one springtuned.
 
-    ``url`` is the daemon's address (``http://HOST:PORT``, as ``springtuned`` prints it);
+    ``url`` is the daemon's address (``http://HOST:PORT``, as ``springtuned`` prints it; default
+    ``$SPRINGTUNE_SERVER``, else ``http://127.0.0.1:8080``, as the CLI);
     ``token`` the bearer token (default ``$SPRINGTUNE_TOKEN``, none if unset); ``timeout`` the
     seconds one request may take (an event stream's silence may last up to 15 s more: the
     daemon's keep-alive period).
     """
 
-    def __init__(self, url: str = "http://127.0.0.1:8080", token: Optional[str] = None,
+    def __init__(self, url: Optional[str] = None, token: Optional[str] = None,
                  timeout: float = 30) -> None:
+        if not url:
+            url = os.environ.get("SPRINGTUNE_SERVER") or "http://127.0.0.1:8080"
         if "://" not in url:
             url = "http://" + url
         parts = urllib.parse.urlsplit(url)

@@ -255,6 +255,16 @@ class Execution:
         """``{"set": "optimal" | "rigid" | ... | "custom", "springs": [...]}``."""
         return self.raw.get("springs") or {}
 
+    def csv(self) -> str:
+        """Measured against predicted as CSV, as ``springtune execution EID --format csv``:
+        ``index,measured,predicted`` and a row each for J1, J2 and JT."""
+        report = self.report or {}
+        measured = report.get("measured") or {}
+        predicted = self.raw.get("predicted") or {}
+        rows = ["index,measured,predicted"] + [
+            f"{k},{_full(measured.get(k))},{_full(predicted.get(k))}" for k in ("J1", "J2", "JT")]
+        return "\n".join(rows) + "\n"
+
     def __repr__(self) -> str:
         return f"Execution(id={self.id!r}, status={self.status!r}, driver={self.driver!r})"
 
@@ -279,7 +289,8 @@ class Telemetry:
         self.tau: Array = as_array(self.raw.get("tau") or [])
 
     def csv(self) -> str:
-        """The samples as CSV: ``t,q1..,theta1..,current1..,q_d1..,theta_d1..,tau_d1..,tau1..``."""
+        """The samples as CSV, as ``springtune telemetry EID --csv``:
+        ``t,q1..,theta1..,current1..,q_d1..,theta_d1..,tau_d1..,tau1..`` (empty series left out)."""
         q = self.raw.get("q") or []
         joints = [str(j + 1) for j in range(len(q))]
         return series_csv(self.raw.get("t") or [], [(f, self.raw.get(f)) for f in self.FIELDS],
