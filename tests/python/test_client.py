@@ -311,6 +311,13 @@ def test_roles_a_read_token_cannot_submit(secure_daemon):
     res = reader.wait(job.id, progress=False, timeout=60)  # read may follow the events
     assert res.stiffness == reader.result(job.id).stiffness
     assert reader.health()["status"] == "ok"
+    assert reader.drivers() == []
+    with pytest.raises(springtune.ApiError) as e:
+        reader.dispatch(job.id, driver="arm-1")
+    assert (e.value.status, e.value.code) == (403, "forbidden")
+    with pytest.raises(springtune.ApiError) as e:
+        reader.cancel(job.id)
+    assert e.value.status == 403
 
 
 # --- arms ------------------------------------------------------------------------------------
@@ -418,3 +425,29 @@ def test_without_numpy_and_matplotlib_arrays_are_lists_and_plots_say_what_to_ins
     assert out.returncode == 0, out.stderr.decode()
     assert "needs matplotlib" in out.stdout.decode()
     assert "apt install python3-matplotlib" in out.stdout.decode()
+
+
+def test_every_public_call_has_a_docstring_and_type_hints():
+    import inspect
+    missing = []
+    for module in (springtune, springtune.plot):
+        for name in getattr(module, "__all__", None) or dir(module):
+            obj = getattr(module, name)
+            if name.startswith("_") or inspect.ismodule(obj):
+                continue
+            if inspect.isclass(obj) or inspect.isfunction(obj):
+                if not inspect.getdoc(obj):
+                    missing.append(name)
+            if inspect.isfunction(obj) and "return" not in obj.__annotations__:
+                missing.append(name + " (return type)")
+            if inspect.isclass(obj):
+                for member, value in vars(obj).items():
+                    if member.startswith("_"):
+                        continue
+                    target = value.fget if isinstance(value, property) else value
+                    if callable(target) and not inspect.getdoc(target):
+                        missing.append(f"{name}.{member}")
+                    if inspect.isfunction(target) and "return" not in target.__annotations__:
+                        missing.append(f"{name}.{member} (return type)")
+    assert not missing, missing
+    assert os.path.exists(os.path.join(os.path.dirname(springtune.__file__), "py.typed"))
