@@ -38,3 +38,13 @@ def test_a_venv_install_from_a_clean_copy_works_and_imports(tmp_path):
     assert lines[0].startswith(str(venv)), lines
     assert lines[1] == "True"
     assert lines[2] == "http://127.0.0.1:1"
+
+
+def test_the_package_version_is_the_projects():
+    import re
+    import springtune
+    with open(os.path.join(SOURCE_DIR, "CMakeLists.txt")) as f:
+        project = re.search(r"project\(springtune VERSION ([0-9.]+)", f.read()).group(1)
+    with open(os.path.join(SOURCE_DIR, "client", "python", "pyproject.toml")) as f:
+        pyproject = re.search(r'^version = "([^"]+)"', f.read(), re.M).group(1)
+    assert springtune.__version__ == pyproject == project
