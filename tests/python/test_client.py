@@ -336,6 +336,7 @@ def test_dispatch_to_the_sim_arm_and_read_back(client, arm):
     assert done.springs["set"] == "optimal"
     assert done.measured["J1"] == pytest.approx(done.predicted["J1"], rel=0.02)
     assert client.execution(ex.id).raw == done.raw
+    assert done.telemetry().raw == client.telemetry(ex.id).raw
     tel = client.telemetry(ex.id)
     assert tel.execution == ex.id
     samples = len(tel.raw["t"])
@@ -400,7 +401,12 @@ def test_plots_render_with_agg_to_non_blank_pngs(client, arm, tmp_path):
     assert len(fig.axes) == 3
     fig.savefig(tmp_path / "execution.png", dpi=60)
     non_blank(tmp_path / "execution.png")
-    fig = springtune.plot.execution(client.execution(ex.id))
+    fig = springtune.plot.execution(client.execution(ex.id))  # its telemetry read itself
+    assert len(fig.axes) == 3
+    fig.savefig(tmp_path / "execution-own.png", dpi=60)
+    non_blank(tmp_path / "execution-own.png")
+    fig = springtune.plot.execution(springtune.Execution(ex.raw))  # no daemon: the bars only
+    assert len(fig.axes) == 1
     fig.savefig(tmp_path / "execution-bars.png", dpi=60)
     non_blank(tmp_path / "execution-bars.png")
 

@@ -282,7 +282,7 @@ class Client:
     def executions(self, job_id: str) -> List[Execution]:
         """The job's executions on arms, newest first (``GET /v1/jobs/{id}/executions``)."""
         doc = self._request("GET", "/v1/jobs/" + _quote(job_id) + "/executions")
-        return [Execution(e) for e in doc.get("executions", [])]
+        return [Execution(e, self) for e in doc.get("executions", [])]
 
     # --- arms -----------------------------------------------------------------------------
 
@@ -298,11 +298,11 @@ class Client:
         body = {"driver": driver, "cycles": int(cycles), "springs": springs}
         doc = self._request("POST", "/v1/jobs/" + _quote(job_id) + "/dispatch", body)
         return Execution({"id": doc.get("execution"), "job": job_id, "driver": driver,
-                          "status": doc.get("status"), **doc})
+                          "status": doc.get("status"), **doc}, self)
 
     def execution(self, execution_id: str) -> Execution:
         """An execution's state and report (``GET /v1/executions/{eid}``)."""
-        return Execution(self._request("GET", "/v1/executions/" + _quote(execution_id)))
+        return Execution(self._request("GET", "/v1/executions/" + _quote(execution_id)), self)
 
     def wait_execution(self, execution_id: str, timeout: Optional[float] = 300,
                        poll: float = 0.05) -> Execution:

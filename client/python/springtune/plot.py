@@ -125,10 +125,15 @@ def result(res: Result, index: Optional[str] = None, title: Optional[str] = None
 def execution(ex: Execution, telemetry: Optional[Telemetry] = None,
               title: Optional[str] = None) -> Any:
     """A Figure of an execution: its measured J1, J2 and JT beside the predicted ones (log
-    scale) and, given its ``telemetry`` (:meth:`Client.telemetry`), the measured q against the
-    reference q_d and the motor currents over time."""
+    scale) and its telemetry: the measured q against the reference q_d and the motor currents
+    over time. ``telemetry`` defaults to the execution's own, read from the daemon it came from
+    (an execution that has not run, or one built by hand, shows the indices only)."""
     Figure = _matplotlib()
     import numpy as np
+
+    if telemetry is None and getattr(ex, "_client", None) is not None and ex.status in (
+            "completed", "aborted"):
+        telemetry = ex.telemetry()
 
     panels = 3 if telemetry is not None and len(telemetry.raw.get("t") or []) else 1
     fig = Figure(figsize=(11, 3.5 * panels), layout="constrained")

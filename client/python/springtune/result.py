@@ -206,8 +206,17 @@ class Execution:
     ``.reason``, ``.report`` (``measured``/``predicted`` indices, ``i_rms``, ... once
     completed), ``.springs`` (the set it ran), ``.predicted``, ``.raw``."""
 
-    def __init__(self, raw: Dict[str, Any]) -> None:
+    def __init__(self, raw: Dict[str, Any], client: Optional[Any] = None) -> None:
         self.raw: Dict[str, Any] = raw or {}
+        self._client = client
+
+    def telemetry(self) -> "Telemetry":
+        """The execution's telemetry, read from the daemon it came from
+        (:meth:`Client.telemetry`)."""
+        if self._client is None:
+            raise ValueError("this Execution was not read from a daemon: use "
+                             "Client.telemetry(execution_id)")
+        return self._client.telemetry(self.id)  # type: ignore[no-any-return]
 
     @property
     def id(self) -> str:
