@@ -29,6 +29,13 @@ def _matplotlib() -> Any:
     return Figure
 
 
+def _figure(Figure: Any, size: Any) -> Any:
+    try:
+        return Figure(figsize=size, layout="constrained")
+    except TypeError:  # matplotlib before 3.5
+        return Figure(figsize=size, constrained_layout=True)
+
+
 def _index_of(res: Result, index: Optional[str]) -> str:
     if index:
         return index
@@ -53,7 +60,7 @@ def result(res: Result, index: Optional[str] = None, title: Optional[str] = None
     sweep = res.stiffness_sweep
     n = traj.joints
     rows = 3
-    fig = Figure(figsize=(11, 8.5), layout="constrained")
+    fig = _figure(Figure, (11, 8.5))
     grid = fig.add_gridspec(rows, 2)
     names = res.joint_names
     t = np.asarray(traj.t, dtype=float)
@@ -136,7 +143,7 @@ def execution(ex: Execution, telemetry: Optional[Telemetry] = None,
         telemetry = ex.telemetry()
 
     panels = 3 if telemetry is not None and len(telemetry.raw.get("t") or []) else 1
-    fig = Figure(figsize=(11, 3.5 * panels), layout="constrained")
+    fig = _figure(Figure, (11, 3.5 * panels))
     ax = fig.add_subplot(panels, 1, 1)
     keys = [k for k in ("J1", "J2", "JT")
             if isinstance(ex.measured.get(k), (int, float)) or
