@@ -22,6 +22,15 @@ sys.path.insert(0, os.path.join(SOURCE_DIR, "client", "python"))
 import springtune  # noqa: E402
 
 
+def _die_with_parent() -> None:
+    """In the child: SIGKILL when pytest dies (a ctest timeout leaves no daemon behind)."""
+    try:
+        import ctypes
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    except OSError:
+        pass
+
+
 def binary(name: str) -> str:
     path = os.environ.get(name)
     if not path or not os.access(path, os.X_OK):
@@ -42,7 +51,8 @@ class Daemon:
         log = open(self.log_path, "ab")
         self.proc = subprocess.Popen(
             [binary("SPRINGTUNED"), "--listen", "127.0.0.1:0", "--data", data] + (args or []),
-            stdout=subprocess.PIPE, stderr=log, stdin=subprocess.DEVNULL)
+            stdout=subprocess.PIPE, stderr=log, stdin=subprocess.DEVNULL,
+            preexec_fn=_die_with_parent)
         log.close()
         line = b""
         deadline = time.monotonic() + 20
@@ -90,7 +100,7 @@ class SimArm:
         if token:
             args += ["--token", token]
         self.proc = subprocess.Popen(args + (extra or []), stdout=log, stderr=log,
-                                     stdin=subprocess.DEVNULL)
+                                     stdin=subprocess.DEVNULL, preexec_fn=_die_with_parent)
         log.close()
 
     def stop(self) -> None:
