@@ -29,6 +29,26 @@ double SmoothLossCurvature(double x, double eta, double eps) {
   return (1.0 - eta) * 0.5 * eps * eps / (r * r * r);
 }
 
+// Row r (r = 0..4) of `rows`: d^r/dt^r [1, cos kΩt.., sin kΩt..] at t, the sine and cosine
+// of each harmonic computed once for the five orders (they cycle through (c, −s, −c, s) and
+// (s, c, −s, −c), times (kΩ)^r).
+void BasisOrders(double t, int H, double w, Eigen::MatrixXd* rows) {
+  rows->setZero();
+  (*rows)(0, 0) = 1.0;
+  for (int k = 1; k <= H; ++k) {
+    const double kw = k * w;
+    const double c = std::cos(kw * t);
+    const double sn = std::sin(kw * t);
+    const double cyc_cos[4] = {c, -sn, -c, sn};
+    const double cyc_sin[4] = {sn, c, -sn, -c};
+    double scale = 1.0;
+    for (int r = 0; r < 5; ++r, scale *= kw) {
+      (*rows)(r, k) = scale * cyc_cos[r % 4];
+      (*rows)(r, H + k) = scale * cyc_sin[r % 4];
+    }
+  }
+}
+
 }  // namespace
 
 CoOptimizationObjective::CoOptimizationObjective(const RobotModel& arm, const Actuation& actuation,
@@ -45,63 +65,19 @@ CoOptimizationObjective::CoOptimizationObjective(const RobotModel& arm, const Ac
     throw std::invalid_argument(
         "the trajectory optimiser supports JT for SEA actuators only (PEA: use J1 or J2)");
   }
-  // Rows of d^r/dt^r [1, cos kΩt.., sin kΩt..] at t_m = T m / samples, the sines and cosines
-  // of each sample computed once for the five orders.
-  const int P = coefficients_per_joint();
-  for (auto& b : basis_) b.setZero(samples_, P);
-  basis_[0].col(0).setOnes();
-  const double w = kTwoPi / period;
+  // The grid's rows t_m = T m / samples.
+  Eigen::MatrixXd rows(5, coefficients_per_joint());
+  for (auto& b : basis_) b.resize(samples_, coefficients_per_joint());
   for (int m = 0; m < samples_; ++m) {
-    const double t = period * m / samples;
-    for (int k = 1; k <= harmonics; ++k) {
-      const double kw = k * w;
-      const double c = std::cos(kw * t);
-      const double sn = std::sin(kw * t);
-      // d^r/dt^r of cos and sin cycle through (c, −s, −c, s) and (s, c, −s, −c), times (kΩ)^r.
-      const double cyc_cos[4] = {c, -sn, -c, sn};
-      const double cyc_sin[4] = {sn, c, -sn, -c};
-      double scale = 1.0;
-      for (int r = 0; r < 5; ++r, scale *= kw) {
-        basis_[r](m, k) = scale * cyc_cos[r % 4];
-        basis_[r](m, harmonics + k) = scale * cyc_sin[r % 4];
-      }
-    }
+    BasisOrders(period * m / samples, harmonics, kTwoPi / period, &rows);
+    for (int r = 0; r < 5; ++r) basis_[r].row(m) = rows.row(r);
   }
 }
 
 Eigen::RowVectorXd CoOptimizationObjective::Basis(double t, int order) const {
-  const int H = harmonics_;
-  Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(2 * H + 1);
-  row(0) = order == 0 ? 1.0 : 0.0;
-  const double w = kTwoPi / period_;
-  for (int k = 1; k <= H; ++k) {
-    const double kw = k * w;
-    const double c = std::cos(kw * t);
-    const double s = std::sin(kw * t);
-    // d^r/dt^r of cos and sin cycle through (c, −s, −c, s) and (s, c, −s, −c), times (kΩ)^r.
-    const double scale = std::pow(kw, order);
-    switch (order % 4) {
-      case 0:
-        row(k) = c;
-        row(H + k) = s;
-        break;
-      case 1:
-        row(k) = -s;
-        row(H + k) = c;
-        break;
-      case 2:
-        row(k) = -c;
-        row(H + k) = -s;
-        break;
-      default:
-        row(k) = s;
-        row(H + k) = -c;
-        break;
-    }
-    row(k) *= scale;
-    row(H + k) *= scale;
-  }
-  return row;
+  Eigen::MatrixXd rows(5, coefficients_per_joint());
+  BasisOrders(t, harmonics_, kTwoPi / period_, &rows);
+  return rows.row(order);
 }
 
 FourierTrajectory CoOptimizationObjective::ToTrajectory(const Eigen::VectorXd& x) const {

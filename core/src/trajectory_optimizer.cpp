@@ -560,9 +560,13 @@ class Optimizer {
   // The decrease the Gauss–Newton model predicts for H harmonics from `at` (padded with
   // zeros): ½ gᵀ G⁻¹ g in the free directions. Constraints are left out (the prediction is
   // optimistic where they bind). NaN without a model.
-  double PredictedGain(int H, const FourierTrajectory& at) const {
+  // The reduced problem is kept for the stage that follows (Run), which would build it again.
+  double PredictedGain(int H, const FourierTrajectory& at) {
     if (!has_gain_model()) return kNaN;
-    Reduced r = Reduce(H, SearchSamples(options_, index_, H));
+    const int samples = SearchSamples(options_, index_, H);
+    predicted_.emplace(Reduce(H, samples));
+    predicted_key_ = {H, samples};
+    const Reduced& r = *predicted_;
     if (!r.infeasible.empty() || r.Z.cols() == 0) return kNaN;
     const Eigen::VectorXd y = r.Z.colPivHouseholderQr().solve(r.obj.FromTrajectory(at) - r.x0);
     Eigen::VectorXd gx;
@@ -656,7 +660,9 @@ class Optimizer {
   Stage Run(int H, const FourierTrajectory* start, int samples, bool polish = false) {
     Stage st;
     stage_iterations_ = 0;
-    Reduced reduced = Reduce(H, samples);
+    Reduced reduced = predicted_ && predicted_key_ == std::pair{H, samples} ? std::move(*predicted_)
+                                                                            : Reduce(H, samples);
+    predicted_.reset();
     if (!reduced.infeasible.empty()) {
       st.status = OptimizeStatus::kInfeasible;
       st.message = reduced.infeasible;
@@ -812,6 +818,8 @@ class Optimizer {
   const OptimizeOptions& options_;
   Clock::time_point deadline_;
   std::optional<Eigen::VectorXd> centre_;  // of the half-wave symmetry, when there is one
+  std::optional<Reduced> predicted_;       // PredictedGain's problem, for the next Run
+  std::pair<int, int> predicted_key_;      // its (harmonics, samples)
   double epsilon_ = 0.0;
 };
 
