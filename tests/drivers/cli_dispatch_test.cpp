@@ -15,15 +15,12 @@
 #include <sstream>
 #include <thread>
 
-#include "daemon_process.hpp"
-#include "sim_arm_process.hpp"
+#include "daemon_with_arms.hpp"
 
 namespace springtune {
 namespace {
 
 using nlohmann::json;
-using springtune::testing::DaemonProcess;
-using springtune::testing::MakeTempDir;
 using springtune::testing::SimArmProcess;
 
 struct CliRun {
@@ -38,25 +35,14 @@ std::string Read(const std::string& path) {
   return text.str();
 }
 
-std::string Example(const std::string& name) {
-  return std::string(SPRINGTUNE_SOURCE_DIR) + "/examples/" + name;
-}
+using springtune::testing::ExamplePath;
 
-class CliDispatchTest : public ::testing::Test {
+class CliDispatchTest : public springtune::testing::DaemonWithArmsTest {
  protected:
+  CliDispatchTest() : DaemonWithArmsTest("cli-dispatch") {}
   void SetUp() override {
-    data_ = MakeTempDir("cli-dispatch");
-    daemon_ = std::make_unique<DaemonProcess>(data_);
+    DaemonWithArmsTest::SetUp();
     url_ = daemon_->Start({"--workers", "1"});
-  }
-  void TearDown() override {
-    if (HasFailure()) {
-      std::cerr << "--- springtuned ---\n" << daemon_->Log();
-      for (const auto& arm : arms_) std::cerr << "--- sim arm ---\n" << arm->Log();
-    }
-    arms_.clear();
-    daemon_.reset();
-    std::filesystem::remove_all(data_);
   }
   CliRun Cli(const std::string& args) const {
     const std::string out = data_ + "/out", err = data_ + "/err";
@@ -70,9 +56,7 @@ class CliDispatchTest : public ::testing::Test {
     return r;
   }
   void StartArm(const std::string& name, const std::string& example) {
-    arms_.push_back(std::make_unique<SimArmProcess>(
-        data_ + "/" + name + ".log",
-        std::vector<std::string>{"--server", url_, "--name", name, "--arm", Example(example)}));
+    StartSimArm(name, ExamplePath(example));
   }
   // `springtune drivers` until it lists every name in `names`.
   json WaitDrivers(const std::vector<std::string>& names) {
@@ -93,15 +77,11 @@ class CliDispatchTest : public ::testing::Test {
     return list;
   }
   std::string SucceededJob(const std::string& example) {
-    const CliRun r = Cli("submit " + Example(example) + " --wait");
+    const CliRun r = Cli("submit " + ExamplePath(example) + " --wait");
     EXPECT_EQ(r.exit_code, 0) << r.err;
     const std::string id = Cli("list --limit 1").out;
     return json::parse(id)["jobs"][0]["id"];
   }
-
-  std::string data_, url_;
-  std::unique_ptr<DaemonProcess> daemon_;
-  std::vector<std::unique_ptr<SimArmProcess>> arms_;
 };
 
 TEST_F(CliDispatchTest, DriversDispatchWaitAndExecutionRunAJobOnTheArm) {
@@ -165,7 +145,7 @@ TEST_F(CliDispatchTest, HumanOutputOfTheDaemonCommandsParsesBack) {
   WaitDrivers({"arm-1"});
   const std::string job = SucceededJob("table2_sea_j1.json");
   // A failed job, for the list (an unreachable Cartesian waypoint).
-  json bad = json::parse(Read(Example("three_link_optimize.json")));
+  json bad = json::parse(Read(ExamplePath("three_link_optimize.json")));
   bad["trajectory"]["optimize"]["waypoints"][0]["point"] = {9.0, 9.0};
   const std::string bad_file = data_ + "/bad.json";
   std::ofstream(bad_file) << bad.dump();
@@ -241,7 +221,7 @@ TEST_F(CliDispatchTest, HumanOutputOfTheDaemonCommandsParsesBack) {
 
   const CliRun task = Cli("task " + job);
   ASSERT_EQ(task.exit_code, 0) << task.err;
-  EXPECT_EQ(task.out, Read(Example("table2_sea_j1.json")));
+  EXPECT_EQ(task.out, Read(ExamplePath("table2_sea_j1.json")));
 }
 
 }  // namespace

@@ -13,8 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "daemon_process.hpp"
-#include "sim_arm_process.hpp"
+#include "daemon_with_arms.hpp"
 #include "springtune/client/client.hpp"
 #include "springtune/proto/task_file.hpp"
 
@@ -23,47 +22,24 @@ namespace {
 
 using nlohmann::json;
 using springtune::testing::DaemonProcess;
-using springtune::testing::MakeTempDir;
 using springtune::testing::SimArmProcess;
 using Clock = std::chrono::steady_clock;
 
-std::string Example(const std::string& name) {
-  return std::string(SPRINGTUNE_SOURCE_DIR) + "/examples/" + name;
-}
+using springtune::testing::ExamplePath;
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path);
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-class DriverE2eTest : public ::testing::Test {
+class DriverE2eTest : public springtune::testing::DaemonWithArmsTest {
  protected:
-  void SetUp() override {
-    data_ = MakeTempDir("drivers");
-    daemon_ = std::make_unique<DaemonProcess>(data_);
-  }
-  void TearDown() override {
-    if (HasFailure()) {
-      std::cerr << "--- springtuned ---\n" << daemon_->Log();
-      for (const auto& arm : arms_) std::cerr << "--- sim arm ---\n" << arm->Log();
-    }
-    arms_.clear();
-    daemon_.reset();
-    std::filesystem::remove_all(data_);
-  }
+  DriverE2eTest() : DaemonWithArmsTest("drivers") {}
   client::Client Connect(const std::string& token = "") {
     client::ClientOptions o;
     o.server = url_;
     o.token = token;
     return std::move(client::Client::Create(o).value());
-  }
-  SimArmProcess& StartArm(const std::string& name, const std::string& arm_file,
-                          std::vector<std::string> extra = {}) {
-    std::vector<std::string> args = {"--server", url_, "--name", name, "--arm", arm_file};
-    args.insert(args.end(), extra.begin(), extra.end());
-    arms_.push_back(std::make_unique<SimArmProcess>(
-        data_ + "/arm-" + std::to_string(arms_.size()) + ".log", args));
-    return *arms_.back();
   }
   // Waits until `name` is listed by GET /v1/drivers (or not, with present = false).
   bool WaitDriver(client::Client& c, const std::string& name, bool present = true,
@@ -81,7 +57,7 @@ class DriverE2eTest : public ::testing::Test {
     return false;
   }
   std::string SucceededJob(client::Client& c, const std::string& example) {
-    const std::string id = c.Submit(ReadFile(Example(example)))->id;
+    const std::string id = c.Submit(ReadFile(ExamplePath(example)))->id;
     for (int i = 0; i < 1000; ++i) {
       const auto r = c.Result(id);
       if (r && r->status == "succeeded") return id;
@@ -102,10 +78,6 @@ class DriverE2eTest : public ::testing::Test {
     }
     return doc;
   }
-
-  std::string data_, url_;
-  std::unique_ptr<DaemonProcess> daemon_;
-  std::vector<std::unique_ptr<SimArmProcess>> arms_;
 };
 
 TEST_F(DriverE2eTest, ADispatchedJobIsMeasuredWithinTwoPercentOfItsPrediction) {
@@ -113,7 +85,7 @@ TEST_F(DriverE2eTest, ADispatchedJobIsMeasuredWithinTwoPercentOfItsPrediction) {
   auto c = Connect();
   for (const char* example : {"table2_sea_j1.json", "pea_vertical.json"}) {
     const std::string name = std::string("arm-") + example[0];
-    StartArm(name, Example(example));
+    StartSimArm(name, ExamplePath(example));
     ASSERT_TRUE(WaitDriver(c, name));
     const std::string job = SucceededJob(c, example);
     const auto sent = c.Dispatch(job, name, 4);
@@ -146,14 +118,14 @@ TEST_F(DriverE2eTest, AUrdfRobotsJobIsMeasuredWithinTwoPercentOnASimArmOfTheSame
   url_ = daemon_->Start({"--workers", "1"});
   auto c = Connect();
   const std::string example = "urdf_three_dof_fourier.json";
-  std::string task = ReadFile(Example(example));
+  std::string task = ReadFile(ExamplePath(example));
   const auto refused = c.Submit(task);
   ASSERT_FALSE(refused);
   EXPECT_EQ(refused.error().http_status, 400);
   EXPECT_EQ(refused.error().path, "/robot/urdf_file");
   ASSERT_FALSE(proto::InlineUrdfFile(&task, std::string(SPRINGTUNE_SOURCE_DIR) + "/examples"));
 
-  StartArm("arm-urdf", Example(example));
+  StartSimArm("arm-urdf", ExamplePath(example));
   ASSERT_TRUE(WaitDriver(c, "arm-urdf"));
   const std::string job = c.Submit(task)->id;
   for (int i = 0; i < 1000 && c.Result(job)->status != "succeeded"; ++i) {
@@ -178,8 +150,8 @@ TEST_F(DriverE2eTest, AUrdfRobotsJobIsMeasuredWithinTwoPercentOnASimArmOfTheSame
 TEST_F(DriverE2eTest, TheDriverRefusesAJointCountMismatchAndSpringsOutOfTolerance) {
   url_ = daemon_->Start({"--workers", "1"});
   auto c = Connect();
-  StartArm("one-link", Example("fig3_single_joint.json"));
-  StartArm("fixed", Example("table2_sea_j1.json"), {"--springs", "0.5,0.5"});
+  StartSimArm("one-link", ExamplePath("fig3_single_joint.json"));
+  StartSimArm("fixed", ExamplePath("table2_sea_j1.json"), {"--springs", "0.5,0.5"});
   ASSERT_TRUE(WaitDriver(c, "one-link"));
   ASSERT_TRUE(WaitDriver(c, "fixed"));
   const std::string job = SucceededJob(c, "table2_sea_j1.json");
@@ -193,7 +165,7 @@ TEST_F(DriverE2eTest, TheDriverRefusesAJointCountMismatchAndSpringsOutOfToleranc
   EXPECT_EQ(springs["reason"].get<std::string>().rfind("springs", 0), 0u) << springs.dump();
   // The daemon's own refusals: an unknown driver, a job that has not succeeded.
   EXPECT_EQ(c.Dispatch(job, "nobody", 1).error().http_status, 404);
-  const std::string queued = c.Submit(ReadFile(Example("table2_sea_j1.json"))).value().id;
+  const std::string queued = c.Submit(ReadFile(ExamplePath("table2_sea_j1.json"))).value().id;
   c.Cancel(queued);
   EXPECT_EQ(c.Dispatch(queued, "fixed", 1).error().http_status, 409);
 }
@@ -203,12 +175,12 @@ TEST_F(DriverE2eTest, AnUnauthorisedDriverAndADuplicateNameAreRefused) {
   std::ofstream(tokens) << "arm-token driver\nlab-token submit\n";
   url_ = daemon_->Start({"--workers", "1", "--tokens", tokens});
   auto c = Connect("lab-token");
-  auto& wrong = StartArm("arm-1", Example("table2_sea_j1.json"), {"--token", "lab-token"});
+  auto& wrong = StartSimArm("arm-1", ExamplePath("table2_sea_j1.json"), {"--token", "lab-token"});
   EXPECT_NE(wrong.WaitExit(std::chrono::seconds(10)), 0);
   EXPECT_NE(wrong.Log().find("403"), std::string::npos) << wrong.Log();
-  StartArm("arm-1", Example("table2_sea_j1.json"), {"--token", "arm-token"});
+  StartSimArm("arm-1", ExamplePath("table2_sea_j1.json"), {"--token", "arm-token"});
   ASSERT_TRUE(WaitDriver(c, "arm-1"));
-  auto& twin = StartArm("arm-1", Example("table2_sea_j1.json"), {"--token", "arm-token"});
+  auto& twin = StartSimArm("arm-1", ExamplePath("table2_sea_j1.json"), {"--token", "arm-token"});
   EXPECT_EQ(twin.WaitExit(std::chrono::seconds(10)), 1);
   EXPECT_NE(twin.Log().find("duplicate_name"), std::string::npos) << twin.Log();
   EXPECT_EQ(c.Drivers()->size(), 1u);
@@ -217,7 +189,7 @@ TEST_F(DriverE2eTest, AnUnauthorisedDriverAndADuplicateNameAreRefused) {
 TEST_F(DriverE2eTest, ADriverKilledMidRunLeavesItsExecutionAborted) {
   url_ = daemon_->Start({"--workers", "1"});
   auto c = Connect();
-  auto& arm = StartArm("arm-1", Example("table2_sea_j1.json"), {"--pace", "1"});
+  auto& arm = StartSimArm("arm-1", ExamplePath("table2_sea_j1.json"), {"--pace", "1"});
   ASSERT_TRUE(WaitDriver(c, "arm-1"));
   const std::string job = SucceededJob(c, "table2_sea_j1.json");
   const std::string id = (*c.Dispatch(job, "arm-1", 1000))["execution"];
@@ -234,7 +206,7 @@ TEST_F(DriverE2eTest, ADriverKilledMidRunLeavesItsExecutionAborted) {
 
 TEST_F(DriverE2eTest, ADriverReconnectsAfterTheDaemonRestarts) {
   url_ = daemon_->Start({"--workers", "1"});
-  auto& arm = StartArm("arm-1", Example("table2_sea_j1.json"));
+  auto& arm = StartSimArm("arm-1", ExamplePath("table2_sea_j1.json"));
   {
     auto c = Connect();
     ASSERT_TRUE(WaitDriver(c, "arm-1"));

@@ -17,8 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "daemon_process.hpp"
-#include "sim_arm_process.hpp"
+#include "daemon_with_arms.hpp"
 #include "springtune/client/client.hpp"
 #include "springtune/proto/task_file.hpp"
 
@@ -26,35 +25,22 @@ namespace springtune {
 namespace {
 
 using nlohmann::json;
-using springtune::testing::DaemonProcess;
-using springtune::testing::MakeTempDir;
 using springtune::testing::SimArmProcess;
 using Clock = std::chrono::steady_clock;
 
-std::string Example(const std::string& name) {
-  return std::string(SPRINGTUNE_SOURCE_DIR) + "/examples/" + name;
-}
+using springtune::testing::ExamplePath;
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path);
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-class LabLoopTest : public ::testing::Test {
+class LabLoopTest : public springtune::testing::DaemonWithArmsTest {
  protected:
+  LabLoopTest() : DaemonWithArmsTest("lab-loop") {}
   void SetUp() override {
-    data_ = MakeTempDir("lab-loop");
-    daemon_ = std::make_unique<DaemonProcess>(data_);
+    DaemonWithArmsTest::SetUp();
     url_ = daemon_->Start({"--workers", "1"});
-  }
-  void TearDown() override {
-    if (HasFailure()) {
-      std::cerr << "--- springtuned ---\n" << daemon_->Log();
-      for (const auto& arm : arms_) std::cerr << "--- sim arm ---\n" << arm->Log();
-    }
-    arms_.clear();
-    daemon_.reset();
-    std::filesystem::remove_all(data_);
   }
   client::Client Connect() {
     client::ClientOptions o;
@@ -68,13 +54,10 @@ class LabLoopTest : public ::testing::Test {
     return path;
   }
   SimArmProcess& StartArm(client::Client& c, const std::string& name, const std::string& arm_file,
-                          std::vector<std::string> extra = {}) {
-    std::vector<std::string> args = {"--server", url_, "--name", name, "--arm", arm_file};
-    args.insert(args.end(), extra.begin(), extra.end());
-    arms_.push_back(std::make_unique<SimArmProcess>(
-        data_ + "/arm-" + std::to_string(arms_.size()) + ".log", args));
+                          const std::vector<std::string>& extra = {}) {
+    SimArmProcess& arm = StartSimArm(name, arm_file, extra);
     EXPECT_TRUE(Driver(c, name).is_object()) << "driver " << name << " never connected";
-    return *arms_.back();
+    return arm;
   }
   // The driver's entry of GET /v1/drivers, waiting up to 20 s for it; null if it never came.
   json Driver(client::Client& c, const std::string& name) {
@@ -110,10 +93,6 @@ class LabLoopTest : public ::testing::Test {
     }
     return doc;
   }
-
-  std::string data_, url_;
-  std::unique_ptr<DaemonProcess> daemon_;
-  std::vector<std::unique_ptr<SimArmProcess>> arms_;
 };
 
 // Finding 1: the Table II job (0.1 m links) on an arm of 0.3 / 0.25 m links is refused by the
@@ -121,7 +100,7 @@ class LabLoopTest : public ::testing::Test {
 // by 1 % (within the default 2 %) it runs.
 TEST_F(LabLoopTest, AJobForAnotherPlanarRobotIsRefusedAndARightOneWithinToleranceRuns) {
   auto c = Connect();
-  const json task = json::parse(ReadFile(Example("table2_sea_j1.json")));
+  const json task = json::parse(ReadFile(ExamplePath("table2_sea_j1.json")));
   json other = task;
   other["robot"]["links"][0]["length"] = 0.3;
   other["robot"]["links"][1]["length"] = 0.25;
@@ -151,7 +130,7 @@ TEST_F(LabLoopTest, AJobForAnotherPlanarRobotIsRefusedAndARightOneWithinToleranc
 // Finding 1 for a URDF robot: a link 30 % heavier in the arm's URDF is refused, naming the joint.
 TEST_F(LabLoopTest, AJobForAnotherUrdfRobotIsRefusedNamingTheJoint) {
   auto c = Connect();
-  std::string text = ReadFile(Example("urdf_three_dof_fourier.json"));
+  std::string text = ReadFile(ExamplePath("urdf_three_dof_fourier.json"));
   ASSERT_FALSE(proto::InlineUrdfFile(&text, std::string(SPRINGTUNE_SOURCE_DIR) + "/examples"));
   const json task = json::parse(text);
   json heavier = task;
@@ -183,8 +162,8 @@ TEST_F(LabLoopTest, AJobForAnotherUrdfRobotIsRefusedNamingTheJoint) {
 // run set.
 TEST_F(LabLoopTest, TableIvFromOneJob) {
   auto c = Connect();
-  StartArm(c, "bench", Example("table2_sea_j1.json"));
-  const std::string job = SucceededJob(c, ReadFile(Example("table2_sea_j1.json")));
+  StartArm(c, "bench", ExamplePath("table2_sea_j1.json"));
+  const std::string job = SucceededJob(c, ReadFile(ExamplePath("table2_sea_j1.json")));
   const json result = c.Result(job)->result;
   const double k1 = result["stiffness"][0], k2 = result["stiffness"][1];
   const std::vector<std::pair<std::string, json>> sets = {
@@ -254,7 +233,7 @@ TEST_F(LabLoopTest, TableIvFromOneJob) {
 // joints from 1.
 TEST_F(LabLoopTest, AnArmsJointLimitsRefuseAReferenceBeyondThem) {
   auto c = Connect();
-  const json task = json::parse(ReadFile(Example("table2_sea_j1.json")));
+  const json task = json::parse(ReadFile(ExamplePath("table2_sea_j1.json")));
   json limited = task;
   limited["trajectory"] = {{"optimize",
                             {{"period", 2.0},
@@ -278,8 +257,8 @@ TEST_F(LabLoopTest, AnArmsJointLimitsRefuseAReferenceBeyondThem) {
 // dispatched reference (the Table II trajectory q1 = 0.45 cos 4.5t + 1.5) at the sample times.
 TEST_F(LabLoopTest, TelemetryCarriesTheReferenceOfTheDispatch) {
   auto c = Connect();
-  StartArm(c, "arm", Example("table2_sea_j1.json"));
-  const std::string job = SucceededJob(c, ReadFile(Example("table2_sea_j1.json")));
+  StartArm(c, "arm", ExamplePath("table2_sea_j1.json"));
+  const std::string job = SucceededJob(c, ReadFile(ExamplePath("table2_sea_j1.json")));
   const auto sent = c.Dispatch(job, "arm", 1);
   ASSERT_TRUE(sent);
   const std::string execution = (*sent)["execution"];
@@ -309,7 +288,7 @@ TEST_F(LabLoopTest, TelemetryCarriesTheReferenceOfTheDispatch) {
 TEST_F(LabLoopTest, TheTaskReadsBackByteForByte) {
   auto c = Connect();
   // Odd spacing and a number written as 1.50: kept as they came, not re-serialised.
-  std::string text = "  \n" + ReadFile(Example("table2_sea_j1.json")) + "\n\n";
+  std::string text = "  \n" + ReadFile(ExamplePath("table2_sea_j1.json")) + "\n\n";
   const std::size_t offset = text.find("\"offset\": 1.5,");
   ASSERT_NE(offset, std::string::npos);
   text.replace(offset, 14, "\"offset\" :   1.50,");
