@@ -15,8 +15,20 @@ template <typename F>
 double BracketedRoot(F f, double a, double b, double fa, double fb) {
   int side = 0;
   for (int it = 0; it < 200; ++it) {
+    // Where the secant rounds onto an end, the zero lies within rounding of that end: step
+    // just inside it (Brent's minimum step), which closes the bracket at once; bisecting the
+    // whole bracket down instead took some 25 more evaluations of an accurate-JT slope.
+    const double min_step = 2e-16 * std::max(std::fabs(a), std::fabs(b));
+    const double mid = 0.5 * (a + b);
     double c = (a * fb - b * fa) / (fb - fa);
-    if (!(c > a && c < b)) c = 0.5 * (a + b);  // rounding stalled the secant: bisect
+    if (std::isnan(c)) {
+      c = mid;
+    } else if (c <= a) {
+      c = std::min(a + min_step, mid);
+    } else if (c >= b) {
+      c = std::max(b - min_step, mid);
+    }
+    if (!(c > a && c < b)) c = mid;  // a bracket of a few ulps
     const double fc = f(c);
     if (fc == 0.0) return c;
     if ((fc < 0.0) == (fa < 0.0)) {
