@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -12,53 +14,138 @@
 
 namespace springtune {
 
-LoadProfile ComputeLoad(const RobotModel& model, const Kinematics& kin) {
-  const int n = model.dof();
-  if (kin.dof() != n) {
-    throw std::invalid_argument("ComputeLoad: expected kinematics of " + std::to_string(n) +
-                                " joints, got " + std::to_string(kin.dof()));
+namespace {
+
+constexpr int kLanes = Lanes::kWidth;
+static_assert(WideLanes::kWidth == kLanes);
+
+// One joint's derivative r at samples m0 … m0 + 3 of the grid; past the grid's end the last
+// sample is repeated.
+template <typename L>
+L Gather(const Kinematics::Samples& d, int joint, int m0) {
+  const int last = static_cast<int>(d.cols()) - 1;
+  L out;
+  if (m0 + kLanes - 1 <= last) {
+    out.Load(d.row(joint).data() + m0);
+    return out;
   }
+  for (int l = 0; l < kLanes; ++l) out.Set(l, d(joint, std::min(m0 + l, last)));
+  return out;
+}
+
+// f, ḟ, f̈ of every joint at every sample, handed over four samples at a time:
+// store(joint, m0, count, f, ḟ, f̈) with arrays of the values at samples m0 … m0 + count − 1.
+// Second-order Taylor series in s around each grid time: q(t+s) = q + q̇ s + q̈ s²/2, and so on
+// one order up for q̇ and q̈; the result's coefficients are f, ḟ, f̈/2. Four samples at a time
+// in the lane layout L (lanes.hpp).
+template <typename L, typename Store>
+[[gnu::always_inline]] inline void SweepLoadIn(const RobotModel& model, const Kinematics& kin,
+                                               Store& store) {
+  using Series = Taylor<2, L>;
+  const int n = model.dof();
+  const int M = kin.samples();
+  // A planar robot goes to its kernel directly, as InverseDynamics would, without the spatial
+  // kernel's workspace.
+  std::optional<PlanarDynamicsData<Series>> planar;
+  std::optional<DynamicsData<Series>> spatial;
+  if (model.planar) {
+    planar.emplace(*model.planar);
+  } else {
+    spatial.emplace(model);
+  }
+  std::vector<Series> series(4 * static_cast<std::size_t>(n));
+  Series* q = series.data();
+  Series* dq = q + n;
+  Series* ddq = dq + n;
+  Series* f = ddq + n;
+  for (int m0 = 0; m0 < M; m0 += kLanes) {
+    for (int j = 0; j < n; ++j) {
+      q[j].c[0] = Gather<L>(kin.d[0], j, m0);
+      q[j].c[1] = Gather<L>(kin.d[1], j, m0);
+      q[j].c[2] = 0.5 * Gather<L>(kin.d[2], j, m0);
+      dq[j].c[0] = q[j].c[1];
+      dq[j].c[1] = Gather<L>(kin.d[2], j, m0);
+      dq[j].c[2] = 0.5 * Gather<L>(kin.d[3], j, m0);
+      ddq[j].c[0] = dq[j].c[1];
+      ddq[j].c[1] = Gather<L>(kin.d[3], j, m0);
+      ddq[j].c[2] = 0.5 * Gather<L>(kin.d[4], j, m0);
+    }
+    if (planar) {
+      PlanarInverseDynamics(*model.planar, *planar, q, dq, ddq, f);
+    } else {
+      InverseDynamics(model, *spatial, q, dq, ddq, f);
+    }
+    const int count = std::min(kLanes, M - m0);
+    for (int j = 0; j < n; ++j) {
+      double value[kLanes], rate[kLanes], curvature[kLanes];
+      f[j].c[0].Store(value);
+      f[j].c[1].Store(rate);
+      (2.0 * f[j].c[2]).Store(curvature);
+      store(j, m0, count, value, rate, curvature);
+    }
+  }
+}
+
+// The sweep compiled twice, and chosen by the processor: for AVX2 each lane operation is one
+// 32-byte instruction instead of two 16-byte ones (bench_stiffness, Table II J2 at 256
+// samples: 17 µs against 22). Everything below is inlined (flatten), so no vector crosses a
+// call between the two instruction sets. AVX2 without FMA: the same IEEE operations as the
+// baseline, so both give the same bits.
+template <typename Store>
+[[gnu::flatten]] __attribute__((target("avx2"))) void SweepLoadAvx2(const RobotModel& model,
+                                                                    const Kinematics& kin,
+                                                                    Store& store) {
+  SweepLoadIn<WideLanes>(model, kin, store);
+}
+template <typename Store>
+[[gnu::flatten]] void SweepLoadBaseline(const RobotModel& model, const Kinematics& kin,
+                                        Store& store) {
+  SweepLoadIn<Lanes>(model, kin, store);
+}
+template <typename Store>
+void SweepLoad(const RobotModel& model, const Kinematics& kin, Store&& store) {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) {
+    SweepLoadAvx2(model, kin, store);
+  } else {
+    SweepLoadBaseline(model, kin, store);
+  }
+}
+
+void CheckDof(const RobotModel& model, const Kinematics& kin) {
+  if (kin.dof() != model.dof()) {
+    throw std::invalid_argument("ComputeLoad: expected kinematics of " +
+                                std::to_string(model.dof()) + " joints, got " +
+                                std::to_string(kin.dof()));
+  }
+}
+
+}  // namespace
+
+LoadProfile ComputeLoad(const RobotModel& model, const Kinematics& kin) {
+  CheckDof(model, kin);
+  const int n = model.dof();
   const int M = kin.samples();
   LoadProfile load;
   load.f.resize(n, M);
   load.df.resize(n, M);
   load.ddf.resize(n, M);
-  // Second-order Taylor series in s around each grid time: q(t+s) = q + q̇ s + q̈ s²/2, and so
-  // on one order up for q̇ and q̈; the result's coefficients are f, ḟ, f̈/2. Four samples at a
-  // time (lanes.hpp); the last block repeats its last sample where the grid runs out.
-  using T2 = Taylor<2, Lanes>;
-  constexpr int W = Lanes::kWidth;
-  DynamicsData<T2> data(model);
-  std::vector<T2> q(n), dq(n), ddq(n), f(n);
-  for (int m0 = 0; m0 < M; m0 += W) {
-    for (int j = 0; j < n; ++j) {
-      for (int l = 0; l < W; ++l) {
-        const int m = std::min(m0 + l, M - 1);
-        q[j].c[0].Set(l, kin.d[0](j, m));
-        q[j].c[1].Set(l, kin.d[1](j, m));
-        q[j].c[2].Set(l, 0.5 * kin.d[2](j, m));
-        dq[j].c[0].Set(l, kin.d[1](j, m));
-        dq[j].c[1].Set(l, kin.d[2](j, m));
-        dq[j].c[2].Set(l, 0.5 * kin.d[3](j, m));
-        ddq[j].c[0].Set(l, kin.d[2](j, m));
-        ddq[j].c[1].Set(l, kin.d[3](j, m));
-        ddq[j].c[2].Set(l, 0.5 * kin.d[4](j, m));
-      }
-    }
-    InverseDynamics(model, data, q.data(), dq.data(), ddq.data(), f.data());
-    for (int l = 0; l < W && m0 + l < M; ++l) {
-      for (int j = 0; j < n; ++j) {
-        load.f(j, m0 + l) = f[j].c[0][l];
-        load.df(j, m0 + l) = f[j].c[1][l];
-        load.ddf(j, m0 + l) = 2.0 * f[j].c[2][l];
-      }
-    }
-  }
+  SweepLoad(
+      model, kin,
+      [&load](int j, int m0, int count, const double* f, const double* df, const double* ddf) {
+        for (int l = 0; l < count; ++l) {
+          load.f(j, m0 + l) = f[l];
+          load.df(j, m0 + l) = df[l];
+          load.ddf(j, m0 + l) = ddf[l];
+        }
+      });
   return load;
 }
 
-JointSignals ExtractJoint(const Kinematics& kin, const LoadProfile& load, int joint,
-                          double motor_inertia) {
+namespace {
+
+// The signals of one joint but its load, which the caller fills in.
+JointSignals KinematicSignals(const Kinematics& kin, int joint, double motor_inertia) {
   JointSignals s;
   s.period = kin.period;
   s.weight = kin.period / kin.samples();
@@ -66,11 +153,23 @@ JointSignals ExtractJoint(const Kinematics& kin, const LoadProfile& load, int jo
   s.q = kin.d[0].row(joint).transpose();
   s.dq = kin.d[1].row(joint).transpose();
   s.ddq = kin.d[2].row(joint).transpose();
+  return s;
+}
+
+void CombineLoad(JointSignals* s) {
+  s->a = s->motor_inertia * s->ddq + s->f;
+  s->b = s->motor_inertia * s->ddf;
+}
+
+}  // namespace
+
+JointSignals ExtractJoint(const Kinematics& kin, const LoadProfile& load, int joint,
+                          double motor_inertia) {
+  JointSignals s = KinematicSignals(kin, joint, motor_inertia);
   s.f = load.f.row(joint).transpose();
   s.df = load.df.row(joint).transpose();
   s.ddf = load.ddf.row(joint).transpose();
-  s.a = motor_inertia * s.ddq + s.f;
-  s.b = motor_inertia * s.ddf;
+  CombineLoad(&s);
   return s;
 }
 
@@ -83,12 +182,24 @@ std::vector<JointSignals> ComputeJointSignals(const RobotModel& model, const Act
   }
   if (samples < 1) throw std::invalid_argument("ComputeJointSignals: samples must be >= 1");
   const Kinematics kin = SampleKinematics(trajectory, samples);
-  const LoadProfile load = ComputeLoad(model, kin);
   std::vector<JointSignals> out;
   out.reserve(model.dof());
   for (int j = 0; j < model.dof(); ++j) {
-    out.push_back(ExtractJoint(kin, load, j, actuation.joints[j].motor_inertia));
+    out.push_back(KinematicSignals(kin, j, actuation.joints[j].motor_inertia));
+    out.back().f.resize(samples);
+    out.back().df.resize(samples);
+    out.back().ddf.resize(samples);
   }
+  // The load goes straight into each joint's signals (no joints × M profile to copy from).
+  const auto bytes = [](int count) { return sizeof(double) * static_cast<std::size_t>(count); };
+  SweepLoad(model, kin,
+            [&out, &bytes](int j, int m0, int count, const double* f, const double* df,
+                           const double* ddf) {
+              std::memcpy(out[j].f.data() + m0, f, bytes(count));
+              std::memcpy(out[j].df.data() + m0, df, bytes(count));
+              std::memcpy(out[j].ddf.data() + m0, ddf, bytes(count));
+            });
+  for (JointSignals& s : out) CombineLoad(&s);
   return out;
 }
 

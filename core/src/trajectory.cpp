@@ -86,8 +86,7 @@ Kinematics SampleKinematics(const FourierTrajectory& trajectory, int samples) {
   const double w = trajectory.omega();
   Kinematics kin;
   kin.period = trajectory.period;
-  for (auto& d : kin.d) d.setZero(n, M);
-  kin.d[0].colwise() = trajectory.offset;
+  for (auto& d : kin.d) d.resize(n, M);
   // cos(kΩt_m), sin(kΩt_m) from the exact values of the grid's angle (no recurrence drift):
   // the M-th roots of unity, computed once per grid size and thread (a stiffness solve samples
   // the same grid again and again; the libm calls were a fifth of its time, bench_stiffness).
@@ -101,23 +100,48 @@ Kinematics SampleKinematics(const FourierTrajectory& trajectory, int samples) {
       roots_sin[i] = std::sin(angle);
     }
   }
-  for (int k = 1; k <= H; ++k) {
-    const double kw = k * w;
-    const double kw2 = kw * kw;
+  // Harmonic by harmonic along each joint's rows (contiguous: the compiler vectorises the
+  // first harmonic, whose roots are the table itself); restrict: the rows written alias
+  // nothing read.
+  for (int j = 0; j < n; ++j) {
+    double* __restrict d0 = kin.d[0].row(j).data();
+    double* __restrict d1 = kin.d[1].row(j).data();
+    double* __restrict d2 = kin.d[2].row(j).data();
+    double* __restrict d3 = kin.d[3].row(j).data();
+    double* __restrict d4 = kin.d[4].row(j).data();
+    const double* __restrict cos_root = roots_cos.data();
+    const double* __restrict sin_root = roots_sin.data();
+    const double offset = trajectory.offset(j);
     for (int m = 0; m < M; ++m) {
-      const auto root = static_cast<std::size_t>((static_cast<long long>(k) * m) % M);
-      const double c = roots_cos[root];
-      const double s = roots_sin[root];
-      for (int j = 0; j < n; ++j) {
-        const double a = trajectory.cos_coeff(j, k - 1);
-        const double b = trajectory.sin_coeff(j, k - 1);
+      d0[m] = offset;
+      d1[m] = d2[m] = d3[m] = d4[m] = 0.0;
+    }
+    for (int k = 1; k <= H; ++k) {
+      const double kw = k * w;
+      const double kw2 = kw * kw;
+      const double kw3 = kw2 * kw;
+      const double kw4 = kw2 * kw2;
+      const double a = trajectory.cos_coeff(j, k - 1);
+      const double b = trajectory.sin_coeff(j, k - 1);
+      const auto add = [&](int m, double c, double s) {
         const double x = a * c + b * s;  // harmonic value
         const double y = b * c - a * s;  // its derivative / (kΩ)
-        kin.d[0](j, m) += x;
-        kin.d[1](j, m) += kw * y;
-        kin.d[2](j, m) -= kw2 * x;
-        kin.d[3](j, m) -= kw2 * kw * y;
-        kin.d[4](j, m) += kw2 * kw2 * x;
+        d0[m] += x;
+        d1[m] += kw * y;
+        d2[m] -= kw2 * x;
+        d3[m] -= kw3 * y;
+        d4[m] += kw4 * x;
+      };
+      const int step = k % M;
+      if (step == 1) {
+        for (int m = 0; m < M; ++m) add(m, cos_root[m], sin_root[m]);
+        continue;
+      }
+      int root = 0;  // k·m mod M, stepped rather than divided
+      for (int m = 0; m < M; ++m) {
+        add(m, cos_root[root], sin_root[root]);
+        root += step;
+        if (root >= M) root -= M;
       }
     }
   }

@@ -364,10 +364,12 @@ TEST(SpatialDynamics, DualGradientsMatchCentralDifferences) {
     for (int m = 0; m < kin.samples(); ++m) {
       Eigen::MatrixXd values;
       const Eigen::MatrixXd jac = DualJacobian(robot, kin, m, &values);
+      // The dual path's values are the load's, to the few ulp of the sweep's vectorised sin
+      // and cos (lanes.hpp) against libm's.
       for (int j = 0; j < n; ++j) {
-        EXPECT_EQ(values(3 * j), load.f(j, m));
-        EXPECT_EQ(values(3 * j + 1), load.df(j, m));
-        EXPECT_EQ(values(3 * j + 2), load.ddf(j, m));
+        EXPECT_NEAR(values(3 * j), load.f(j, m), 1e-13 * (1.0 + std::fabs(load.f(j, m))));
+        EXPECT_NEAR(values(3 * j + 1), load.df(j, m), 1e-13 * (1.0 + std::fabs(load.df(j, m))));
+        EXPECT_NEAR(values(3 * j + 2), load.ddf(j, m), 1e-13 * (1.0 + std::fabs(load.ddf(j, m))));
       }
       Eigen::MatrixXd ref(3 * n, 5 * n);
       for (int k = 0; k < n; ++k) {

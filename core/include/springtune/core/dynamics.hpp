@@ -19,14 +19,29 @@
 namespace springtune {
 
 // Preallocated workspace of the Newton–Euler passes (Pinocchio's Data).
+// The six arrays share one allocation (a stiffness solve builds this workspace every time;
+// its allocations were measurable there); the pointers into it make the workspace uncopyable.
 template <typename S>
 struct PlanarDynamicsData {
   explicit PlanarDynamicsData(const ArmModel& model)
-      : n(model.dof()), sin_phi(n), cos_phi(n), omega(n), alpha(n), acx(n), acy(n) {}
+      : n(model.dof()),
+        storage(6 * static_cast<std::size_t>(n)),
+        sin_phi(storage.data()),
+        cos_phi(sin_phi + n),
+        omega(cos_phi + n),
+        alpha(omega + n),
+        acx(alpha + n),
+        acy(acx + n) {}
+  PlanarDynamicsData(const PlanarDynamicsData&) = delete;
+  PlanarDynamicsData& operator=(const PlanarDynamicsData&) = delete;
   int n;
-  std::vector<S> sin_phi, cos_phi;  // absolute link angle φ_j = Σ_{i<=j} q_i
-  std::vector<S> omega, alpha;      // absolute angular velocity and acceleration of link j
-  std::vector<S> acx, acy;          // acceleration of link j's centre of mass
+  std::vector<S> storage;
+  S* sin_phi;  // sin and cos of the absolute link angle φ_j = Σ_{i<=j} q_i
+  S* cos_phi;
+  S* omega;  // absolute angular velocity and acceleration of link j
+  S* alpha;
+  S* acx;  // acceleration of link j's centre of mass
+  S* acy;
 };
 
 // tau[j] = f_j(q, dq, ddq). Arrays of model.dof() entries; data must come from the same model.
@@ -77,9 +92,11 @@ template <typename S>
     const S& c = data.cos_phi[j];
     const S mx = link.mass * data.acx[j];
     const S my = link.mass * data.acy[j];
-    // Moment about joint j: I α + r_c × (m a_c) + r_l × F_{j+1} + n_{j+1}.
-    m = link.inertia * data.alpha[j] + link.com * (c * my - s * mx) +
-        link.length * (c * fy - s * fx) + m;
+    // Moment about joint j: I α + r_c × (m a_c) + r_l × F_{j+1} + n_{j+1}; both lever arms
+    // lie along the link, so the two cross products share one (two series products, not four).
+    const S lever_y = link.com * my + link.length * fy;
+    const S lever_x = link.com * mx + link.length * fx;
+    m = link.inertia * data.alpha[j] + (c * lever_y - s * lever_x) + m;
     fx = fx + mx;
     fy = fy + my;
     tau[j] = m + link.damping * dq[j];

@@ -75,15 +75,22 @@ Taylor<D, S> operator*(const Taylor<D, S>& a, const Taylor<D, S>& b) {
   return r;
 }
 
-// sin and cos together: k s_k = Σ_j j x_j c_{k−j},  k c_k = −Σ_j j x_j s_{k−j}.
-// Always inlined: the Newton–Euler kernels call it once per joint and sample, and inlined the
-// two libm calls of its constant term fuse into one sincos (measured: bench_stiffness).
-template <int D, typename S>
-[[gnu::always_inline]] inline void SinCos(const Taylor<D, S>& x, Taylor<D, S>* s, Taylor<D, S>* c) {
+// The constant term's sin and cos: libm's for double and dual coefficients (inlined, the two
+// calls fuse into one sincos); Lanes has its own vectorised SinCos, which overload resolution
+// prefers to this template.
+template <typename S>
+[[gnu::always_inline]] inline void SinCos(const S& x, S* s, S* c) {
   using std::cos;
   using std::sin;
-  s->c[0] = sin(x.c[0]);
-  c->c[0] = cos(x.c[0]);
+  *s = sin(x);
+  *c = cos(x);
+}
+
+// sin and cos together: k s_k = Σ_j j x_j c_{k−j},  k c_k = −Σ_j j x_j s_{k−j}.
+// Always inlined: the Newton–Euler kernels call it once per joint and sample.
+template <int D, typename S>
+[[gnu::always_inline]] inline void SinCos(const Taylor<D, S>& x, Taylor<D, S>* s, Taylor<D, S>* c) {
+  SinCos(x.c[0], &s->c[0], &c->c[0]);
   for (int k = 1; k <= D; ++k) {
     S ds = x.c[1] * c->c[k - 1];
     S dc = -(x.c[1] * s->c[k - 1]);
@@ -94,11 +101,6 @@ template <int D, typename S>
     s->c[k] = ds * (1.0 / k);
     c->c[k] = dc * (1.0 / k);
   }
-}
-
-inline void SinCos(double x, double* s, double* c) {
-  *s = std::sin(x);
-  *c = std::cos(x);
 }
 
 }  // namespace springtune

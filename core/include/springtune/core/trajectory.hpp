@@ -34,8 +34,11 @@ FourierTrajectory FourierFromSamples(double period, const Eigen::MatrixXd& q, in
 
 // q and its time derivatives up to order 4 on the uniform grid t_k = k T / M, k = 0..M−1.
 struct Kinematics {
+  // Row-major: each joint's samples lie side by side, as the per-joint signals and the
+  // four-sample load sweep (actuation.cpp) read them.
+  using Samples = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   double period = 0.0;
-  Eigen::MatrixXd d[5];  // d[r] is joints × M: the r-th time derivative of q
+  Samples d[5];  // d[r] is joints × M: the r-th time derivative of q
 
   int dof() const { return static_cast<int>(d[0].rows()); }
   int samples() const { return static_cast<int>(d[0].cols()); }
