@@ -20,6 +20,7 @@
 
 #include "json_reader.hpp"
 #include "json_text.hpp"
+#include "physical_bounds.hpp"
 #include "plausibility.hpp"
 #include "springtune/core/dynamics.hpp"
 #include "springtune/core/kinematics.hpp"
@@ -31,8 +32,20 @@ namespace {
 using detail::Child;
 using detail::Describe;
 using detail::Expect;
+using detail::ExpectWithin;
 using detail::Fail;
 using detail::FormatNumber;
+using detail::kMaxAngle;
+using detail::kMaxDamping;
+using detail::kMaxGearRatio;
+using detail::kMaxInertia;
+using detail::kMaxLength;
+using detail::kMaxMass;
+using detail::kMaxPeriod;
+using detail::kMaxResistance;
+using detail::kMaxStiffness;
+using detail::kMaxTorqueConstant;
+using detail::kMinPeriod;
 using detail::ObjectReader;
 using detail::ReadArray;
 using detail::ReadChoice;
@@ -74,15 +87,20 @@ ArmModel ParsePlanarRobot(const json& value) {
     Link link;
     link.length = r.RequireNumber("length", "m");
     Expect(link.length > 0.0, r.PathOf("length"), "a length > 0 m", FormatNumber(link.length));
+    ExpectWithin(link.length, kMaxLength, r.PathOf("length"), "a length", "m");
     link.mass = r.RequireNumber("mass", "kg");
     Expect(link.mass >= 0.0, r.PathOf("mass"), "a mass >= 0 kg", FormatNumber(link.mass));
+    ExpectWithin(link.mass, kMaxMass, r.PathOf("mass"), "a mass", "kg");
     link.com = r.RequireNumber("com", "m");
+    ExpectWithin(link.com, kMaxLength, r.PathOf("com"), "a centre-of-mass distance", "m");
     link.inertia = r.RequireNumber("inertia", "kg·m²");
     Expect(link.inertia >= 0.0, r.PathOf("inertia"), "an inertia >= 0 kg·m²",
            FormatNumber(link.inertia));
+    ExpectWithin(link.inertia, kMaxInertia, r.PathOf("inertia"), "an inertia", "kg·m²");
     link.damping = r.RequireNumber("damping", "N·m·s/rad");
     Expect(link.damping >= 0.0, r.PathOf("damping"), "a damping >= 0 N·m·s/rad",
            FormatNumber(link.damping));
+    ExpectWithin(link.damping, kMaxDamping, r.PathOf("damping"), "a damping", "N·m·s/rad");
     arm.links.push_back(link);
   }
   return arm;
@@ -108,12 +126,16 @@ MotorModel ParseMotor(const json& value, const std::string& path) {
   m.resistance = r.RequireNumber("resistance", "Ω");
   Expect(m.resistance >= 0.0, r.PathOf("resistance"), "a resistance >= 0 Ω",
          FormatNumber(m.resistance));
+  ExpectWithin(m.resistance, kMaxResistance, r.PathOf("resistance"), "a resistance", "Ω");
   m.torque_constant = r.RequireNumber("torque_constant", "N·m/A");
   Expect(m.torque_constant > 0.0, r.PathOf("torque_constant"), "a torque constant > 0 N·m/A",
          FormatNumber(m.torque_constant));
+  ExpectWithin(m.torque_constant, kMaxTorqueConstant, r.PathOf("torque_constant"),
+               "a torque constant", "N·m/A");
   m.gear_ratio = r.RequireNumber("gear_ratio", "");
   Expect(m.gear_ratio > 0.0, r.PathOf("gear_ratio"), "a gear ratio > 0",
          FormatNumber(m.gear_ratio));
+  ExpectWithin(m.gear_ratio, kMaxGearRatio, r.PathOf("gear_ratio"), "a gear ratio", "");
   m.recovery = r.RequireNumber("recovery", "");
   Expect(m.recovery >= 0.0 && m.recovery <= 1.0, r.PathOf("recovery"),
          "a recovered share of braking power in [0, 1]", FormatNumber(m.recovery));
@@ -123,6 +145,7 @@ MotorModel ParseMotor(const json& value, const std::string& path) {
 void ParseStiffness(const json& value, const std::string& path, bool sea, JointActuator* a) {
   const ObjectReader r(value, path, {"min", "max", "catalogue"});
   a->k_min = r.RequireNumber("min", "N·m/rad");
+  ExpectWithin(a->k_min, kMaxStiffness, r.PathOf("min"), "a stiffness", "N·m/rad");
   if (sea) {
     Expect(a->k_min > 0.0, r.PathOf("min"),
            "a stiffness min > 0 N·m/rad for a SEA (K = 0 disconnects the motor from the link)",
@@ -134,6 +157,7 @@ void ParseStiffness(const json& value, const std::string& path, bool sea, JointA
   if (const auto max = r.OptionalNumber("max", "N·m/rad")) {
     Expect(*max >= a->k_min, r.PathOf("max"),
            "a stiffness max >= min (" + FormatNumber(a->k_min) + " N·m/rad)", FormatNumber(*max));
+    ExpectWithin(*max, kMaxStiffness, r.PathOf("max"), "a stiffness", "N·m/rad");
     a->k_max = *max;
   }
   if (const json* catalogue = r.Find("catalogue")) {
@@ -150,6 +174,7 @@ void ParseStiffness(const json& value, const std::string& path, bool sea, JointA
       const double k = ReadNumber((*catalogue)[i], p, "N·m/rad");
       Expect(sea ? k > 0.0 : k >= 0.0, p,
              sea ? "a stiffness > 0 N·m/rad" : "a stiffness >= 0 N·m/rad", FormatNumber(k));
+      ExpectWithin(k, kMaxStiffness, p, "a stiffness", "N·m/rad");
       a->catalogue.push_back(k);
     }
   }
@@ -160,7 +185,9 @@ void ParseStiffness(const json& value, const std::string& path, bool sea, JointA
 void ParsePreload(const json& value, const std::string& path, JointActuator* a) {
   const ObjectReader r(value, path, {"min", "max"});
   a->preload_min = r.RequireNumber("min", "rad");
+  ExpectWithin(a->preload_min, kMaxAngle, r.PathOf("min"), "a preload", "rad");
   a->preload_max = r.RequireNumber("max", "rad");
+  ExpectWithin(a->preload_max, kMaxAngle, r.PathOf("max"), "a preload", "rad");
   Expect(a->preload_max >= a->preload_min, r.PathOf("max"),
          "a preload max >= min (" + FormatNumber(a->preload_min) + " rad)",
          FormatNumber(a->preload_max));
@@ -186,6 +213,8 @@ Actuation ParseActuator(const json& value, int dof) {
     a.motor_inertia = r.RequireNumber("motor_inertia", "kg·m²");
     Expect(a.motor_inertia >= 0.0, r.PathOf("motor_inertia"), "a motor inertia >= 0 kg·m²",
            FormatNumber(a.motor_inertia));
+    ExpectWithin(a.motor_inertia, kMaxInertia, r.PathOf("motor_inertia"), "a motor inertia",
+                 "kg·m²");
     ParseStiffness(r.Require("stiffness"), r.PathOf("stiffness"), sea, &a);
     if (const json* preload = r.Find("preload")) {
       if (sea) {
@@ -212,6 +241,10 @@ Actuation ParseActuator(const json& value, int dof) {
 double ParsePeriod(const ObjectReader& r) {
   const double period = r.RequireNumber("period", "s");
   Expect(period > 0.0, r.PathOf("period"), "a period > 0 s", FormatNumber(period));
+  Expect(period >= kMinPeriod && period <= kMaxPeriod, r.PathOf("period"),
+         "a period in [" + FormatNumber(kMinPeriod) + ", " + FormatNumber(kMaxPeriod) +
+             "] s (the physical bounds of proto/README.md)",
+         FormatNumber(period));
   return period;
 }
 
@@ -230,6 +263,7 @@ std::optional<std::vector<double>> ParseCoefficients(const ObjectReader& r, cons
   out.reserve(v->size());
   for (std::size_t k = 0; k < v->size(); ++k) {
     out.push_back(ReadNumber((*v)[k], Child(path, k), "rad"));
+    ExpectWithin(out.back(), kMaxAngle, Child(path, k), "a harmonic amplitude", "rad");
   }
   return out;
 }
@@ -251,6 +285,7 @@ FourierTrajectory ParseFourier(const json& value, const std::string& path, int d
   for (std::size_t j = 0; j < joints.size(); ++j) {
     const ObjectReader jr(joints[j], Child(joints_path, j), {"offset", "cos", "sin"});
     offsets.push_back(jr.RequireNumber("offset", "rad"));
+    ExpectWithin(offsets.back(), kMaxAngle, jr.PathOf("offset"), "an offset", "rad");
     auto c = ParseCoefficients(jr, "cos");
     auto s = ParseCoefficients(jr, "sin");
     // Either list may be left out (a pure cosine or sine series); given both, they must pair up.
@@ -345,12 +380,13 @@ FourierTrajectory ParseSamples(const json& value, const std::string& path, int d
       // Inline fast path: this loop may read millions of values.
       if (v.is_number_float() || v.is_number_integer()) {
         const double x = v.get<double>();
-        if (std::isfinite(x)) {
+        if (std::fabs(x) <= kMaxAngle) {
           matrix(j, k) = x;
           continue;
         }
       }
       matrix(j, k) = ReadNumber(v, Child(p, k), "rad");
+      ExpectWithin(matrix(j, k), kMaxAngle, Child(p, k), "a joint angle", "rad");
     }
   }
   try {
@@ -406,7 +442,10 @@ Waypoint ParseWaypoint(const json& value, const std::string& path, const RobotMo
                JointsOf(robot) + "), got " + std::to_string(q->size()));
     }
     Eigen::VectorXd angles(dof);
-    for (int j = 0; j < dof; ++j) angles(j) = ReadNumber((*q)[j], Child(qp, j), "rad");
+    for (int j = 0; j < dof; ++j) {
+      angles(j) = ReadNumber((*q)[j], Child(qp, j), "rad");
+      ExpectWithin(angles(j), kMaxAngle, Child(qp, j), "a joint angle", "rad");
+    }
     w.q = std::move(angles);
   } else {
     const std::string pp = r.PathOf("point");
@@ -431,7 +470,10 @@ Waypoint ParseWaypoint(const json& value, const std::string& path, const RobotMo
              Describe(*point));
     }
     Eigen::Vector3d p = Eigen::Vector3d::Zero();
-    for (int c = 0; c < dims; ++c) p(c) = ReadNumber((*point)[c], Child(pp, c), "m");
+    for (int c = 0; c < dims; ++c) {
+      p(c) = ReadNumber((*point)[c], Child(pp, c), "m");
+      ExpectWithin(p(c), kMaxLength, Child(pp, c), "a coordinate", "m");
+    }
     w.point = p;
   }
   const std::string ep = r.PathOf("elbow");
@@ -767,6 +809,16 @@ Task ParseDocument(const json& document) {
       Fail("too_large", "/name",
            "/name: expected at most " + std::to_string(kMaxNameLength) + " characters, got " +
                std::to_string(length));
+    }
+    // A NUL was kept in the result but cut in the job list (SQLite's text functions stop at
+    // it, PostgreSQL's jsonb refuses it): a name is free text for people, without controls.
+    for (const char c : task.name) {
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+        Fail("invalid_value", "/name",
+             "/name: expected free text without control characters (U+0000..U+001F, U+007F), "
+             "got one at byte " +
+                 std::to_string(&c - task.name.data()));
+      }
     }
   }
 
