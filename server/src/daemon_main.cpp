@@ -285,6 +285,7 @@ int main(int argc, char** argv) {
   sigaddset(&stop_signals, SIGINT);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   ::signal(SIGPIPE, SIG_IGN);  // a worker or peer gone is an error code, not a death
+  ::signal(SIGXFSZ, SIG_IGN);  // so is a file-size limit: the store reports the failed write
 
   std::unique_ptr<JobStore> store;
   const std::string store_url = v["store"];
@@ -346,9 +347,10 @@ int main(int argc, char** argv) {
     events.Publish(id, "state", R"({"id":")" + id + R"(","status":"cancelled"})");
   };
   router_config.hooks.metrics = [&metrics, &store, &pool] {
-    return metrics.Render(*store, pool.size());
+    return metrics.Render(*store, pool.size(), pool.store_health().state().ok);
   };
   router_config.hooks.workers = [&pool] { return pool.size(); };
+  router_config.hooks.store_health = [&pool] { return pool.store_health().state(); };
   Router router(*store, std::move(router_config));
   const bool open = !v["tokens"].empty() ? false : true;
 

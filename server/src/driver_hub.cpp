@@ -5,6 +5,7 @@
 
 #include <utility>
 
+#include "log_text.hpp"
 #include "springtune/proto/model_check.hpp"
 
 namespace springtune::server {
@@ -81,8 +82,8 @@ std::optional<driver::Rejected> DriverHub::Register(const driver::Hello& hello,
   d.last_seen = std::chrono::steady_clock::now();
   d.connected_ms = NowMs();
   drivers_.emplace(hello.name, std::move(d));
-  spdlog::info("driver {} connected: {} joints, {}, {}", hello.name, hello.joints, hello.actuator,
-               hello.software);
+  spdlog::info("driver {} connected: {} joints, {}, \"{}\"", LogText(hello.name), hello.joints,
+               hello.actuator, LogText(hello.software));
   return std::nullopt;
 }
 

@@ -3,6 +3,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include "log_budget.hpp"
+#include "log_text.hpp"
+
 namespace springtune::server {
 
 namespace beast = boost::beast;
@@ -10,8 +13,14 @@ namespace websocket = beast::websocket;
 namespace net = boost::asio;
 namespace driver = proto::driver;
 
-DriverSession::DriverSession(net::ip::tcp::socket&& socket, DriverHub& hub)
-    : ws_(std::move(socket)), hub_(hub) {
+namespace {
+// Shared by all connections: a peer reconnecting in a loop must not flood the log either.
+LogBudget malformed_log;
+}  // namespace
+
+DriverSession::DriverSession(net::ip::tcp::socket&& socket, DriverHub& hub,
+                             std::shared_ptr<void> slot)
+    : ws_(std::move(socket)), hub_(hub), slot_(std::move(slot)) {
   beast::error_code ec;
   const auto remote = ws_.next_layer().socket().remote_endpoint(ec);
   peer_ = ec ? "?" : remote.address().to_string() + ":" + std::to_string(remote.port());
@@ -33,23 +42,34 @@ void DriverSession::Read() {
     if (ec) return self->Ended(ec == websocket::error::closed ? "closed" : ec.message());
     const std::string text = beast::buffers_to_string(self->buffer_.data());
     self->buffer_.consume(self->buffer_.size());
-    self->OnFrame(text);
+    self->OnFrame(text, !self->ws_.got_text());
     if (!self->closing_) self->Read();
   });
 }
 
-void DriverSession::OnFrame(const std::string& text) {
-  const auto parsed = driver::ParseDriverMessage(text);
+void DriverSession::OnFrame(const std::string& text, bool binary) {
+  auto parsed = binary ? driver::Parsed<driver::DriverMessage>{} : driver::ParseDriverMessage(text);
+  if (binary) {  // proto/DRIVERS.md: text frames only
+    parsed.error = proto::Error{"invalid_value", "a binary frame: messages are text frames", ""};
+  }
   if (!parsed.ok()) {
-    spdlog::warn("driver {} ({}): malformed message dropped: {} at {}", name_.empty() ? "?" : name_,
-                 peer_, parsed.error->message, parsed.error->path);
+    std::uint64_t suppressed = 0;
+    if (malformed_log.Allow(&suppressed)) {
+      spdlog::warn("driver {} ({}): malformed message: {} at {}; connection closed{}",
+                   name_.empty() ? "?" : LogText(name_), peer_, LogText(parsed.error->message),
+                   LogText(parsed.error->path),
+                   suppressed ? " (" + std::to_string(suppressed) + " more not logged)" : "");
+    }
     if (name_.empty()) {  // not even a valid hello: say why, then close
       Send(driver::Serialize(driver::DaemonMessage(driver::Rejected{
           parsed.error->code == "protocol_version" ? "protocol_version" : "invalid_hello",
           parsed.error->message})));
-      Close("invalid hello");
+      return Close("invalid hello");
     }
-    return;
+    // A driver that broke the protocol is not dispatched to again: out of the hub now, not
+    // when its heartbeats are missed.
+    hub_.Unregister(name_, this, "it broke the protocol: " + parsed.error->message);
+    return Close("protocol error");
   }
   if (name_.empty()) {
     const auto* hello = std::get_if<driver::Hello>(&*parsed.message);

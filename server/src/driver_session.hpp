@@ -1,8 +1,10 @@
 // Private to the server: one arm driver's WebSocket connection (GET /v1/drivers/connect,
 // proto/DRIVERS.md). It accepts the upgrade, expects a hello first, registers the driver with
 // the DriverHub and hands it every later message; it is the hub's DriverLink for sending. Every
-// frame is parsed with proto's driver parser: a malformed one is logged and dropped, never
-// fatal. Messages go out in order from a queue on the connection's strand.
+// frame is parsed with proto's driver parser: a malformed hello is answered `rejected`; a
+// malformed message (or a binary frame) after it breaks the protocol, and the driver is dropped
+// from the hub at once and its connection closed. Messages go out in order from a queue on the
+// connection's strand.
 #pragma once
 
 #include <boost/beast/core.hpp>
@@ -19,7 +21,8 @@ namespace springtune::server {
 class DriverSession : public DriverLink, public std::enable_shared_from_this<DriverSession> {
  public:
   using Request = boost::beast::http::request<boost::beast::http::string_body>;
-  DriverSession(boost::asio::ip::tcp::socket&& socket, DriverHub& hub);
+  // `slot` is the HTTP server's count of open sockets, held for as long as this one is open.
+  DriverSession(boost::asio::ip::tcp::socket&& socket, DriverHub& hub, std::shared_ptr<void> slot);
   void Start(const Request& request);
 
   void Send(std::string text) override;
@@ -27,7 +30,7 @@ class DriverSession : public DriverLink, public std::enable_shared_from_this<Dri
 
  private:
   void Read();
-  void OnFrame(const std::string& text);
+  void OnFrame(const std::string& text, bool binary);
   void WriteNext();
   void Ended(const std::string& why);
 
@@ -40,6 +43,7 @@ class DriverSession : public DriverLink, public std::enable_shared_from_this<Dri
   bool ended_ = false;
   std::string name_;  // set once registered
   std::string peer_;
+  std::shared_ptr<void> slot_;
 };
 
 }  // namespace springtune::server

@@ -19,6 +19,8 @@
 #include <vector>
 
 #include "driver_session.hpp"
+#include "log_budget.hpp"
+#include "log_text.hpp"
 
 namespace springtune::server {
 
@@ -38,6 +40,7 @@ struct HttpServer::Impl {
   }
 
   void Accept();
+  void AcceptAfterPause(beast::error_code ec);
   std::string NextRequestId() {
     char id[24];
     std::snprintf(id, sizeof id, "%06x-%llx", request_prefix,
@@ -51,6 +54,10 @@ struct HttpServer::Impl {
   Metrics& metrics;
   DriverHub* drivers;
   std::atomic<std::size_t> connections{0};
+  LogBudget accept_log;
+  // After EMFILE/ENFILE: accepting again at once would fail again at once (a spinning loop).
+  std::optional<net::steady_timer> accept_pause;
+  Clock::duration accept_backoff{};
   std::atomic<std::uint64_t> request_counter{0};
   unsigned request_prefix = 0;
   net::io_context ioc;
@@ -86,20 +93,49 @@ std::string SseFrame(const std::string& event, const std::string& data) {
   return "event: " + event + "\ndata: " + data + "\n\n";
 }
 
+// One open socket in HttpServer::Impl::connections, for as long as something holds it: the
+// session, and after an upgrade the driver's WebSocket session.
+class ConnectionSlot {
+ public:
+  explicit ConnectionSlot(std::atomic<std::size_t>& count) : count_(count) { ++count_; }
+  ~ConnectionSlot() { --count_; }
+  ConnectionSlot(const ConnectionSlot&) = delete;
+  ConnectionSlot& operator=(const ConnectionSlot&) = delete;
+
+ private:
+  std::atomic<std::size_t>& count_;
+};
+
+// What keeps Beast's websocket accept from taking the upgrade (RFC 6455 §4.2.1); empty when
+// nothing does. Checked first so that the answer is this daemon's JSON 426, not Beast's own
+// plain-text 400 or an empty 200.
+std::string HandshakeProblem(const http::request<http::string_body>& req) {
+  if (req.version() != 11) return "a WebSocket upgrade needs HTTP/1.1";
+  if (!beast::websocket::is_upgrade(req)) {
+    return "a WebSocket upgrade needs `Connection: Upgrade` and `Upgrade: websocket`";
+  }
+  const auto key = req[http::field::sec_websocket_key];
+  if (key.empty() || key.size() > 24) return "Sec-WebSocket-Key is missing or malformed";
+  if (req[http::field::sec_websocket_version] != "13") return "Sec-WebSocket-Version must be 13";
+  return "";
+}
+
 class Session : public std::enable_shared_from_this<Session> {
  public:
   Session(tcp::socket&& socket, HttpServer::Impl* server, bool over_capacity)
       : stream_(std::move(socket)),
         server_(server),
         over_capacity_(over_capacity),
+        slot_(std::make_shared<ConnectionSlot>(server->connections)),
         keepalive_(stream_.get_executor()),
-        poll_(stream_.get_executor()) {
-    ++server_->connections;
-  }
-  ~Session() { --server_->connections; }
+        poll_(stream_.get_executor()),
+        peer_watch_(512) {}
 
   void Start() {
-    net::dispatch(stream_.get_executor(), [self = shared_from_this()] { self->ReadHeader(); });
+    net::dispatch(stream_.get_executor(), [self = shared_from_this()] {
+      if (self->over_capacity_) return self->RefuseOverCapacity();
+      self->ReadHeader();
+    });
   }
 
  private:
@@ -121,6 +157,11 @@ class Session : public std::enable_shared_from_this<Session> {
     const auto length = parser_->content_length();
     if (length && *length > server_->options.max_body) return RejectTooLarge();
     if (beast::iequals(req[http::field::expect], "100-continue")) {
+      // A client without the right token must not be invited to send its body.
+      if (auto denied = server_->router.Preauthorize(RequestOf(req, false))) {
+        return Send(std::move(*denied), std::string(req.method_string()), std::string(req.target()),
+                    false);
+      }
       auto cont = std::make_shared<http::response<http::empty_body>>(http::status::continue_,
                                                                      req.version());
       http::async_write(stream_, *cont,
@@ -167,8 +208,7 @@ class Session : public std::enable_shared_from_this<Session> {
     Send(std::move(r), std::string(req.method_string()), std::string(req.target()), false);
   }
 
-  void Handle() {
-    auto req = parser_->release();
+  static HttpRequest RequestOf(http::request<http::string_body>& req, bool with_body) {
     HttpRequest request;
     request.method = std::string(req.method_string());
     request.target = std::string(req.target());
@@ -178,29 +218,51 @@ class Session : public std::enable_shared_from_this<Session> {
                      [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
       request.headers[name] = std::string(field.value());
     }
-    request.body = std::move(req.body());
+    if (with_body) request.body = std::move(req.body());
+    return request;
+  }
+
+  // Beyond --max-connections the answer goes out at once, before any request is read, and the
+  // socket is closed soon after: a refused connection must not hold a descriptor for the read
+  // timeout.
+  void RefuseOverCapacity() {
+    HttpResponse response = ErrorResponse(503, "unavailable",
+                                          "the daemon has its maximum of " +
+                                              std::to_string(server_->options.max_connections) +
+                                              " connections open; retry later");
+    response.headers.emplace_back("Retry-After", "1");
+    drain_for_ = std::chrono::milliseconds(1000);
+    Send(std::move(response), "-", "-", false);
+  }
+
+  void Handle() {
+    auto req = parser_->release();
+    HttpRequest request = RequestOf(req, true);
     HttpResponse response;
-    if (over_capacity_) {
-      response = ErrorResponse(503, "unavailable",
-                               "the daemon has its maximum of " +
-                                   std::to_string(server_->options.max_connections) +
-                                   " connections open; retry later");
-      response.headers.emplace_back("Retry-After", "1");
-      return Send(std::move(response), request.method, request.target, false);
-    }
     try {
       response = server_->router.Route(request);
     } catch (const std::exception& e) {
-      spdlog::error("request {} {}: {}", request.method, request.target, e.what());
+      spdlog::error("request {} {}: {}", LogText(request.method), LogText(request.target),
+                    e.what());
       response = ErrorResponse(500, "internal", std::string("the daemon failed: ") + e.what());
     }
     if (!response.stream_job.empty()) return StartStream(request, response.stream_job);
     if (response.stream_all) return StartStream(request, JobEvents::kAllJobs);
-    if (response.upgrade_driver && server_->drivers != nullptr &&
-        beast::websocket::is_upgrade(req)) {
-      Log(server_->NextRequestId(), request.method, request.target, 101);
-      std::make_shared<DriverSession>(stream_.release_socket(), *server_->drivers)->Start(req);
-      return;
+    if (response.upgrade_driver && server_->drivers != nullptr) {
+      const std::string problem = HandshakeProblem(req);
+      if (problem.empty()) {
+        Log(server_->NextRequestId(), request.method, request.target, 101);
+        std::make_shared<DriverSession>(stream_.release_socket(), *server_->drivers, slot_)
+            ->Start(req);
+        return;
+      }
+      response = ErrorResponse(426, "upgrade_required",
+                               problem +
+                                   " (arm drivers connect here over WebSocket, "
+                                   "proto/DRIVERS.md)");
+      response.headers.emplace_back("Upgrade", "websocket");
+      response.headers.emplace_back("Sec-WebSocket-Version", "13");
+      return Send(std::move(response), request.method, request.target, false);
     }
     Send(std::move(response), request.method, request.target, req.keep_alive());
   }
@@ -230,7 +292,7 @@ class Session : public std::enable_shared_from_this<Session> {
            int status) {
     server_->metrics.CountRequest(status);
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - started_).count();
-    spdlog::info("{} {} {} {} {:.2f} ms", id, method, target, status, ms);
+    spdlog::info("{} {} {} {} {:.2f} ms", id, LogText(method), LogText(target), status, ms);
   }
 
   // After an answer that ends the connection: stop sending, and read (and drop) what the peer
@@ -238,7 +300,7 @@ class Session : public std::enable_shared_from_this<Session> {
   void Drain() {
     beast::error_code ignored;
     stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
-    stream_.expires_after(std::chrono::seconds(2));
+    stream_.expires_after(drain_for_);
     drain_.resize(16384);
     stream_.async_read_some(net::buffer(drain_),
                             [self = shared_from_this()](beast::error_code ec, std::size_t n) {
@@ -294,6 +356,7 @@ class Session : public std::enable_shared_from_this<Session> {
                              [self = shared_from_this(), job](beast::error_code ec, std::size_t) {
                                self->writing_ = false;
                                if (ec) return self->Close();
+                               self->WatchPeer();
                                self->ScheduleKeepAlive();
                                if (!self->all_jobs_) self->SchedulePoll(job);
                                self->WriteNext();
@@ -351,7 +414,7 @@ class Session : public std::enable_shared_from_this<Session> {
       net::async_write(stream_, http::make_chunk_last(),
                        [self = shared_from_this()](beast::error_code, std::size_t) {
                          self->writing_ = false;
-                         self->Drain();
+                         self->EndStream();
                        });
       return;
     }
@@ -366,6 +429,32 @@ class Session : public std::enable_shared_from_this<Session> {
                        }
                        self->WriteNext();
                      });
+  }
+
+  // A stream's peer sends nothing more, so the read that ends tells at once that it went away
+  // (the keep-alive write would notice 15-30 s later, holding the socket meanwhile). It also
+  // drains the peer after the last chunk (Drain's own read would be a second one).
+  void WatchPeer() {
+    stream_.async_read_some(net::buffer(peer_watch_),
+                            [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                              if (ec) {
+                                self->closed_ = true;
+                                self->ending_ = true;
+                                return self->Close();
+                              }
+                              self->WatchPeer();
+                            });
+  }
+
+  // After the last chunk: stop sending; the peer's close ends WatchPeer's read, or this timer
+  // closes the socket.
+  void EndStream() {
+    beast::error_code ignored;
+    stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+    keepalive_.expires_after(std::chrono::seconds(2));
+    keepalive_.async_wait([self = shared_from_this()](beast::error_code ec) {
+      if (!ec) self->Close();
+    });
   }
 
   void ScheduleKeepAlive() {
@@ -384,6 +473,8 @@ class Session : public std::enable_shared_from_this<Session> {
   beast::flat_buffer buffer_;
   HttpServer::Impl* server_;
   bool over_capacity_;
+  std::shared_ptr<ConnectionSlot> slot_;
+  std::chrono::milliseconds drain_for_{2000};
   std::optional<http::request_parser<http::string_body>> parser_;
   Clock::time_point started_ = Clock::now();
   std::vector<char> drain_;
@@ -391,6 +482,7 @@ class Session : public std::enable_shared_from_this<Session> {
 
   net::steady_timer keepalive_;
   net::steady_timer poll_;
+  std::vector<char> peer_watch_;
   std::string last_status_;   // of the last state event sent (job streams)
   long last_iteration_ = -1;  // of the last progress event sent (job streams)
   std::shared_ptr<void> subscription_;
@@ -409,18 +501,37 @@ void HttpServer::Impl::Accept() {
   acceptor.async_accept(
       net::make_strand(ioc), [self = this](beast::error_code ec, tcp::socket socket) {
         if (ec == net::error::operation_aborted || !self->acceptor.is_open()) return;
-        if (ec) {
-          // EMFILE and the like: say so and keep accepting after a pause-free retry.
-          spdlog::warn("accept: {}", ec.message());
-        } else {
-          // Answers and SSE events are small writes that must go out now, not wait for an ACK.
-          beast::error_code ignored;
-          socket.set_option(tcp::no_delay(true), ignored);
-          const bool over = self->connections.load() >= self->options.max_connections;
-          std::make_shared<Session>(std::move(socket), self, over)->Start();
-        }
+        if (ec) return self->AcceptAfterPause(ec);
+        self->accept_backoff = {};
+        // Answers and SSE events are small writes that must go out now, not wait for an ACK.
+        beast::error_code ignored;
+        socket.set_option(tcp::no_delay(true), ignored);
+        const bool over = self->connections.load() >= self->options.max_connections;
+        std::make_shared<Session>(std::move(socket), self, over)->Start();
         self->Accept();
       });
+}
+
+// EMFILE, ENFILE, ENOBUFS: the pending connection stays in the backlog, so accepting again at
+// once fails again at once. Wait (10 ms, doubling to 1 s) for sessions to close, and log at
+// most a few lines per window with the count of those held back.
+void HttpServer::Impl::AcceptAfterPause(beast::error_code ec) {
+  using std::chrono::milliseconds;
+  accept_backoff =
+      std::clamp<Clock::duration>(accept_backoff * 2, milliseconds(10), milliseconds(1000));
+  std::uint64_t suppressed = 0;
+  if (accept_log.Allow(&suppressed)) {
+    spdlog::warn("accept: {} ({} open connections; pausing {} ms{})", ec.message(),
+                 connections.load(),
+                 std::chrono::duration_cast<milliseconds>(accept_backoff).count(),
+                 suppressed ? "; " + std::to_string(suppressed) + " more not logged" : "");
+  }
+  if (!accept_pause) accept_pause.emplace(acceptor.get_executor());
+  accept_pause->expires_after(accept_backoff);
+  accept_pause->async_wait([self = this](beast::error_code wait) {
+    if (wait || !self->acceptor.is_open()) return;
+    self->Accept();
+  });
 }
 
 HttpServer::HttpServer(HttpServerOptions options, Router& router, JobEvents& events,

@@ -22,7 +22,7 @@ void Metrics::ObserveSolveSeconds(double seconds) {
 
 void Metrics::CountWorkerRestart() { worker_restarts_.fetch_add(1, std::memory_order_relaxed); }
 
-std::string Metrics::Render(JobStore& store, int workers) const {
+std::string Metrics::Render(JobStore& store, int workers, bool store_up) const {
   std::ostringstream out;
   out << "# HELP springtune_jobs Jobs in the store by state.\n# TYPE springtune_jobs gauge\n";
   int queued = 0;
@@ -38,6 +38,9 @@ std::string Metrics::Render(JobStore& store, int workers) const {
   out << "# HELP springtune_workers Worker processes in the pool.\n"
          "# TYPE springtune_workers gauge\nspringtune_workers "
       << workers << "\n";
+  out << "# HELP springtune_store_up 1 while the job store takes writes, 0 after one failed.\n"
+         "# TYPE springtune_store_up gauge\nspringtune_store_up "
+      << (store_up ? 1 : 0) << "\n";
   out << "# HELP springtune_solve_seconds Wall time of finished solves in a worker.\n"
          "# TYPE springtune_solve_seconds histogram\n";
   std::uint64_t cumulative = 0;

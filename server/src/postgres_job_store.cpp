@@ -260,6 +260,15 @@ class PostgresJobStore : public JobStore {
     return out;
   }
 
+  std::optional<JobRecord> FindByIdempotencyKey(const std::string& key) override {
+    if (key.empty()) return std::nullopt;
+    std::lock_guard<std::mutex> lock(mutex_);
+    const Rows s = db_.Exec(Sql("SELECT", kColumns, "FROM jobs WHERE idempotency_key = $1").c_str(),
+                            {key}, true);
+    if (s.size() == 0) return std::nullopt;
+    return ReadRecord(s, 0);
+  }
+
   std::optional<JobRecord> Get(const std::string& id) override {
     std::lock_guard<std::mutex> lock(mutex_);
     const Rows s = db_.Exec(Sql("SELECT", kColumns, "FROM jobs WHERE id = $1").c_str(), {id}, true);

@@ -1,7 +1,9 @@
 // The pure router (router.hpp).
 #include "springtune/server/router.hpp"
 
+#include <cctype>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "springtune/proto/driver_protocol.hpp"
@@ -116,8 +118,33 @@ json ExecutionDocument(const ExecutionRecord& e) {
   return doc;
 }
 
-// "/v1/jobs?limit=5&before=x" -> ("/v1/jobs", {limit: 5, before: x}). No percent-decoding:
-// the parameters here are integers and hex ids.
+// A query component with its %XX escapes and `+` (a space in form encoding) decoded; a `%` not
+// followed by two hex digits is kept as it is, so the value stays what was sent.
+std::string PercentDecoded(const std::string& text) {
+  auto hex = [](char c) {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+  };
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '+') {
+      out += ' ';
+    } else if (text[i] == '%' && i + 2 < text.size() && hex(text[i + 1]) >= 0 &&
+               hex(text[i + 2]) >= 0) {
+      out += static_cast<char>(hex(text[i + 1]) * 16 + hex(text[i + 2]));
+      i += 2;
+    } else {
+      out += text[i];
+    }
+  }
+  return out;
+}
+
+// "/v1/jobs?limit=5&before=x" -> ("/v1/jobs", {limit: 5, before: x}), names and values
+// percent-decoded.
 std::pair<std::string, std::map<std::string, std::string>> SplitTarget(const std::string& t) {
   const std::size_t q = t.find('?');
   std::map<std::string, std::string> query;
@@ -126,10 +153,34 @@ std::pair<std::string, std::map<std::string, std::string>> SplitTarget(const std
     std::string pair;
     while (std::getline(rest, pair, '&')) {
       const std::size_t eq = pair.find('=');
-      query[pair.substr(0, eq)] = eq == std::string::npos ? "" : pair.substr(eq + 1);
+      query[PercentDecoded(pair.substr(0, eq))] =
+          eq == std::string::npos ? "" : PercentDecoded(pair.substr(eq + 1));
     }
   }
   return {t.substr(0, q), query};
+}
+
+// The token of an `Authorization: Bearer TOKEN` header; the scheme is case-insensitive
+// (RFC 9110 §11.1). Nothing when the header is missing or of another scheme.
+std::optional<std::string> BearerToken(const HttpRequest& request) {
+  const auto auth = request.headers.find("authorization");
+  if (auth == request.headers.end()) return std::nullopt;
+  const std::string& value = auth->second;
+  const std::string scheme = "bearer";
+  if (value.size() <= scheme.size() || value[scheme.size()] != ' ') return std::nullopt;
+  for (std::size_t i = 0; i < scheme.size(); ++i) {
+    if (std::tolower(static_cast<unsigned char>(value[i])) != scheme[i]) return std::nullopt;
+  }
+  const std::size_t start = value.find_first_not_of(' ', scheme.size());
+  if (start == std::string::npos) return std::nullopt;
+  return value.substr(start);
+}
+
+// A retried submit gets the same answer: the same job, in its current state.
+HttpResponse Accepted(const JobRecord& job) {
+  HttpResponse r = Json(202, {{"id", job.id}, {"status", ToString(job.state)}});
+  r.headers.emplace_back("Location", "/v1/jobs/" + job.id);
+  return r;
 }
 
 Role RequiredRole(const std::string& method) {
@@ -189,14 +240,13 @@ Router::Router(JobStore& store, RouterConfig config) : store_(store), config_(st
 std::optional<HttpResponse> Router::Authorize(const HttpRequest& request, const std::string& path,
                                               Role needed) const {
   if (!config_.tokens) return std::nullopt;
-  const auto auth = request.headers.find("authorization");
-  const std::string prefix = "Bearer ";
-  if (auth == request.headers.end() || auth->second.rfind(prefix, 0) != 0) {
+  const std::optional<std::string> token = BearerToken(request);
+  if (!token) {
     HttpResponse r = ErrorResponse(401, "unauthorized", "a bearer token is required");
     r.headers.emplace_back("WWW-Authenticate", "Bearer");
     return r;
   }
-  const std::set<Role> roles = config_.tokens->RolesOf(auth->second.substr(prefix.size()));
+  const std::set<Role> roles = config_.tokens->RolesOf(*token);
   if (roles.empty()) {
     HttpResponse r = ErrorResponse(401, "unauthorized", "unknown token");
     r.headers.emplace_back("WWW-Authenticate", "Bearer error=\"invalid_token\"");
@@ -208,6 +258,17 @@ std::optional<HttpResponse> Router::Authorize(const HttpRequest& request, const 
     return ErrorResponse(403, "forbidden", "this token may not " + request.method + " " + path);
   }
   return std::nullopt;
+}
+
+std::optional<HttpResponse> Router::Preauthorize(const HttpRequest& request) const {
+  const std::string path = SplitTarget(request.target).first;
+  // The open paths, as in Route.
+  if (path == "/healthz" || path == "/v1/openapi.json" || path == "/" || path == "/index.html" ||
+      path.rfind("/assets/", 0) == 0 || path == "/v1/whoami") {
+    return std::nullopt;
+  }
+  const Role needed = path == "/v1/drivers/connect" ? Role::kDriver : RequiredRole(request.method);
+  return Authorize(request, path, needed);
 }
 
 HttpResponse Router::Route(const HttpRequest& request) {
@@ -438,11 +499,8 @@ std::optional<Router::StoredJob> Router::StoredJobOf(const std::string& id) {
 HttpResponse Router::WhoAmI(const HttpRequest& request) const {
   if (!config_.tokens) return Json(200, {{"auth", false}, {"roles", {"admin"}}});
   // Any known token may ask, whatever its roles: Authorize for kAdmin would 403 the others.
-  const auto auth = request.headers.find("authorization");
-  const std::string prefix = "Bearer ";
-  const std::set<Role> roles = auth == request.headers.end() || auth->second.rfind(prefix, 0) != 0
-                                   ? std::set<Role>{}
-                                   : config_.tokens->RolesOf(auth->second.substr(prefix.size()));
+  const std::optional<std::string> token = BearerToken(request);
+  const std::set<Role> roles = token ? config_.tokens->RolesOf(*token) : std::set<Role>{};
   if (roles.empty()) {
     if (auto denied = Authorize(request, "/v1/whoami", Role::kRead)) return *denied;
   }
@@ -483,9 +541,19 @@ HttpResponse Router::ServeAsset(const HttpRequest& request, const std::string& p
 
 HttpResponse Router::Health() {
   if (draining_) return Json(503, {{"status", "draining"}});
+  // A store that refuses writes takes no work (its reads may still succeed).
+  const StoreHealth::State store =
+      config_.hooks.store_health ? config_.hooks.store_health() : StoreHealth::State{};
+  if (!store.ok) {
+    return Json(
+        503,
+        {{"status", "store_failing"},
+         {"store", {{"state", "failing"}, {"error", store.error}, {"since_ms", store.since_ms}}}});
+  }
   return Json(200, {{"status", "ok"},
                     {"workers", config_.hooks.workers ? config_.hooks.workers() : 0},
-                    {"queued", store_.Count(JobState::kQueued)}});
+                    {"queued", store_.Count(JobState::kQueued)},
+                    {"store", {{"state", "ok"}}}});
 }
 
 HttpResponse Router::SubmitJob(const HttpRequest& request) {
@@ -501,20 +569,32 @@ HttpResponse Router::SubmitJob(const HttpRequest& request) {
   if (!parsed.ok()) return Json(400, proto::ErrorDocument(*parsed.error));
   const auto key = request.headers.find("idempotency-key");
   const std::string idempotency = key == request.headers.end() ? "" : key->second;
-  if (idempotency.empty() &&
-      static_cast<std::size_t>(store_.Count(JobState::kQueued)) >= config_.max_queued) {
-    HttpResponse r = ErrorResponse(
-        429, "queue_full",
-        "the queue holds " + std::to_string(config_.max_queued) + " jobs; retry later");
-    r.headers.emplace_back("Retry-After", std::to_string(config_.retry_after_s));
-    return r;
+  // A retry finds its job even when the queue is full meanwhile; a fresh key is a new job and
+  // waits its turn like any other.
+  std::optional<JobRecord> earlier = store_.FindByIdempotencyKey(idempotency);
+  if (!earlier) {
+    if (static_cast<std::size_t>(store_.Count(JobState::kQueued)) >= config_.max_queued) {
+      HttpResponse r = ErrorResponse(
+          429, "queue_full",
+          "the queue holds " + std::to_string(config_.max_queued) + " jobs; retry later");
+      r.headers.emplace_back("Retry-After", std::to_string(config_.retry_after_s));
+      return r;
+    }
+    SubmitOutcome out = store_.Submit(request.body, idempotency);
+    if (out.existed) {
+      earlier = std::move(out.job);  // a concurrent submit with the key came first
+    } else if (config_.hooks.submitted) {
+      config_.hooks.submitted(out.job.id);
+    }
+    if (!earlier) return Accepted(out.job);
   }
-  const SubmitOutcome out = store_.Submit(request.body, idempotency);
-  if (!out.existed && config_.hooks.submitted) config_.hooks.submitted(out.job.id);
-  // A retried submit gets the same answer: the same job, in its current state.
-  HttpResponse r = Json(202, {{"id", out.job.id}, {"status", ToString(out.job.state)}});
-  r.headers.emplace_back("Location", "/v1/jobs/" + out.job.id);
-  return r;
+  // Same key, other body: a client bug that must not get someone else's job back silently.
+  if (earlier->task != request.body) {
+    return ErrorResponse(
+        422, "idempotency_key_reused",
+        "the Idempotency-Key was used before with a different task (job " + earlier->id + ")");
+  }
+  return Accepted(*earlier);
 }
 
 HttpResponse Router::GetJob(const std::string& id) {

@@ -269,6 +269,16 @@ class SqliteJobStore : public JobStore {
     return out;
   }
 
+  std::optional<JobRecord> FindByIdempotencyKey(const std::string& key) override {
+    if (key.empty()) return std::nullopt;
+    std::lock_guard<std::mutex> lock(mutex_);
+    Statement s(statements_,
+                (std::string("SELECT ") + kColumns + " FROM jobs WHERE idempotency_key = ?1"));
+    s.Bind(1, key);
+    if (!s.Step()) return std::nullopt;
+    return ReadRecord(s);
+  }
+
   std::optional<JobRecord> Get(const std::string& id) override {
     std::lock_guard<std::mutex> lock(mutex_);
     Statement s(statements_, (std::string("SELECT ") + kColumns + " FROM jobs WHERE id = ?1"));

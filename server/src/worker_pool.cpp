@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 namespace springtune::server {
 namespace {
@@ -136,10 +137,13 @@ void WorkerPool::RunSlot(Slot& slot) {
       }
       spdlog::debug("worker {}: started pid {}", slot.index, worker->pid());
     }
+    RecordUnrecorded();
     std::optional<JobRecord> job;
     try {
       job = store_.ClaimNext();
+      if (job) store_health_.Succeeded();  // a claim is a write
     } catch (const std::exception& e) {
+      store_health_.Failed(e.what());
       spdlog::error("worker {}: the store failed to hand out a job: {}", slot.index, e.what());
     }
     if (!job) {
@@ -156,6 +160,61 @@ void WorkerPool::RunSlot(Slot& slot) {
   if (worker) {
     worker->CloseInput();  // idle: it exits at once
     worker->Reap(2000);
+  }
+}
+
+bool WorkerPool::RecordOutcome(const std::string& id, JobState state, const std::string& result,
+                               const std::string& error) {
+  std::string failure;
+  for (std::size_t attempt = 0; attempt <= options_.store_retry_delays.size(); ++attempt) {
+    if (attempt > 0) std::this_thread::sleep_for(options_.store_retry_delays[attempt - 1]);
+    try {
+      const bool recorded = store_.Finish(id, state, result, error);
+      store_health_.Succeeded();
+      return recorded;  // false: no longer running (cancelled meanwhile), the outcome dropped
+    } catch (const std::exception& e) {
+      failure = e.what();
+      store_health_.Failed(failure);
+      spdlog::error("job {}: the store failed to record the outcome (attempt {}): {}", id,
+                    attempt + 1, failure);
+    }
+  }
+  // A short failure may fit where the result did not; else the slot tries again later.
+  const std::string document =
+      Dump({{"error", ErrorBody("store_failed",
+                                "the daemon could not record the job's outcome: " + failure)}});
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    unrecorded_[id] = document;
+  }
+  RecordUnrecorded();
+  return false;
+}
+
+void WorkerPool::RecordUnrecorded() {
+  std::map<std::string, std::string> pending;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending = unrecorded_;
+  }
+  for (const auto& [id, document] : pending) {
+    bool recorded = false;
+    try {
+      recorded = store_.Finish(id, JobState::kFailed, "", document);
+      store_health_.Succeeded();
+    } catch (const std::exception& e) {
+      store_health_.Failed(e.what());
+      return;  // the store still refuses: the next round tries again
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      unrecorded_.erase(id);
+    }
+    if (recorded) {
+      const json error = json::parse(document)["error"];
+      spdlog::warn("job {} failed: store_failed: {}", id, error.value("message", ""));
+      events_.Publish(id, "state", StateEvent(id, JobState::kFailed, error));
+    }
   }
 }
 
@@ -196,14 +255,17 @@ void WorkerPool::RunJob(Slot& slot, std::unique_ptr<WorkerProcess>& worker, cons
   // job is then left to the store's own recovery (a lease that runs out, or the next start).
   auto guarded = [&](const char* what, auto&& call) -> bool {
     try {
-      return call();
+      const bool done = call();
+      store_health_.Succeeded();
+      return done;
     } catch (const std::exception& e) {
+      store_health_.Failed(e.what());
       spdlog::error("job {}: the store failed to {}: {}", id, what, e.what());
       return false;
     }
   };
   auto finish = [&](JobState state, const std::string& result, const std::string& error) {
-    return guarded("record the outcome", [&] { return store_.Finish(id, state, result, error); });
+    return RecordOutcome(id, state, result, error);
   };
   auto store_progress = [&](const std::string& progress) {
     guarded("store progress", [&] { return store_.UpdateProgress(id, progress); });

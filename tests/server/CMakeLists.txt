@@ -34,3 +34,9 @@ springtune_add_test(server_postgres_daemon_test SOURCES postgres_daemon_test.cpp
 target_compile_definitions(server_postgres_daemon_test PRIVATE
   SPRINGTUNED="$<TARGET_FILE:springtuned>")
 add_dependencies(server_postgres_daemon_test springtuned springtune-worker)
+# A driver's WebSocket raw against the daemon: frames, protocol breaks, the log (issue 18).
+springtune_add_test(server_driver_connection_test SOURCES driver_connection_test.cpp
+  LIBS Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(server_driver_connection_test PRIVATE
+  SPRINGTUNED="$<TARGET_FILE:springtuned>")
+add_dependencies(server_driver_connection_test springtuned springtune-worker)

@@ -5,6 +5,7 @@
 // and 50 jobs at once on 2 workers.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 
 #include <chrono>
@@ -13,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -344,6 +346,42 @@ TEST_F(DaemonTest, AJobPastItsTimeLimitFailsAndItsWorkerIsReplaced) {
   EXPECT_EQ(done.error["code"], "time_limit");
   const std::string next = c.Submit(Example("table2_sea_j2.json"))->id;
   EXPECT_EQ(WaitFinished(c, next).status, "succeeded");
+}
+
+// Issue 18 item 5: the store failed to record the outcome ("database or disk is full"), the
+// job stayed `running` for ever and /healthz kept saying ok. A file-size limit of 1 byte on the
+// daemon makes every store write fail as a full disk does (SIGXFSZ is ignored by the daemon).
+TEST_F(DaemonTest, AStoreThatRefusesTheOutcomeFailsTheJobOnceItTakesWritesAgain) {
+  auto c = Connect(Start({"--workers", "1"}));
+  const std::string id = c.Submit(SlowTask(1.5))->id;
+  ASSERT_TRUE(WaitForProgress(c, id));
+  rlimit full{1, RLIM_INFINITY};
+  ASSERT_EQ(prlimit(daemon_->pid(), RLIMIT_FSIZE, &full, nullptr), 0);
+  // The solve ends at its time limit; its outcome cannot be stored.
+  std::optional<client::HealthReport> health;
+  for (int i = 0; i < 100; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    health = c.Health().value();
+    if (!health->ok()) break;
+  }
+  ASSERT_TRUE(health);
+  EXPECT_EQ(health->http_status, 503) << health->document.dump();
+  EXPECT_EQ(health->status, "store_failing");
+  EXPECT_EQ(health->document["store"]["state"], "failing");
+  EXPECT_FALSE(health->document["store"]["error"].get<std::string>().empty());
+  EXPECT_NE(c.Metrics()->find("springtune_store_up 0"), std::string::npos);
+  // Past the solve's end (1.5 s) and the retries (1.4 s): the outcome is not recorded.
+  std::this_thread::sleep_for(std::chrono::milliseconds(3500));
+  EXPECT_EQ(c.Result(id)->status, "running");
+  // Space comes back: the job ends, failed with the reason, and the store is healthy again.
+  rlimit space{RLIM_INFINITY, RLIM_INFINITY};
+  ASSERT_EQ(prlimit(daemon_->pid(), RLIMIT_FSIZE, &space, nullptr), 0);
+  const auto done = WaitFinished(c, id, std::chrono::seconds(10));
+  EXPECT_EQ(done.status, "failed");
+  EXPECT_EQ(done.error["code"], "store_failed");
+  EXPECT_NE(done.error["message"].get<std::string>().find("could not record"), std::string::npos);
+  EXPECT_TRUE(c.Health()->ok());
+  EXPECT_NE(c.Metrics()->find("springtune_store_up 1"), std::string::npos);
 }
 
 TEST_F(DaemonTest, SigtermLetsARunningSolveFinishWithinTheGrace) {

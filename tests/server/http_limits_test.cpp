@@ -1,11 +1,18 @@
 // The daemon's HTTP front over raw loopback sockets, where a client library would hide what
 // is tested: pipelined requests answered in order, Expect: 100-continue, a malformed request,
-// the 413 sent before a too-large body is read, the read timeout, and the connection cap.
+// the 413 sent before a too-large body is read, the read timeout, and the connection cap; and
+// what issue 18's attack run found: descriptor exhaustion (the accept loop backs off), the cap
+// answered at once and counting WebSockets, event streams released when their peer goes, a
+// bad upgrade answered 426, a token checked before 100 Continue.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <boost/asio.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/websocket.hpp>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "daemon_process.hpp"
@@ -53,6 +60,33 @@ class HttpLimitsTest : public ::testing::Test {
       out.append(buffer, n);
     }
     return out;
+  }
+  // CPU seconds (user + system) the daemon has used so far.
+  double CpuSeconds() const {
+    std::ifstream stat("/proc/" + std::to_string(daemon_->pid()) + "/stat");
+    std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+    std::istringstream rest(text.substr(text.rfind(')') + 2));
+    std::string field;
+    long long utime = 0, stime = 0;
+    for (int i = 3; i <= 15 && rest >> field; ++i) {
+      if (i == 14) utime = std::stoll(field);
+      if (i == 15) stime = std::stoll(field);
+    }
+    return static_cast<double>(utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
+  }
+  int OpenDescriptors() const {
+    int n = 0;
+    for ([[maybe_unused]] const auto& e :
+         std::filesystem::directory_iterator("/proc/" + std::to_string(daemon_->pid()) + "/fd")) {
+      ++n;
+    }
+    return n;
+  }
+  // A WebSocket to /v1/drivers/connect, handshake done (no hello sent).
+  std::unique_ptr<boost::beast::websocket::stream<tcp::socket>> Upgrade() {
+    auto ws = std::make_unique<boost::beast::websocket::stream<tcp::socket>>(Open());
+    ws->handshake("127.0.0.1", "/v1/drivers/connect");
+    return ws;
   }
   static int Count(const std::string& text, const std::string& what) {
     int n = 0;
@@ -134,6 +168,130 @@ TEST_F(HttpLimitsTest, ConnectionsBeyondTheCapGet503) {
   net::write(a, net::buffer(std::string("GET /healthz HTTP/1.1\r\nHost: x\r\nConnection: "
                                         "close\r\n\r\n")));
   EXPECT_EQ(ReadAll(a, std::chrono::seconds(5)).rfind("HTTP/1.1 200", 0), 0u);
+}
+
+// Issue 18 item 1: with the descriptors used up, accept failed at once, in a loop (7.7 CPU-s
+// in 6 s, 466,497 log lines). It must pause, log a few lines, and serve again once
+// descriptors are free.
+TEST_F(HttpLimitsTest, DescriptorExhaustionPausesTheAcceptLoopAndItRecovers) {
+  Start({"--workers", "0"});
+  const int used = OpenDescriptors();
+  const rlimit limit{static_cast<rlim_t>(used + 4), static_cast<rlim_t>(used + 4)};
+  ASSERT_EQ(prlimit(daemon_->pid(), RLIMIT_NOFILE, &limit, nullptr), 0) << std::strerror(errno);
+  std::vector<tcp::socket> idle;
+  for (int i = 0; i < 12; ++i)
+    idle.push_back(Open());  // beyond the limit: they wait in the backlog
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const double cpu0 = CpuSeconds();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const double cpu = CpuSeconds() - cpu0;
+  EXPECT_LT(cpu, 0.3) << "the accept loop spins";
+  const std::string log = daemon_->Log();
+  EXPECT_GE(Count(log, "accept: "), 1) << log.substr(0, 2000);
+  EXPECT_LE(Count(log, "accept: "), 10) << "not rate-limited";
+  idle.clear();  // the sessions close (read timeout or peer gone): descriptors free again
+  std::string answer;
+  for (int i = 0; i < 30 && answer.rfind("HTTP/1.1 200", 0) != 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    auto probe = Open();
+    net::write(probe, net::buffer(std::string("GET /healthz HTTP/1.1\r\nHost: x\r\nConnection: "
+                                              "close\r\n\r\n")));
+    answer = ReadAll(probe, std::chrono::seconds(2));
+  }
+  EXPECT_EQ(answer.rfind("HTTP/1.1 200", 0), 0u) << answer;
+}
+
+// Issue 18 item 1: a connection over the cap held its socket until it sent a request or timed
+// out; now it is answered and closed at once, without sending anything.
+TEST_F(HttpLimitsTest, AConnectionOverTheCapIsAnsweredAndClosedAtOnce) {
+  Start({"--workers", "0", "--max-connections", "1", "--read-timeout", "30"});
+  auto a = Open();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  auto b = Open();
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string refused = ReadAll(b, std::chrono::seconds(5));
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(refused.rfind("HTTP/1.1 503", 0), 0u) << refused;
+  EXPECT_NE(refused.find("X-Request-Id"), std::string::npos);
+  EXPECT_LT(waited, 3.0);  // closed by the daemon, not at the read timeout
+}
+
+// Issue 18 item 1: 120 upgrades passed a cap of 50; a WebSocket holds a socket like any other.
+TEST_F(HttpLimitsTest, WebSocketsCountTowardsTheCap) {
+  Start({"--workers", "0", "--max-connections", "2"});
+  auto w1 = Upgrade();
+  auto w2 = Upgrade();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  auto c = Open();
+  net::write(c, net::buffer(std::string("GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n")));
+  const std::string refused = ReadAll(c, std::chrono::seconds(5));
+  EXPECT_EQ(refused.rfind("HTTP/1.1 503", 0), 0u) << refused;
+  w1->next_layer().close();
+  w2->next_layer().close();
+  std::string answer;
+  for (int i = 0; i < 20 && answer.rfind("HTTP/1.1 200", 0) != 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    auto probe = Open();
+    net::write(probe, net::buffer(std::string("GET /healthz HTTP/1.1\r\nHost: x\r\nConnection: "
+                                              "close\r\n\r\n")));
+    answer = ReadAll(probe, std::chrono::seconds(2));
+  }
+  EXPECT_EQ(answer.rfind("HTTP/1.1 200", 0), 0u) << "the closed WebSockets were not released";
+}
+
+// Issue 18 item 6: a closed /v1/events client held its socket until the 15 s keep-alive write.
+TEST_F(HttpLimitsTest, AClosedEventStreamIsReleasedAtOnce) {
+  Start({"--workers", "0", "--max-connections", "2"});
+  {
+    auto sse = Open();
+    net::write(sse, net::buffer(std::string("GET /v1/events HTTP/1.1\r\nHost: x\r\n\r\n")));
+    char buffer[512];
+    const std::size_t n = sse.read_some(net::buffer(buffer));
+    ASSERT_EQ(std::string(buffer, n).rfind("HTTP/1.1 200", 0), 0u);
+  }  // closed by the client
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  auto a = Open();
+  auto b = Open();
+  const std::string get = "GET /healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n";
+  net::write(a, net::buffer(get));
+  net::write(b, net::buffer(get));
+  EXPECT_EQ(ReadAll(a, std::chrono::seconds(3)).rfind("HTTP/1.1 200", 0), 0u);
+  const std::string second = ReadAll(b, std::chrono::seconds(3));
+  EXPECT_EQ(second.rfind("HTTP/1.1 200", 0), 0u) << second;
+}
+
+// Issue 18 item 6: an upgrade request without a valid handshake got an empty 200 (Upgrade
+// only) or Beast's plain-text 400 (with Connection: Upgrade): now the JSON 426 with its id.
+TEST_F(HttpLimitsTest, ABadWebSocketUpgradeIs426WithAnErrorDocument) {
+  Start({"--workers", "0"});
+  for (const std::string& headers :
+       {std::string("Upgrade: websocket\r\n"),
+        std::string("Connection: Upgrade\r\nUpgrade: websocket\r\n"),
+        std::string("Connection: Upgrade\r\nUpgrade: websocket\r\nSec-WebSocket-Key: "
+                    "dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 8\r\n")}) {
+    auto s = Open();
+    net::write(s,
+               net::buffer("GET /v1/drivers/connect HTTP/1.1\r\nHost: x\r\n" + headers + "\r\n"));
+    const std::string answer = ReadAll(s, std::chrono::seconds(3));
+    EXPECT_EQ(answer.rfind("HTTP/1.1 426", 0), 0u) << headers << answer;
+    EXPECT_NE(answer.find("\"code\":\"upgrade_required\""), std::string::npos) << answer;
+    EXPECT_NE(answer.find("X-Request-Id: "), std::string::npos) << answer;
+  }
+}
+
+// Issue 18 item 6: 100 Continue invited the body before the token was checked.
+TEST_F(HttpLimitsTest, ExpectContinueWithoutATokenIs401BeforeTheBody) {
+  const std::string tokens = data_ + "/tokens";
+  std::ofstream(tokens) << "lab-token submit\n";
+  Start({"--workers", "0", "--tokens", tokens});
+  auto s = Open();
+  net::write(s, net::buffer(std::string("POST /v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: "
+                                        "application/json\r\nExpect: 100-continue\r\n"
+                                        "Content-Length: 5000\r\n\r\n")));
+  const std::string answer = ReadAll(s, std::chrono::seconds(3));
+  EXPECT_EQ(answer.rfind("HTTP/1.1 401", 0), 0u) << answer;
+  EXPECT_EQ(answer.find("100 Continue"), std::string::npos) << answer;
 }
 
 }  // namespace

@@ -108,6 +108,43 @@ TEST_F(RouterTest, AnIdempotencyKeyReturnsTheSameJob) {
   EXPECT_EQ(store_->Count(JobState::kQueued), 1);
 }
 
+// Issue 18 item 2: a fresh key used to skip the queue check (10 of 10 accepted at a cap of 2).
+TEST_F(RouterTest, FreshIdempotencyKeysDoNotBypassTheQueueCapButARetryStillFindsItsJob) {
+  RouterConfig config;
+  config.max_queued = 2;
+  Router router(*store_, config);
+  const std::string task = Example("table2_sea_j1.json");
+  int accepted = 0;
+  int full = 0;
+  std::string first;
+  for (int i = 0; i < 10; ++i) {
+    const HttpResponse r = router.Route(
+        Request("POST", "/v1/jobs", task, {{"idempotency-key", "k" + std::to_string(i)}}));
+    if (r.status == 202) ++accepted;
+    if (r.status == 429) ++full;
+    if (i == 0) first = json::parse(r.body)["id"];
+  }
+  EXPECT_EQ(accepted, 2);
+  EXPECT_EQ(full, 8);
+  EXPECT_EQ(store_->Count(JobState::kQueued), 2);
+  const HttpResponse retry =
+      router.Route(Request("POST", "/v1/jobs", task, {{"idempotency-key", "k0"}}));
+  EXPECT_EQ(retry.status, 202) << retry.body;
+  EXPECT_EQ(json::parse(retry.body)["id"], first);
+}
+
+TEST_F(RouterTest, TheSameIdempotencyKeyWithAnotherTaskIs422) {
+  Router router(*store_, {});
+  const HttpResponse a = router.Route(
+      Request("POST", "/v1/jobs", Example("table2_sea_j1.json"), {{"idempotency-key", "k1"}}));
+  ASSERT_EQ(a.status, 202);
+  const HttpResponse b = router.Route(
+      Request("POST", "/v1/jobs", Example("table2_sea_j2.json"), {{"idempotency-key", "k1"}}));
+  EXPECT_EQ(b.status, 422) << b.body;
+  EXPECT_EQ(json::parse(b.body)["error"]["code"], "idempotency_key_reused");
+  EXPECT_EQ(store_->Count(JobState::kQueued), 1);
+}
+
 TEST_F(RouterTest, AFullQueueIs429WithRetryAfter) {
   RouterConfig config;
   config.max_queued = 2;
@@ -177,6 +214,77 @@ TEST_F(RouterTest, TokensAndRoles) {
   EXPECT_EQ(router.Route(Request("DELETE", "/v1/jobs/" + id, "", as("reader-token"))).status, 403);
   EXPECT_EQ(router.Route(Request("DELETE", "/v1/jobs/" + id, "", as("root-token"))).status, 200);
   EXPECT_EQ(router.Route(Request("GET", "/healthz")).status, 200);  // health needs no token
+}
+
+// Issue 18 item 6: the auth scheme is case-insensitive (RFC 9110 §11.1).
+TEST_F(RouterTest, TheBearerSchemeIsCaseInsensitive) {
+  std::string error;
+  RouterConfig config;
+  config.tokens = TokenTable::Parse("reader-token read\n", &error);
+  Router router(*store_, config);
+  for (const char* scheme : {"Bearer", "bearer", "BEARER", "bEaReR"}) {
+    const auto headers = std::map<std::string, std::string>{
+        {"authorization", std::string(scheme) + " reader-token"}};
+    EXPECT_EQ(router.Route(Request("GET", "/v1/jobs", "", headers)).status, 200) << scheme;
+  }
+  EXPECT_EQ(router.Route(Request("GET", "/v1/jobs", "", {{"authorization", "Basic reader-token"}}))
+                .status,
+            401);
+  EXPECT_EQ(router.Route(Request("GET", "/v1/jobs", "", {{"authorization", "Bearerreader-token"}}))
+                .status,
+            401);
+}
+
+// Issue 18 item 6: `limit=%31` is `limit=1`.
+TEST_F(RouterTest, QueryValuesArePercentDecoded) {
+  Router router(*store_, {});
+  for (int i = 0; i < 3; ++i)
+    router.Route(Request("POST", "/v1/jobs", Example("table2_sea_j1.json")));
+  const HttpResponse one = router.Route(Request("GET", "/v1/jobs?limit=%31"));
+  ASSERT_EQ(one.status, 200) << one.body;
+  EXPECT_EQ(json::parse(one.body)["jobs"].size(), 1u);
+  const HttpResponse bad = router.Route(Request("GET", "/v1/jobs?limit=%3"));
+  EXPECT_EQ(bad.status, 400);  // a stray % stays, and "%3" is no integer
+}
+
+// Issue 18 item 6: what `Expect: 100-continue` is answered with before the body is read.
+TEST_F(RouterTest, PreauthorizeRefusesAMissingOrWeakTokenBeforeTheBody) {
+  std::string error;
+  RouterConfig config;
+  config.tokens = TokenTable::Parse("reader-token read\nlab-token submit\n", &error);
+  Router router(*store_, config);
+  const auto as = [](const std::string& token) {
+    return std::map<std::string, std::string>{{"authorization", "Bearer " + token}};
+  };
+  const auto none = router.Preauthorize(Request("POST", "/v1/jobs"));
+  ASSERT_TRUE(none);
+  EXPECT_EQ(none->status, 401);
+  const auto weak = router.Preauthorize(Request("POST", "/v1/jobs", "", as("reader-token")));
+  ASSERT_TRUE(weak);
+  EXPECT_EQ(weak->status, 403);
+  EXPECT_FALSE(router.Preauthorize(Request("POST", "/v1/jobs", "", as("lab-token"))));
+  EXPECT_FALSE(router.Preauthorize(Request("GET", "/healthz")));
+}
+
+// Issue 18 item 5: a store that refuses writes takes no work.
+TEST_F(RouterTest, HealthReportsTheStoreState) {
+  StoreHealth health;
+  RouterConfig config;
+  config.hooks.store_health = [&health] { return health.state(); };
+  Router router(*store_, config);
+  const HttpResponse ok = router.Route(Request("GET", "/healthz"));
+  EXPECT_EQ(ok.status, 200);
+  EXPECT_EQ(json::parse(ok.body)["store"]["state"], "ok");
+  health.Failed("database or disk is full");
+  const HttpResponse failing = router.Route(Request("GET", "/healthz"));
+  EXPECT_EQ(failing.status, 503);
+  const json f = json::parse(failing.body);
+  EXPECT_EQ(f["status"], "store_failing");
+  EXPECT_EQ(f["store"]["state"], "failing");
+  EXPECT_EQ(f["store"]["error"], "database or disk is full");
+  EXPECT_GT(f["store"]["since_ms"].get<std::int64_t>(), 0);
+  health.Succeeded();
+  EXPECT_EQ(router.Route(Request("GET", "/healthz")).status, 200);
 }
 
 TEST(TokenTable, BadLinesAreNamed) {

@@ -86,6 +86,8 @@ class JobStore {
   // non-empty idempotency key.
   virtual SubmitOutcome Submit(const std::string& task, const std::string& idempotency_key) = 0;
   virtual std::optional<JobRecord> Get(const std::string& id) = 0;
+  // The job an earlier Submit stored with this non-empty idempotency key, if any.
+  virtual std::optional<JobRecord> FindByIdempotencyKey(const std::string& key) = 0;
   // Newest first; `limit` jobs created before the job `before` (all when empty).
   virtual std::vector<JobSummary> List(int limit, const std::string& before) = 0;
   // The oldest queued job, now running with one more attempt; nothing when the queue is empty.

@@ -20,7 +20,8 @@ class Metrics {
   void CountWorkerRestart();
 
   // The whole exposition; `workers` is the pool's size.
-  std::string Render(JobStore& store, int workers) const;
+  // `store_up`: whether the store took the daemon's last write (StoreHealth).
+  std::string Render(JobStore& store, int workers, bool store_up = true) const;
 
   // Upper bounds of the solve-time buckets, in seconds (+Inf is implied).
   static constexpr std::array<double, 14> kSolveBuckets = {

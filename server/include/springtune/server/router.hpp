@@ -19,6 +19,7 @@
 #include "springtune/server/driver_hub.hpp"
 #include "springtune/server/job_store.hpp"
 #include "springtune/server/static_assets.hpp"
+#include "springtune/server/store_health.hpp"
 
 namespace springtune::server {
 
@@ -65,6 +66,7 @@ struct RouterHooks {
   std::function<void(const std::string& id)> cancelled;  // the store cancelled a job
   std::function<std::string()> metrics;                  // the Prometheus exposition
   std::function<int()> workers;                          // the worker pool's size
+  std::function<StoreHealth::State()> store_health;      // whether the store takes writes
 };
 
 struct RouterConfig {
@@ -92,6 +94,9 @@ class Router {
     std::string progress;
   };
   std::optional<StoredJob> StoredJobOf(const std::string& id);
+  // For `Expect: 100-continue`: the 401/403 the request's headers alone earn (its body is not
+  // read yet), or nothing when it may send its body. Route checks again.
+  std::optional<HttpResponse> Preauthorize(const HttpRequest& request) const;
   // While draining (SIGTERM) the daemon takes no new jobs: /healthz and POST answer 503.
   void SetDraining(bool draining) { draining_ = draining; }
 

@@ -8,7 +8,10 @@
 // second, so that a cancel made through another daemon on a shared store (issue 7) stops the
 // solve where it runs, and so does losing the job to another daemon (its lease ran out).
 // Slot threads block on pipes and the store, never on I/O threads; a store call that throws
-// is logged, never the end of the daemon.
+// is logged, never the end of the daemon. An outcome the store fails to record is retried
+// (`store_retry_delays`), then recorded as a failure `store_failed` with the store's error; if
+// even that fails the slot retries it once a second, so that no job stays `running` once the
+// store takes writes again (a full disk that got space back).
 #pragma once
 
 #include <atomic>
@@ -16,6 +19,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -26,6 +30,7 @@
 #include "springtune/server/job_events.hpp"
 #include "springtune/server/job_store.hpp"
 #include "springtune/server/metrics.hpp"
+#include "springtune/server/store_health.hpp"
 #include "springtune/server/worker_process.hpp"
 
 namespace springtune::server {
@@ -38,6 +43,10 @@ struct WorkerPoolOptions {
   std::chrono::milliseconds cancel_grace{500};
   std::chrono::milliseconds progress_store_interval{250};  // progress reaches the store this often
   std::chrono::milliseconds store_check_interval{1000};    // a running job is re-read this often
+  // Waits before each further attempt to record an outcome the store refused.
+  std::vector<std::chrono::milliseconds> store_retry_delays{std::chrono::milliseconds(100),
+                                                            std::chrono::milliseconds(300),
+                                                            std::chrono::milliseconds(1000)};
 };
 
 class WorkerPool {
@@ -59,6 +68,8 @@ class WorkerPool {
 
   int size() const { return static_cast<int>(slots_.size()); }
   int busy() const { return busy_.load(); }
+  // Whether the store took the pool's last write.
+  const StoreHealth& store_health() const { return store_health_; }
 
  private:
   struct Slot {
@@ -75,6 +86,12 @@ class WorkerPool {
   void CheckStillOurs(Slot& slot, const JobRecord& job);
   // Takes a cancel that arrived before the slot knew its job id.
   bool TakeEarlyCancel(const std::string& id);
+  // Records a job's outcome, retrying; then its failure `store_failed`; then leaves that to
+  // RecordUnrecorded. True when the store took the outcome itself.
+  bool RecordOutcome(const std::string& id, JobState state, const std::string& result,
+                     const std::string& error);
+  // Another try for each failure RecordOutcome could not record (the store refused writes).
+  void RecordUnrecorded();
 
   JobStore& store_;
   JobEvents& events_;
@@ -89,6 +106,9 @@ class WorkerPool {
   bool stopping_ = false;                  // no more claims
   std::atomic<bool> hard_stop_{false};     // kill and requeue what still runs
   std::atomic<int> busy_{0};
+  StoreHealth store_health_;
+  // Job id -> its `store_failed` error document, not recorded yet; guarded by mutex_.
+  std::map<std::string, std::string> unrecorded_;
 };
 
 }  // namespace springtune::server
