@@ -15,6 +15,9 @@ namespace springtune {
 namespace {
 
 constexpr double kTwoPi = 6.283185307179586476925286766559;
+// Crossings × kept harmonics beyond which PositiveSetIntegral sums the grid instead: 2e5 is
+// a few ms a call; the examples need at most 9,728 (urdf_three_dof_optimize.json).
+constexpr double kMaxCrossingWork = 2e5;
 
 // Real trigonometric interpolant of uniform samples of one period:
 //   x(t) = A_0 + Σ_{k=1..K} (A_k cos kΩt + B_k sin kΩt) [+ A_ny cos(M/2 Ωt) for even M].
@@ -92,6 +95,7 @@ class TrigInterpolant {
   }
 
   double mean() const { return a0_; }
+  std::size_t harmonics() const { return a_.size(); }
   double period() const { return period_; }
 
   // The zero of the interpolant in [lo, hi], whose ends have opposite signs (f_lo and f_hi are
@@ -232,6 +236,18 @@ double PositiveSetIntegral(const Eigen::VectorXd& x, const Eigen::VectorXd& g, d
   }
   if (!any_pos) return 0.0;
   const TrigInterpolant ix(x, period);
+  // Each crossing costs a root search of ~10 evaluations of every kept harmonic. A signal
+  // with thousands of crossings and harmonics (angles of 1e6 rad: minutes per call) is not one
+  // an arm makes; its integral is then the grid's sum over the samples where x > 0, which is
+  // what the crossings refine.
+  std::size_t sign_changes = 0;
+  for (int m = 0; m < M; ++m) sign_changes += (x(m) > 0.0) != (x((m + 1) % M) > 0.0);
+  if (static_cast<double>(sign_changes) * static_cast<double>(ix.harmonics() + 1) >
+      kMaxCrossingWork) {
+    double sum = 0.0;
+    for (int m = 0; m < M; ++m) sum += x(m) > 0.0 ? g(m) : 0.0;
+    return (period / M) * sum;
+  }
   std::vector<Crossing> crossings = FindCrossings(x, period, ix);
   if (crossings.empty()) return (period / M) * g.sum();  // smooth periodic: spectral
   if (&x == &g) return IntegralOverPositiveSet(crossings, ix);

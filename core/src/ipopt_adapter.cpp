@@ -6,6 +6,7 @@
 #include <IpIpoptCalculatedQuantities.hpp>
 #include <IpIpoptData.hpp>
 #include <IpTNLP.hpp>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -16,11 +17,16 @@ namespace {
 
 using Ipopt::Index;
 using Ipopt::Number;
+using Clock = std::chrono::steady_clock;
 
 class Tnlp : public Ipopt::TNLP {
  public:
   Tnlp(NlpProblem& problem, const Eigen::VectorXd& start, const NlpSettings& settings)
-      : problem_(problem), start_(start), settings_(settings) {}
+      : problem_(problem),
+        start_(start),
+        settings_(settings),
+        deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                     std::chrono::duration<double>(settings.time_limit_s))) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
@@ -126,6 +132,12 @@ class Tnlp : public Ipopt::TNLP {
                              Number, Number, Number, Number, Number, Number, Index,
                              const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     iterations_ = iter;
+    // max_cpu_time counts CPU seconds, at Ipopt's own convergence checks only: the caller's
+    // wall-clock limit is checked here once an iteration, in every mode (restoration too).
+    if (Clock::now() > deadline_) {
+      timed_out_ = true;
+      return false;
+    }
     if (!settings_.on_iteration) return true;
     try {
       return settings_.on_iteration(iter, obj_value, inf_pr);
@@ -143,6 +155,7 @@ class Tnlp : public Ipopt::TNLP {
   }
 
   Eigen::VectorXd x_;
+  bool timed_out_ = false;
   double objective_ = 0.0;
   double infeasibility_ = 0.0;
   int iterations_ = 0;
@@ -161,6 +174,7 @@ class Tnlp : public Ipopt::TNLP {
   NlpProblem& problem_;
   Eigen::VectorXd start_;
   const NlpSettings& settings_;
+  Clock::time_point deadline_;
 };
 
 // Ipopt's derivative checker prints to stdout only: its closing line "Derivative checker
@@ -245,8 +259,8 @@ NlpOutcome SolveWithIpopt(NlpProblem& problem, const Eigen::VectorXd& start,
       out.message = "time limit reached";
       break;
     case Ipopt::User_Requested_Stop:
-      out.status = NlpStatus::kStopped;
-      out.message = "stopped on request";
+      out.status = nlp->timed_out_ ? NlpStatus::kTimeLimit : NlpStatus::kStopped;
+      out.message = nlp->timed_out_ ? "time limit reached" : "stopped on request";
       break;
     case Ipopt::Infeasible_Problem_Detected:
       out.status = NlpStatus::kInfeasible;

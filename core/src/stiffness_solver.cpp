@@ -2,6 +2,7 @@
 #include "springtune/core/stiffness_solver.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -108,6 +109,9 @@ std::string StiffnessOptions::Validate() const {
   if (!(convergence_tolerance >= 1e-14 && convergence_tolerance <= 1e-3)) {
     return "convergence_tolerance must be in [1e-14, 1e-3]";
   }
+  if (!(time_limit_s >= 0.0 && time_limit_s <= 86400.0)) {
+    return "time_limit_s must be 0 (none) or in (0, 86400]";
+  }
   if (sweep_points < 0 || sweep_points > 10000) return "sweep_points must be in [0, 10000]";
   return "";
 }
@@ -197,11 +201,23 @@ StiffnessSolution SolveStiffness(const RobotModel& arm, const Actuation& act, Co
   // Start where the trajectory's own harmonics are resolved several times over, then double:
   // the trapezoidal rule on periodic integrands converges exponentially, so the change between
   // M and 2M bounds the error of M.
+  using Clock = std::chrono::steady_clock;
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(options.time_limit_s));
+  const bool limited = options.time_limit_s > 0.0;
   int M = options.min_integration_samples;
   while (M < 8 * (trajectory.harmonics() + 1) && M < options.max_integration_samples) M *= 2;
   StiffnessSolution coarse = SolveStiffnessAt(arm, act, index, trajectory, M, 0);
   while (true) {
     const int next = 2 * M;
+    if (limited && Clock::now() > deadline) {
+      StiffnessSolution out =
+          SolveStiffnessAt(arm, act, index, trajectory, M, options.sweep_points);
+      out.relative_change = coarse.relative_change;
+      out.converged = false;
+      out.timed_out = true;
+      return out;
+    }
     if (next > options.max_integration_samples) {
       StiffnessSolution out =
           SolveStiffnessAt(arm, act, index, trajectory, M, options.sweep_points);

@@ -116,7 +116,20 @@ void AddOptimizeOutcome(const Task& task, const StiffnessSolution& solution,
   const OptimizeResult& result = *optimize.result;
   const OptimizeSummary& summary = result.summary;
   json notes = json::array();
-  if (const char* note = StatusNote(summary.status)) notes.push_back(note);
+  // The time limit is the whole solve's: springs cut short by it end the solve `time_limit`.
+  const bool springs_timed_out =
+      solution.timed_out || (optimize.sinusoid != nullptr && optimize.sinusoid->timed_out);
+  const OptimizeStatus status = springs_timed_out && (summary.status == OptimizeStatus::kSolved ||
+                                                      summary.status == OptimizeStatus::kAcceptable)
+                                    ? OptimizeStatus::kTimeLimit
+                                    : summary.status;
+  if (springs_timed_out) {
+    notes.push_back(
+        "the springs were computed on the integration grid reached at the time limit "
+        "(solver.time_limit): their figures may not have converged");
+  } else if (const char* note = StatusNote(summary.status)) {
+    notes.push_back(note);
+  }
 
   const bool sinusoid = result.has_sinusoid && optimize.sinusoid != nullptr;
   if (sinusoid) {
@@ -152,7 +165,7 @@ void AddOptimizeOutcome(const Task& task, const StiffnessSolution& solution,
     history["samples"].push_back(i.samples);
   }
   (*doc)["solver"] = {
-      {"status", ToString(summary.status)},
+      {"status", ToString(status)},
       {"iterations", summary.iterations},
       {"time_ms", NumberOrNull(solve_time_ms)},
       {"optimizer_time_ms", NumberOrNull(summary.time_ms)},
@@ -216,6 +229,11 @@ json ResultDocument(const Task& task, const StiffnessSolution& solution,
   for (const std::string& w : detail::SolutionWarnings(task, solution, samples)) {
     warnings.push_back(w);
   }
+  if (solution.timed_out) {
+    warnings.push_back("the integration grid stopped doubling at its time limit, on " +
+                       std::to_string(solution.integration_samples) +
+                       " samples: the figures may not have converged (integration.converged)");
+  }
   doc["warnings"] = std::move(warnings);
   doc["stiffness"] = Stiffnesses(solution.springs);
   doc["preload"] = pea ? Preloads(solution.springs) : json(nullptr);
@@ -235,7 +253,8 @@ json ResultDocument(const Task& task, const StiffnessSolution& solution,
 
   doc["integration"] = {{"samples", solution.integration_samples},
                         {"relative_change", NumberOrNull(solution.relative_change)},
-                        {"converged", solution.converged}};
+                        {"converged", solution.converged},
+                        {"timed_out", solution.timed_out}};
 
   doc["trajectory"] = {{"period", NumberOrNull(samples.period)},
                        {"t", Vector(samples.t)},

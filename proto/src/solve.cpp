@@ -1,6 +1,7 @@
 // Solving a validated task into its result document (solve.hpp).
 #include "springtune/proto/solve.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <exception>
 
@@ -40,12 +41,21 @@ SolveOutcome SolveOptimize(const Task& task,
     out.task_at_fault = out.error->code == "infeasible";
     return out;
   }
-  const StiffnessSolution solution = SolveStiffness(task.robot, task.actuation, task.index,
-                                                    result.trajectory, task.stiffness_options);
+  // solver.time_limit is for the whole solve: the springs get what the optimiser left (at
+  // least their first grid), and no more than integration.time_limit.
+  StiffnessOptions springs = task.stiffness_options;
+  auto left = [&] {
+    const double spent = MillisecondsSince(start) * 1e-3;
+    const double own = task.stiffness_options.time_limit_s;
+    return std::clamp(options.time_limit_s - spent, 1e-9, own > 0.0 ? own : 86400.0);
+  };
+  springs.time_limit_s = left();
+  const StiffnessSolution solution =
+      SolveStiffness(task.robot, task.actuation, task.index, result.trajectory, springs);
   std::optional<StiffnessSolution> sinusoid;
   if (result.has_sinusoid) {
-    sinusoid = SolveStiffness(task.robot, task.actuation, task.index, result.sinusoid,
-                              task.stiffness_options);
+    springs.time_limit_s = left();
+    sinusoid = SolveStiffness(task.robot, task.actuation, task.index, result.sinusoid, springs);
   }
   const TrajectorySamples samples = SampleSolution(task.robot, task.actuation, result.trajectory,
                                                    solution.springs, task.output_samples);

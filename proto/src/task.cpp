@@ -746,7 +746,7 @@ void ParseOutput(const json& value, Task* task) {
 }
 
 void ParseIntegration(const json& value, Task* task) {
-  const ObjectReader r(value, "/integration", {"samples", "tolerance"});
+  const ObjectReader r(value, "/integration", {"samples", "tolerance", "time_limit"});
   StiffnessOptions& o = task->stiffness_options;
   if (const auto samples = r.OptionalInteger("samples")) {
     Expect(
@@ -763,6 +763,11 @@ void ParseIntegration(const json& value, Task* task) {
                FormatNumber(kMaxTolerance) + "]",
            FormatNumber(*tolerance));
     o.convergence_tolerance = *tolerance;
+  }
+  if (const auto limit = r.OptionalNumber("time_limit", "s")) {
+    Expect(*limit > 0.0 && *limit <= 86400.0, r.PathOf("time_limit"),
+           "a time limit in (0, 86400] s", FormatNumber(*limit));
+    o.time_limit_s = *limit;
   }
 }
 
@@ -801,6 +806,7 @@ Task ParseDocument(const json& document) {
   }
   ParseTrajectory(top.Require("trajectory"), task.robot, &task);
   if (const json* output = top.Find("output")) ParseOutput(*output, &task);
+  task.stiffness_options.time_limit_s = kDefaultIntegrationTimeLimit;
   if (const json* integration = top.Find("integration")) ParseIntegration(*integration, &task);
   if (const json* name = top.Find("name")) {
     task.name = detail::ReadString(*name, "/name");

@@ -27,24 +27,18 @@ json ErrorBody(const std::string& code, const std::string& message) {
   return {{"code", code}, {"message", message}};
 }
 
-// The wall time a job may take: --job-timeout, or an optimize task's own solver.time_limit
-// (default 120 s, proto/README.md) plus a grace, whichever is shorter.
+// The wall time a job may take: --job-timeout, or the task's own limit plus a grace, whichever
+// is shorter. The own limit (proto/README.md): an optimize task's solver.time_limit (default
+// 120 s); a given trajectory's integration.time_limit (default 60 s).
 double JobLimitSeconds(const json& task, const WorkerPoolOptions& options) {
-  double limit = options.job_timeout_s;
-  const json* optimize = nullptr;
-  if (task.contains("trajectory") && task["trajectory"].is_object() &&
-      task["trajectory"].contains("optimize")) {
-    optimize = &task["trajectory"]["optimize"];
-  }
-  if (optimize != nullptr && optimize->is_object()) {
-    double own = 120.0;
-    if (optimize->contains("solver") && (*optimize)["solver"].contains("time_limit") &&
-        (*optimize)["solver"]["time_limit"].is_number()) {
-      own = (*optimize)["solver"]["time_limit"].get<double>();
-    }
-    limit = std::min(limit, own + options.time_limit_grace_s);
-  }
-  return limit;
+  auto number_at = [&](const json::json_pointer& at, double otherwise) {
+    return task.contains(at) && task[at].is_number() ? task[at].get<double>() : otherwise;
+  };
+  const bool optimize = task.contains(json::json_pointer("/trajectory/optimize"));
+  const double own =
+      optimize ? number_at(json::json_pointer("/trajectory/optimize/solver/time_limit"), 120.0)
+               : number_at(json::json_pointer("/integration/time_limit"), 60.0);
+  return std::min(options.job_timeout_s, own + options.time_limit_grace_s);
 }
 
 }  // namespace

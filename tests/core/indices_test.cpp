@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "springtune/core/stiffness_solver.hpp"
@@ -36,6 +38,25 @@ TEST(PositivePartIntegral, MatchesClosedForms) {
     return PositivePartIntegral(y, 2 * kPi);
   };
   EXPECT_NEAR(value(128), value(1024), 1e-12);
+}
+
+// Issue 18: a signal of thousands of crossings and harmonics (a power with angles of 1e6 rad)
+// took a root search per crossing over every harmonic: minutes per solve. Past a work bound
+// the integral is the grid's sum over the positive samples, which such a signal is resolved
+// to anyway.
+TEST(PositiveSetIntegral, ABroadbandSignalIsBoundedInWorkAndIsTheGridSum) {
+  const int M = 65536;
+  Eigen::VectorXd x(M);
+  for (int m = 0; m < M; ++m) x(m) = std::sin(3000.0 * std::cos(2 * kPi * m / M) + 0.1 * m);
+  double grid = 0.0;
+  for (int m = 0; m < M; ++m) grid += std::max(x(m), 0.0);
+  grid *= 2 * kPi / M;
+  const auto t0 = std::chrono::steady_clock::now();
+  const double value = PositivePartIntegral(x, 2 * kPi);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_NEAR(value, grid, 1e-9 * grid);
+  EXPECT_LT(seconds, 0.2);  // main: seconds (a root search at each of ~30,000 crossings)
 }
 
 TEST(JointIndices, RigidSingleJointMatchesAnalyticIntegrals) {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 
 #include "springtune/core/indices.hpp"
@@ -94,6 +95,31 @@ TEST(SolveStiffness, PeaPreloadCarriesGravity) {
       (0.2 * 0.05 + 0.2 * 0.1) * 9.81 * std::cos(0.2) + 0.2 * 0.05 * 9.81 * std::cos(0.3);
   const SpringSetting& s = sol.springs[0];
   EXPECT_NEAR(s.stiffness * (0.2 - s.preload), -mean_load, 0.1 * mean_load);
+}
+
+// Issue 18: a trajectory whose integrals never converge (hundreds of rad) doubled its grid to
+// 65,536 samples whatever it cost; with a time limit the last grid reached is the answer.
+TEST(SolveStiffness, TheDoublingStopsAtItsTimeLimitWithTheLastGrid) {
+  const ArmModel arm = testing::PaperArm();
+  const Actuation act = testing::SeaActuation(2, 0.05, 0.82);
+  FourierTrajectory t = testing::TableIITrajectory();
+  t.cos_coeff << 900.0, -900.0;
+  StiffnessOptions options;
+  options.time_limit_s = 1e-6;
+  const auto t0 = std::chrono::steady_clock::now();
+  const StiffnessSolution cut = SolveStiffness(arm, act, CostIndex::kJT, t, options);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_TRUE(cut.timed_out);
+  EXPECT_FALSE(cut.converged);
+  EXPECT_EQ(cut.integration_samples, options.min_integration_samples);
+  EXPECT_LT(seconds, 0.5);
+  EXPECT_EQ(cut.springs.size(), 2u);
+  EXPECT_TRUE(std::isfinite(cut.indices.Get(CostIndex::kJT)));
+  // Without the limit the same trajectory goes on to the largest grid.
+  const StiffnessSolution full = SolveStiffness(arm, act, CostIndex::kJ2, t);
+  EXPECT_FALSE(full.timed_out);
+  EXPECT_EQ(full.integration_samples, StiffnessOptions().max_integration_samples);
 }
 
 TEST(SampleSolution, MotorAngleAndTorqueFollowTheSpring) {

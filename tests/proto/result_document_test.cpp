@@ -88,8 +88,10 @@ TEST(ResultDocumentTest, HasTheContractFields) {
   EXPECT_FALSE(doc["stiffness_sweep"][0].contains("preload"));
   EXPECT_EQ(doc["stiffness_sweep"][0]["stiffness"].size(), 3u);
   EXPECT_TRUE(doc["stiffness_sweep"][0]["JT"][0].is_null());
-  EXPECT_EQ(doc["integration"],
-            json::parse(R"({"samples": 256, "relative_change": 1e-12, "converged": true})"));
+  EXPECT_EQ(
+      doc["integration"],
+      json::parse(
+          R"({"samples": 256, "relative_change": 1e-12, "converged": true, "timed_out": false})"));
   EXPECT_EQ(doc["solver"]["iterations"], 0);
   EXPECT_EQ(doc["solver"]["time_ms"], 12.5);
   EXPECT_EQ(doc["solver"]["status"], "solved");

@@ -21,6 +21,10 @@ struct StiffnessOptions {
   int max_integration_samples = 1 << 16;
   double convergence_tolerance = 1e-10;  // relative change of every index between M and 2M
   int sweep_points = 64;                 // points of the J(K) log grid per joint (0: none)
+  // Wall time of the automatic doubling, s; 0: none. When it runs out the last grid solved is
+  // the answer (converged false, timed_out true): a trajectory whose integrals do not converge
+  // (angles of hundreds of rad) must not hold a caller for minutes.
+  double time_limit_s = 0.0;
 
   // Empty when valid, else what is wrong.
   std::string Validate() const;
@@ -51,6 +55,7 @@ struct StiffnessSolution {
   int integration_samples = 0;
   double relative_change = 0.0;  // of the indices at the last doubling (0 if fixed)
   bool converged = true;
+  bool timed_out = false;  // the doubling stopped at StiffnessOptions::time_limit_s
 };
 
 // Throws std::invalid_argument when the inputs disagree (joint counts, invalid model, JT

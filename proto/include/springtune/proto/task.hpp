@@ -34,6 +34,8 @@ inline constexpr int kMinIntegrationSamples = 16;
 inline constexpr int kMaxIntegrationSamples = 1 << 20;
 inline constexpr double kMinTolerance = 1e-14;
 inline constexpr double kMaxTolerance = 1e-3;
+// integration.time_limit, s: a given trajectory's springs have a time limit of their own.
+inline constexpr double kDefaultIntegrationTimeLimit = 60.0;
 inline constexpr int kMaxNestingDepth = 64;  // of the JSON text, to keep every walk shallow
 // trajectory.optimize
 inline constexpr int kMaxWaypoints = 100;
