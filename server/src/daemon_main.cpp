@@ -6,6 +6,7 @@
 // wins over its variable. SIGTERM or SIGINT: stop accepting, let running solves finish within
 // --grace seconds, requeue the rest, exit 0.
 #include <signal.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -179,6 +180,36 @@ std::string DefaultWorker() {
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   return ec ? "springtune-worker" : (self.parent_path() / "springtune-worker").string();
+}
+
+// --max-connections as far as the descriptor limit allows: beyond the cap the daemon answers
+// 503 at once, which takes a descriptor of its own; with none left accept fails (EMFILE) and a
+// probe waits in the backlog instead (issue 18: 1024 descriptors, --max-connections 1024 and
+// 1100 connections). The soft limit is raised to the hard one first; then the cap leaves a
+// quarter of what is free for those answers, after what is open now (store, log, workers) and
+// a margin for workers replaced and files the daemon opens later.
+std::size_t ConnectionsTheDescriptorsAllow(std::size_t wanted) {
+  rlimit limit{};
+  if (getrlimit(RLIMIT_NOFILE, &limit) != 0) return wanted;
+  if (limit.rlim_cur < limit.rlim_max) {
+    rlimit raised = limit;
+    raised.rlim_cur = limit.rlim_max;
+    if (setrlimit(RLIMIT_NOFILE, &raised) == 0) limit = raised;
+  }
+  if (limit.rlim_cur == RLIM_INFINITY) return wanted;
+  std::error_code ec;
+  std::size_t open = 0;
+  for (auto it = std::filesystem::directory_iterator("/proc/self/fd", ec);
+       !ec && it != std::filesystem::directory_iterator(); it.increment(ec)) {
+    ++open;
+  }
+  const std::size_t reserved = open + 16;
+  const std::size_t free = limit.rlim_cur > reserved ? limit.rlim_cur - reserved : 0;
+  const std::size_t allowed = std::max<std::size_t>(1, free * 3 / 4);
+  if (allowed >= wanted) return wanted;
+  spdlog::warn("--max-connections {} lowered to {}: the descriptor limit is {} ({} open)", wanted,
+               allowed, static_cast<unsigned long long>(limit.rlim_cur), open);
+  return allowed;
 }
 
 }  // namespace
@@ -356,6 +387,7 @@ int main(int argc, char** argv) {
 
   std::string error;
   if (!pool.Start(&error)) Die("the worker pool cannot start: " + error);
+  http_options.max_connections = ConnectionsTheDescriptorsAllow(http_options.max_connections);
   HttpServer server(http_options, router, events, metrics, &drivers);
   std::string bound;
   try {

@@ -231,7 +231,7 @@ class Session : public std::enable_shared_from_this<Session> {
                                               std::to_string(server_->options.max_connections) +
                                               " connections open; retry later");
     response.headers.emplace_back("Retry-After", "1");
-    drain_for_ = std::chrono::milliseconds(1000);
+    drain_for_ = std::chrono::milliseconds(500);
     Send(std::move(response), "-", "-", false);
   }
 

@@ -8,6 +8,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -54,6 +55,10 @@ class DaemonProcess {
     argv.insert(argv.end(), args.begin(), args.end());
     pid_ = fork();
     if (pid_ == 0) {
+      if (descriptor_limit > 0) {
+        const rlimit limit{descriptor_limit, descriptor_limit};
+        setrlimit(RLIMIT_NOFILE, &limit);
+      }
       dup2(out[1], 1);
       const int err = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
       dup2(err, 2);
@@ -132,6 +137,8 @@ class DaemonProcess {
   }
 
   const std::string& url() const { return url_; }
+  // RLIMIT_NOFILE (soft and hard) of the daemon from its start; 0: the test's own.
+  rlim_t descriptor_limit = 0;
   pid_t pid() const { return pid_; }
   const std::string& data() const { return data_; }
 

@@ -33,8 +33,9 @@ class HttpLimitsTest : public ::testing::Test {
     daemon_.reset();
     std::filesystem::remove_all(data_);
   }
-  void Start(const std::vector<std::string>& args) {
+  void Start(const std::vector<std::string>& args, rlim_t descriptor_limit = 0) {
     daemon_ = std::make_unique<DaemonProcess>(data_);
+    daemon_->descriptor_limit = descriptor_limit;
     const std::string url = daemon_->Start(args);
     port_ = static_cast<unsigned short>(std::stoi(url.substr(url.rfind(':') + 1)));
   }
@@ -199,6 +200,25 @@ TEST_F(HttpLimitsTest, DescriptorExhaustionPausesTheAcceptLoopAndItRecovers) {
     answer = ReadAll(probe, std::chrono::seconds(2));
   }
   EXPECT_EQ(answer.rfind("HTTP/1.1 200", 0), 0u) << answer;
+}
+
+// Issue 18 item 1: with 1024 descriptors and --max-connections 1024, 1100 connections made a
+// probe time out instead of getting a 503: the cap was above what the descriptors allow. The
+// daemon lowers it at start, so that beyond it there is a descriptor to answer with.
+TEST_F(HttpLimitsTest, TheCapFitsTheDescriptorLimitSoAProbeIsAnsweredAtOnce) {
+  Start({"--workers", "0"}, 64);
+  EXPECT_NE(daemon_->Log().find("--max-connections 1024 lowered to"), std::string::npos);
+  std::vector<tcp::socket> idle;
+  for (int i = 0; i < 50; ++i) idle.push_back(Open());
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  auto probe = Open();
+  net::write(probe, net::buffer(std::string("GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n")));
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string answer = ReadAll(probe, std::chrono::seconds(5));
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(answer.rfind("HTTP/1.1 503", 0), 0u) << answer;
+  EXPECT_LT(waited, 3.0);
 }
 
 // Issue 18 item 1: a connection over the cap held its socket until it sent a request or timed
