@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "json_reader.hpp"
+#include "physical_bounds.hpp"
 
 namespace springtune::proto::detail {
 namespace {
@@ -303,8 +304,21 @@ void CheckLinks(const urdf::ModelInterface& model) {
     if (!std::isfinite(in.mass) || in.mass < 0.0) {
       FailUrdf(label + "mass must be >= 0 kg, got " + Num(in.mass));
     }
+    if (in.mass > kMaxMass) {
+      FailUrdf(label + "mass must be at most " + Num(kMaxMass) +
+               " kg (the physical bounds of proto/README.md), got " + Num(in.mass));
+    }
     const Eigen::Matrix3d I = InertiaOf(in);
     if (!I.allFinite()) FailUrdf(label + "inertia must be finite");
+    if (I.cwiseAbs().maxCoeff() > kMaxInertia) {
+      FailUrdf(label + "inertia entries must be at most " + Num(kMaxInertia) +
+               " kg·m² in magnitude (the physical bounds of proto/README.md)");
+    }
+    const Frame com = FromPose(in.origin);
+    if (!com.p.allFinite() || com.p.cwiseAbs().maxCoeff() > kMaxLength) {
+      FailUrdf(label + "origin must be within " + Num(kMaxLength) +
+               " m of its link (the physical bounds of proto/README.md)");
+    }
     Eigen::Vector3d lambda =
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I, Eigen::EigenvaluesOnly).eigenvalues();
     const double scale = std::max(std::fabs(I.trace()), I.cwiseAbs().maxCoeff());
@@ -335,9 +349,18 @@ void CheckJoints(const urdf::ModelInterface& model) {
     if (!origin.R.allFinite() || !origin.p.allFinite()) {
       FailUrdf(label + "origin must be finite");
     }
+    if (origin.p.cwiseAbs().maxCoeff() > kMaxLength) {
+      FailUrdf(label + "origin must be within " + Num(kMaxLength) +
+               " m of its parent (the physical bounds of proto/README.md)");
+    }
     if (j.dynamics) {
       if (!std::isfinite(j.dynamics->damping) || j.dynamics->damping < 0.0) {
         FailUrdf(label + "dynamics damping must be >= 0 N·m·s/rad, got " +
+                 Num(j.dynamics->damping));
+      }
+      if (j.dynamics->damping > kMaxDamping) {
+        FailUrdf(label + "dynamics damping must be at most " + Num(kMaxDamping) +
+                 " N·m·s/rad (the physical bounds of proto/README.md), got " +
                  Num(j.dynamics->damping));
       }
     }

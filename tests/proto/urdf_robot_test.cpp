@@ -731,6 +731,14 @@ const std::vector<InvalidCase>& Cases() {
        "invalid_value", "/robot/urdf", "link \"l2\": inertial mass must be >= 0"},
       {"NegativeDamping", Doc(TwoJoint("revolute", "<dynamics damping='-0.1'/>")), "invalid_value",
        "/robot/urdf", "joint \"j2\": dynamics damping must be >= 0"},
+      // Physically absurd (issue 18): refused with the bound, as for a planar arm.
+      {"AbsurdMass",
+       Doc(TwoJoint("revolute", "", "0 1 0",
+                    InertialLink("<mass value='1e9'/><inertia ixx='1' ixy='0' ixz='0' iyy='1' "
+                                 "iyz='0' izz='1'/>"))),
+       "invalid_value", "/robot/urdf", "link \"l2\": inertial mass must be at most"},
+      {"AbsurdDamping", Doc(TwoJoint("revolute", "<dynamics damping='1e100'/>")), "invalid_value",
+       "/robot/urdf", "joint \"j2\": dynamics damping must be at most"},
       {"NotPsdInertia",
        Doc(TwoJoint("revolute", "", "0 1 0",
                     InertialLink("<mass value='1'/><inertia ixx='1' ixy='2' ixz='0' iyy='1' "
