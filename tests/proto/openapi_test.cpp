@@ -452,7 +452,7 @@ const json& ResponseOf(const std::string& path, const std::string& method,
 
 TEST(OpenApiDocumentTest, EveryStatusCodeOfApiMd) {
   const std::map<std::pair<std::string, std::string>, std::set<std::string>> expected = {
-      {{"post", "/v1/jobs"}, {"202", "400", "401", "403", "413", "429", "503"}},
+      {{"post", "/v1/jobs"}, {"202", "400", "401", "403", "413", "422", "429", "503"}},
       {{"get", "/v1/jobs"}, {"200", "400", "401", "403"}},
       {{"get", "/v1/jobs/{id}"}, {"200", "401", "403", "404"}},
       {{"delete", "/v1/jobs/{id}"}, {"200", "401", "403", "404", "409"}},
