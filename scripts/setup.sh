@@ -6,7 +6,8 @@
 #                                libraries, Node.js and npm with the dashboard's runtime package
 #                                (uPlot), and a build of the daemon, client, worker and drivers
 #   bash scripts/setup.sh test   (the default) all that, plus what the tests need (scripts/test.sh):
-#                                GoogleTest, clang-tidy, Chromium and playwright-core, PostgreSQL,
+#                                GoogleTest, clang-tidy, clang with libFuzzer (tests/fuzz),
+#                                Chromium and playwright-core, PostgreSQL,
 #                                podman, ..., Debian's own Node.js 18 for the browser tests' run
 #                                on it, and a build with the tests and benchmarks
 #
@@ -44,6 +45,7 @@ packages=(
 if [ "$profile" = test ]; then
   packages+=(
     libgtest-dev clang-tidy clang-format git
+    clang-14 libclang-rt-14-dev
     python3-scipy python3-yaml python3-venv python3-pip python3-setuptools python3-pytest
     python3-numpy python3-matplotlib python3-tqdm python3-sympy
     wrk nginx-light

@@ -19,6 +19,8 @@ add_subdirectory(client)
 add_subdirectory(server)
 add_subdirectory(drivers)
 add_subdirectory(install)
+# libFuzzer targets of the untrusted-text readers, when clang is there (issue 18).
+add_subdirectory(fuzz)
 # The Python client (client/python), with pytest against the real daemon and sim arm.
 add_subdirectory(python)
 # The dashboard's browser tests, when the build assembles it (SPRINGTUNE_DASHBOARD).

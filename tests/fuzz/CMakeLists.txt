@@ -1,0 +1,62 @@
+# libFuzzer targets for the readers of untrusted text (issue 18): the task parser and the
+# arm-driver protocol reader, with AddressSanitizer and UndefinedBehaviorSanitizer. libFuzzer
+# needs clang (Debian: clang-14, libclang-rt-14-dev; scripts/setup.sh installs them), while the
+# project builds with the default compiler: so only the fuzzed proto sources are compiled here,
+# by clang, instrumented, and linked before the proto and core libraries as built (what they
+# add is not instrumented). Without clang++ nothing is built and no test registered.
+# Each ctest run is short (12 s a target, bench/README.md has the long run); libFuzzer exits
+# non-zero on a crash, a leak, a sanitizer report or an input slower than -timeout.
+find_program(SPRINGTUNE_FUZZ_CLANGXX NAMES clang++ clang++-14)
+if(NOT SPRINGTUNE_FUZZ_CLANGXX)
+  message(STATUS "fuzz targets: no clang++, not built")
+  return()
+endif()
+pkg_check_modules(FUZZ_URDFDOM REQUIRED urdfdom)
+pkg_check_modules(FUZZ_TINYXML REQUIRED tinyxml)
+
+set(_fuzz_flags -std=c++17 -O1 -g -fno-omit-frame-pointer
+    -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
+set(_fuzz_includes -I${PROJECT_SOURCE_DIR}/proto/include -I${PROJECT_SOURCE_DIR}/proto/src
+    -I${PROJECT_SOURCE_DIR}/core/include)
+get_target_property(_eigen_includes Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+foreach(_dir ${_eigen_includes} ${FUZZ_URDFDOM_INCLUDE_DIRS} ${FUZZ_TINYXML_INCLUDE_DIRS})
+  list(APPEND _fuzz_includes -I${_dir})
+endforeach()
+
+# springtune_add_fuzzer(NAME SOURCES... CORPUS DIR...)
+function(springtune_add_fuzzer name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;CORPUS" ${ARGN})
+  set(_out ${CMAKE_CURRENT_BINARY_DIR}/${name})
+  add_custom_command(
+    OUTPUT ${_out}
+    COMMAND ${SPRINGTUNE_FUZZ_CLANGXX} ${_fuzz_flags} ${_fuzz_includes} ${ARG_SOURCES}
+            $<TARGET_FILE:springtune_proto> $<TARGET_FILE:springtune_core>
+            ${FUZZ_URDFDOM_LDFLAGS} ${FUZZ_TINYXML_LDFLAGS}
+            ${IPOPT_LDFLAGS} -o ${_out}
+    DEPENDS ${ARG_SOURCES} springtune_proto springtune_core
+    COMMENT "fuzz target ${name} (clang, ASan + UBSan)"
+    VERBATIM)
+  add_custom_target(${name}_build ALL DEPENDS ${_out})
+  # New inputs go to a scratch corpus in the build tree; the seeds stay as they are.
+  set(_scratch ${CMAKE_CURRENT_BINARY_DIR}/${name}_corpus)
+  add_test(NAME ${name}_short
+           COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
+                   UBSAN_OPTIONS=print_stacktrace=1
+                   ${_out} -max_total_time=12 -timeout=10 -rss_limit_mb=2048
+                   -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/${name}- ${_scratch} ${ARG_CORPUS})
+  set_tests_properties(${name}_short PROPERTIES TIMEOUT 120 LABELS fuzz
+                       FIXTURES_REQUIRED ${name}_scratch)
+  add_test(NAME ${name}_scratch_dir COMMAND ${CMAKE_COMMAND} -E make_directory ${_scratch})
+  set_tests_properties(${name}_scratch_dir PROPERTIES FIXTURES_SETUP ${name}_scratch)
+endfunction()
+
+set(_proto ${PROJECT_SOURCE_DIR}/proto/src)
+springtune_add_fuzzer(fuzz_task_parser
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/task_parser_fuzzer.cpp ${_proto}/error.cpp
+          ${_proto}/json_reader.cpp ${_proto}/json_text.cpp ${_proto}/task.cpp
+          ${_proto}/plausibility.cpp ${_proto}/urdf_robot.cpp
+  CORPUS ${PROJECT_SOURCE_DIR}/examples)
+springtune_add_fuzzer(fuzz_driver_protocol
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/driver_protocol_fuzzer.cpp ${_proto}/error.cpp
+          ${_proto}/json_reader.cpp ${_proto}/json_text.cpp ${_proto}/driver_protocol.cpp
+  CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/driver)
