@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 namespace springtune::server {
 namespace {
@@ -26,24 +27,18 @@ json ErrorBody(const std::string& code, const std::string& message) {
   return {{"code", code}, {"message", message}};
 }
 
-// The wall time a job may take: --job-timeout, or an optimize task's own solver.time_limit
-// (default 120 s, proto/README.md) plus a grace, whichever is shorter.
+// The wall time a job may take: --job-timeout, or the task's own limit plus a grace, whichever
+// is shorter. The own limit (proto/README.md): an optimize task's solver.time_limit (default
+// 120 s); a given trajectory's integration.time_limit (default 60 s).
 double JobLimitSeconds(const json& task, const WorkerPoolOptions& options) {
-  double limit = options.job_timeout_s;
-  const json* optimize = nullptr;
-  if (task.contains("trajectory") && task["trajectory"].is_object() &&
-      task["trajectory"].contains("optimize")) {
-    optimize = &task["trajectory"]["optimize"];
-  }
-  if (optimize != nullptr && optimize->is_object()) {
-    double own = 120.0;
-    if (optimize->contains("solver") && (*optimize)["solver"].contains("time_limit") &&
-        (*optimize)["solver"]["time_limit"].is_number()) {
-      own = (*optimize)["solver"]["time_limit"].get<double>();
-    }
-    limit = std::min(limit, own + options.time_limit_grace_s);
-  }
-  return limit;
+  auto number_at = [&](const json::json_pointer& at, double otherwise) {
+    return task.contains(at) && task[at].is_number() ? task[at].get<double>() : otherwise;
+  };
+  const bool optimize = task.contains(json::json_pointer("/trajectory/optimize"));
+  const double own =
+      optimize ? number_at(json::json_pointer("/trajectory/optimize/solver/time_limit"), 120.0)
+               : number_at(json::json_pointer("/integration/time_limit"), 60.0);
+  return std::min(options.job_timeout_s, own + options.time_limit_grace_s);
 }
 
 }  // namespace
@@ -136,10 +131,13 @@ void WorkerPool::RunSlot(Slot& slot) {
       }
       spdlog::debug("worker {}: started pid {}", slot.index, worker->pid());
     }
+    RecordUnrecorded();
     std::optional<JobRecord> job;
     try {
       job = store_.ClaimNext();
+      if (job) store_health_.Succeeded();  // a claim is a write
     } catch (const std::exception& e) {
+      store_health_.Failed(e.what());
       spdlog::error("worker {}: the store failed to hand out a job: {}", slot.index, e.what());
     }
     if (!job) {
@@ -156,6 +154,61 @@ void WorkerPool::RunSlot(Slot& slot) {
   if (worker) {
     worker->CloseInput();  // idle: it exits at once
     worker->Reap(2000);
+  }
+}
+
+bool WorkerPool::RecordOutcome(const std::string& id, JobState state, const std::string& result,
+                               const std::string& error) {
+  std::string failure;
+  for (std::size_t attempt = 0; attempt <= options_.store_retry_delays.size(); ++attempt) {
+    if (attempt > 0) std::this_thread::sleep_for(options_.store_retry_delays[attempt - 1]);
+    try {
+      const bool recorded = store_.Finish(id, state, result, error);
+      store_health_.Succeeded();
+      return recorded;  // false: no longer running (cancelled meanwhile), the outcome dropped
+    } catch (const std::exception& e) {
+      failure = e.what();
+      store_health_.Failed(failure);
+      spdlog::error("job {}: the store failed to record the outcome (attempt {}): {}", id,
+                    attempt + 1, failure);
+    }
+  }
+  // A short failure may fit where the result did not; else the slot tries again later.
+  const std::string document =
+      Dump({{"error", ErrorBody("store_failed",
+                                "the daemon could not record the job's outcome: " + failure)}});
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    unrecorded_[id] = document;
+  }
+  RecordUnrecorded();
+  return false;
+}
+
+void WorkerPool::RecordUnrecorded() {
+  std::map<std::string, std::string> pending;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending = unrecorded_;
+  }
+  for (const auto& [id, document] : pending) {
+    bool recorded = false;
+    try {
+      recorded = store_.Finish(id, JobState::kFailed, "", document);
+      store_health_.Succeeded();
+    } catch (const std::exception& e) {
+      store_health_.Failed(e.what());
+      return;  // the store still refuses: the next round tries again
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      unrecorded_.erase(id);
+    }
+    if (recorded) {
+      const json error = json::parse(document)["error"];
+      spdlog::warn("job {} failed: store_failed: {}", id, error.value("message", ""));
+      events_.Publish(id, "state", StateEvent(id, JobState::kFailed, error));
+    }
   }
 }
 
@@ -196,14 +249,17 @@ void WorkerPool::RunJob(Slot& slot, std::unique_ptr<WorkerProcess>& worker, cons
   // job is then left to the store's own recovery (a lease that runs out, or the next start).
   auto guarded = [&](const char* what, auto&& call) -> bool {
     try {
-      return call();
+      const bool done = call();
+      store_health_.Succeeded();
+      return done;
     } catch (const std::exception& e) {
+      store_health_.Failed(e.what());
       spdlog::error("job {}: the store failed to {}: {}", id, what, e.what());
       return false;
     }
   };
   auto finish = [&](JobState state, const std::string& result, const std::string& error) {
-    return guarded("record the outcome", [&] { return store_.Finish(id, state, result, error); });
+    return RecordOutcome(id, state, result, error);
   };
   auto store_progress = [&](const std::string& progress) {
     guarded("store progress", [&] { return store_.UpdateProgress(id, progress); });
