@@ -30,6 +30,8 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
+# The daemon's gzip of job documents (issue 17) and its tests' gunzip: Debian zlib1g-dev.
+find_package(ZLIB REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(proto)

@@ -8,6 +8,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <spdlog/async.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -25,6 +26,7 @@
 #include <vector>
 
 #include "springtune/server/http_server.hpp"
+#include "springtune/server/job_document_cache.hpp"
 #include "springtune/server/job_events.hpp"
 #include "springtune/server/job_store.hpp"
 #include "springtune/server/metrics.hpp"
@@ -43,6 +45,7 @@ using springtune::server::DriverHub;
 using springtune::server::DriverHubOptions;
 using springtune::server::HttpServer;
 using springtune::server::HttpServerOptions;
+using springtune::server::JobDocumentCache;
 using springtune::server::JobEvents;
 using springtune::server::JobState;
 using springtune::server::JobStore;
@@ -79,6 +82,12 @@ std::vector<Flag> Flags() {
       {"workers", "N", std::to_string(cores), "solver processes (0: store and serve only)"},
       {"tokens", "FILE", "", "bearer tokens, `TOKEN ROLE[,ROLE...]` a line; none: open, loopback"},
       {"log-level", "LEVEL", "info", "trace, debug, info, warn, error or off"},
+      {"access-log", "EVERY", "1",
+       "log one request in EVERY at info level (1: all, 0: none); the log never blocks an I/O "
+       "thread"},
+      {"cache-mb", "MB", "64",
+       "memory for the encoded documents of finished jobs, served without a store read "
+       "(0: none)"},
       {"io-threads", "N", "2", "HTTP I/O threads (they never solve)"},
       {"max-body", "BYTES", "1048576", "largest request body; 413 beyond"},
       {"max-connections", "N", "1024", "open connections; 503 beyond"},
@@ -216,8 +225,13 @@ int main(int argc, char** argv) {
     v[name] = value;
   }
 
-  // Logs go to stderr: stdout carries the bound address for whoever started the daemon.
-  auto logger = spdlog::stderr_color_mt("springtuned");
+  // Logs go to stderr: stdout carries the bound address for whoever started the daemon. An
+  // async logger: a request's line is queued, never written by the I/O thread (when the queue
+  // is full the oldest line is dropped rather than the thread made to wait).
+  spdlog::init_thread_pool(8192, 1);
+  auto logger = std::make_shared<spdlog::async_logger>(
+      "springtuned", std::make_shared<spdlog::sinks::stderr_color_sink_mt>(), spdlog::thread_pool(),
+      spdlog::async_overflow_policy::overrun_oldest);
   spdlog::set_default_logger(logger);
   const auto level = spdlog::level::from_str(v["log-level"]);
   if (level == spdlog::level::off && v["log-level"] != "off") {
@@ -269,6 +283,8 @@ int main(int argc, char** argv) {
       static_cast<std::size_t>(Integer(v, "max-connections", 1, 1000000));
   http_options.read_timeout =
       std::chrono::milliseconds(static_cast<long>(Seconds(v, "read-timeout") * 1000));
+  http_options.access_log_every = static_cast<int>(Integer(v, "access-log", 0, 1000000));
+  const auto cache_bytes = static_cast<std::size_t>(Integer(v, "cache-mb", 0, 1L << 20)) << 20;
 
   WorkerPoolOptions pool_options;
   pool_options.workers = static_cast<int>(Integer(v, "workers", 0, 256));
@@ -329,10 +345,16 @@ int main(int argc, char** argv) {
   const int aborted = store->AbortUnfinishedExecutions("the daemon restarted during the run");
   if (aborted > 0) spdlog::warn("{} execution(s) aborted: the daemon restarted", aborted);
 
+  // Another daemon on a shared store may dispatch a job's execution unheard: its cached
+  // document then lives a second at most.
+  JobDocumentCache cache(cache_bytes,
+                         shared ? std::chrono::milliseconds(1000) : std::chrono::milliseconds(0));
+  if (cache_bytes > 0) router_config.cache = &cache;
   JobEvents events;
   Metrics metrics;
   DriverHubOptions hub_options;
   hub_options.heartbeat_s = Seconds(v, "heartbeat");
+  hub_options.executions_changed = [&cache](const std::string& job) { cache.Invalidate(job); };
   DriverHub drivers(*store, hub_options);
   router_config.drivers = &drivers;
   WorkerPool pool(*store, events, metrics, pool_options);
@@ -376,5 +398,6 @@ int main(int argc, char** argv) {
   pool.Stop(std::chrono::milliseconds(static_cast<long>(grace * 1000)));
   server.Stop();
   spdlog::info("stopped; {} job(s) queued for the next start", store->Count(JobState::kQueued));
+  spdlog::shutdown();  // the async logger's queue written out
   return 0;
 }

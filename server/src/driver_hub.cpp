@@ -50,7 +50,7 @@ std::string ExecutionOf(const driver::DriverMessage& m) {
 }  // namespace
 
 DriverHub::DriverHub(JobStore& store, DriverHubOptions options)
-    : store_(store), options_(options), watchdog_([this] { Watchdog(); }) {}
+    : store_(store), options_(std::move(options)), watchdog_([this] { Watchdog(); }) {}
 
 DriverHub::~DriverHub() {
   {
@@ -86,6 +86,10 @@ std::optional<driver::Rejected> DriverHub::Register(const driver::Hello& hello,
   return std::nullopt;
 }
 
+void DriverHub::ExecutionsChanged(const std::string& job) const {
+  if (options_.executions_changed && !job.empty()) options_.executions_changed(job);
+}
+
 void DriverHub::EndExecution(Driver& d, ExecutionState state, const std::string& reason,
                              const json& report) {
   if (d.execution.empty()) return;
@@ -97,8 +101,10 @@ void DriverHub::EndExecution(Driver& d, ExecutionState state, const std::string&
     spdlog::info("execution {} on {}: {}{}{}", d.execution, d.hello.name, ToString(state),
                  reason.empty() ? "" : ": ", reason);
   }
+  ExecutionsChanged(d.job);
   pending_.erase(d.execution);
   d.execution.clear();
+  d.job.clear();
   d.state = "idle";
 }
 
@@ -120,6 +126,7 @@ void DriverHub::OnMessage(const std::string& name, const driver::DriverMessage& 
     const auto pending = pending_.find(execution);
     store_.UpdateExecution(execution, ExecutionState::kRunning, "",
                            pending == pending_.end() ? "" : Text(pending->second.record));
+    ExecutionsChanged(d.job);
     if (pending != pending_.end()) {
       // An adjustable arm set its springs to the dispatch's; a fixed one runs what it has.
       if (d.hello.adjustable_springs) d.hello.springs = pending->second.springs;
@@ -209,8 +216,10 @@ DispatchOutcome DriverHub::Dispatch(const JobRecord& job, const std::string& nam
        {{"set", built.message->spring_set}, {"springs", SpringsList(built.message->springs)}}},
       {"predicted", built.message->predicted}};
   store_.UpdateExecution(e.id, ExecutionState::kDispatched, "", Text(pending.record));
+  ExecutionsChanged(job.id);
   pending_[e.id] = std::move(pending);
   d.execution = e.id;
+  d.job = job.id;
   d.executions += 1;
   d.link->Send(driver::Serialize(driver::DaemonMessage(*built.message)));
   spdlog::info("execution {}: job {} dispatched to {} for {} cycle(s)", e.id, job.id, name, cycles);

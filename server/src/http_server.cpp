@@ -52,6 +52,7 @@ struct HttpServer::Impl {
   DriverHub* drivers;
   std::atomic<std::size_t> connections{0};
   std::atomic<std::uint64_t> request_counter{0};
+  std::atomic<std::uint64_t> access_log_counter{0};
   unsigned request_prefix = 0;
   net::io_context ioc;
   tcp::acceptor acceptor;
@@ -208,18 +209,43 @@ class Session : public std::enable_shared_from_this<Session> {
   void Send(HttpResponse r, const std::string& method, const std::string& target, bool keep_alive) {
     const std::string id = server_->NextRequestId();
     Log(id, method, target, r.status);
+    const std::string& body = r.Body();
+    auto fill = [&](auto& res) {
+      res.result(static_cast<unsigned>(r.status));
+      res.version(11);
+      res.set(http::field::server, "springtuned");
+      if (!r.content_type.empty()) res.set(http::field::content_type, r.content_type);
+      res.set("X-Request-Id", id);
+      for (const auto& [name, value] : r.headers) res.set(name, value);
+      res.keep_alive(keep_alive);
+    };
+    if (method == "HEAD") {
+      // The GET's header, its Content-Length included, and no body (RFC 9110 §9.3.2).
+      auto res = std::make_shared<http::response<http::empty_body>>();
+      fill(*res);
+      if (r.status != 304) res->content_length(body.size());
+      return Write(std::move(res), nullptr);
+    }
+    if (r.shared_body) {
+      // The cached document's own bytes: Beast writes them from where they are.
+      auto res = std::make_shared<http::response<http::span_body<const char>>>();
+      fill(*res);
+      res->body() = {r.shared_body->data(), r.shared_body->size()};
+      res->prepare_payload();
+      return Write(std::move(res), std::move(r.shared_body));
+    }
     auto res = std::make_shared<http::response<http::string_body>>();
-    res->result(static_cast<unsigned>(r.status));
-    res->version(11);
-    res->set(http::field::server, "springtuned");
-    if (!r.content_type.empty()) res->set(http::field::content_type, r.content_type);
-    res->set("X-Request-Id", id);
-    for (const auto& [name, value] : r.headers) res->set(name, value);
+    fill(*res);
     res->body() = std::move(r.body);
-    res->keep_alive(keep_alive);
     res->prepare_payload();
+    Write(std::move(res), nullptr);
+  }
+
+  // `keep` holds the bytes a span body points at until the write is done.
+  template <typename Response>
+  void Write(std::shared_ptr<Response> res, std::shared_ptr<const std::string> keep) {
     http::async_write(stream_, *res,
-                      [self = shared_from_this(), res](beast::error_code ec, std::size_t) {
+                      [self = shared_from_this(), res, keep](beast::error_code ec, std::size_t) {
                         if (ec) return self->Close();
                         if (!res->keep_alive()) return self->Drain();
                         self->ReadHeader();
@@ -229,6 +255,12 @@ class Session : public std::enable_shared_from_this<Session> {
   void Log(const std::string& id, const std::string& method, const std::string& target,
            int status) {
     server_->metrics.CountRequest(status);
+    const int every = server_->options.access_log_every;
+    // Sampled: one request in `every` (0: none) reaches the log, so that a stream of polls
+    // neither floods it nor keeps its thread busy.
+    if (every <= 0 || server_->access_log_counter++ % static_cast<std::uint64_t>(every) != 0) {
+      return;
+    }
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - started_).count();
     spdlog::info("{} {} {} {} {:.2f} ms", id, method, target, status, ms);
   }

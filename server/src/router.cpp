@@ -8,6 +8,7 @@
 #include "springtune/proto/error.hpp"
 #include "springtune/proto/openapi.hpp"
 #include "springtune/proto/task.hpp"
+#include "springtune/server/encoded_document.hpp"
 
 namespace springtune::server {
 namespace {
@@ -136,6 +137,27 @@ Role RequiredRole(const std::string& method) {
   return method == "GET" ? Role::kRead : Role::kSubmit;
 }
 
+// The answer with an encoded document: gzip when the client takes it, 304 when its copy is the
+// one it names. Either way one of the document's buffers, shared, not copied.
+HttpResponse EncodedResponse(const EncodedDocument& doc, const HttpRequest& request) {
+  HttpResponse r;
+  const auto accept = request.headers.find("accept-encoding");
+  const bool gzip = doc.gzip && accept != request.headers.end() && AcceptsGzip(accept->second);
+  const std::string& etag = gzip ? doc.gzip_etag : doc.etag;
+  r.headers.emplace_back("ETag", etag);
+  r.headers.emplace_back("Cache-Control", "no-cache");
+  if (doc.gzip) r.headers.emplace_back("Vary", "Accept-Encoding");
+  const auto match = request.headers.find("if-none-match");
+  if (match != request.headers.end() && NoneMatchHits(match->second, etag)) {
+    r.status = 304;
+    r.content_type.clear();
+    return r;
+  }
+  if (gzip) r.headers.emplace_back("Content-Encoding", "gzip");
+  r.shared_body = gzip ? doc.gzip : doc.body;
+  return r;
+}
+
 }  // namespace
 
 std::optional<TokenTable> TokenTable::Parse(const std::string& text, std::string* error) {
@@ -211,38 +233,53 @@ std::optional<HttpResponse> Router::Authorize(const HttpRequest& request, const 
 }
 
 HttpResponse Router::Route(const HttpRequest& request) {
+  if (request.method != "HEAD") return RouteAs(request, request.method);
+  HttpRequest get = request;
+  get.method = "GET";
+  HttpResponse r = RouteAs(get, request.method);
+  if (!r.stream_job.empty() || r.stream_all || r.upgrade_driver) {
+    // A stream's head: its status and type, and no stream behind it.
+    HttpResponse head;
+    head.content_type = r.upgrade_driver ? "" : "text/event-stream";
+    head.headers.emplace_back("Cache-Control", "no-cache");
+    return head;
+  }
+  return r;
+}
+
+HttpResponse Router::RouteAs(const HttpRequest& request, const std::string& verb) {
   const auto split = SplitTarget(request.target);
   const std::string& path = split.first;
   const std::map<std::string, std::string>& query = split.second;
   auto not_allowed = [&](const char* allow) {
-    HttpResponse r =
-        ErrorResponse(405, "method_not_allowed", request.method + " is not allowed on " + path);
+    HttpResponse r = ErrorResponse(405, "method_not_allowed", verb + " is not allowed on " + path);
     r.headers.emplace_back("Allow", allow);
     return r;
   };
   // Open to all: a load balancer's probe and the API description.
-  if (path == "/healthz") return request.method == "GET" ? Health() : not_allowed("GET");
+  if (path == "/healthz") return request.method == "GET" ? Health() : not_allowed("GET, HEAD");
   if (path == "/v1/openapi.json") {
-    if (request.method != "GET") return not_allowed("GET");
+    if (request.method != "GET") return not_allowed("GET, HEAD");
     HttpResponse r;
     r.body = proto::OpenApiDocument();
     return r;
   }
   // The dashboard: its files hold no data, so they need no token (the page asks for one).
   if (path == "/" || path == "/index.html" || path.rfind("/assets/", 0) == 0) {
-    if (request.method != "GET") return not_allowed("GET");
+    if (request.method != "GET") return not_allowed("GET, HEAD");
     return ServeAsset(request, path);
   }
-  if (path == "/v1/whoami") return request.method == "GET" ? WhoAmI(request) : not_allowed("GET");
+  if (path == "/v1/whoami")
+    return request.method == "GET" ? WhoAmI(request) : not_allowed("GET, HEAD");
   if (path == "/v1/events") {
-    if (request.method != "GET") return not_allowed("GET");
+    if (request.method != "GET") return not_allowed("GET, HEAD");
     if (auto denied = Authorize(request, path, Role::kRead)) return *denied;
     HttpResponse r;
     r.stream_all = true;
     return r;
   }
   if (path == "/metrics") {
-    if (request.method != "GET") return not_allowed("GET");
+    if (request.method != "GET") return not_allowed("GET, HEAD");
     if (auto denied = Authorize(request, path, Role::kRead)) return *denied;
     HttpResponse r;
     r.content_type = "text/plain; version=0.0.4";
@@ -254,7 +291,7 @@ HttpResponse Router::Route(const HttpRequest& request) {
   if (path == "/v1/drivers" || path == "/v1/drivers/connect" ||
       path.rfind("/v1/executions/", 0) == 0) {
     const bool connect = path == "/v1/drivers/connect";
-    if (request.method != "GET") return not_allowed("GET");
+    if (request.method != "GET") return not_allowed("GET, HEAD");
     if (auto denied = Authorize(request, path, connect ? Role::kDriver : Role::kRead)) {
       return *denied;
     }
@@ -302,26 +339,26 @@ HttpResponse Router::Route(const HttpRequest& request) {
 
   if (jobs && request.method == "POST") return SubmitJob(request);
   if (jobs && request.method == "GET") return ListJobs(query);
-  if (jobs) return not_allowed("GET, POST");
+  if (jobs) return not_allowed("GET, HEAD, POST");
   const std::string id = path.substr(prefix.size(), slash - prefix.size());
   if (dispatch) {
     if (request.method != "POST") return not_allowed("POST");
     return DispatchJob(id, request);
   }
   if (task || executions) {
-    if (request.method != "GET") return not_allowed("GET");
+    if (request.method != "GET") return not_allowed("GET, HEAD");
     return task ? GetTask(id) : ListExecutions(id);
   }
   if (events) {
-    if (request.method != "GET") return not_allowed("GET");
+    if (request.method != "GET") return not_allowed("GET, HEAD");
     if (!store_.Get(id)) return ErrorResponse(404, "not_found", "no job " + id);
     HttpResponse r;
     r.stream_job = id;
     return r;
   }
-  if (request.method == "GET") return GetJob(id);
+  if (request.method == "GET") return GetJob(id, request);
   if (request.method == "DELETE") return CancelJob(id);
-  return not_allowed("GET, DELETE");
+  return not_allowed("GET, HEAD, DELETE");
 }
 
 HttpResponse Router::DispatchJob(const std::string& id, const HttpRequest& request) {
@@ -517,23 +554,31 @@ HttpResponse Router::SubmitJob(const HttpRequest& request) {
   return r;
 }
 
-HttpResponse Router::GetJob(const std::string& id) {
-  const auto job = store_.Get(id);
-  if (!job) return ErrorResponse(404, "not_found", "no job " + id);
-  HttpResponse r;
-  r.body = JobDocumentText(*job);
-  if (job->state == JobState::kSucceeded) {
-    json executions = json::array();
-    for (const ExecutionRecord& e : store_.ExecutionsOf(id)) {
-      executions.push_back({{"id", e.id},
-                            {"driver", e.driver},
-                            {"status", ToString(e.state)},
-                            {"springs", ExecutionDocument(e)["springs"].value("set", "optimal")}});
+HttpResponse Router::GetJob(const std::string& id, const HttpRequest& request) {
+  JobDocumentCache* cache = config_.cache;
+  std::shared_ptr<const EncodedDocument> doc = cache ? cache->Find(id) : nullptr;
+  if (!doc) {
+    const std::uint64_t epoch = cache ? cache->epoch() : 0;
+    const auto job = store_.Get(id);
+    if (!job) return ErrorResponse(404, "not_found", "no job " + id);
+    std::string body = JobDocumentText(*job);
+    if (job->state == JobState::kSucceeded) {
+      json executions = json::array();
+      for (const ExecutionRecord& e : store_.ExecutionsOf(id)) {
+        executions.push_back(
+            {{"id", e.id},
+             {"driver", e.driver},
+             {"status", ToString(e.state)},
+             {"springs", ExecutionDocument(e)["springs"].value("set", "optimal")}});
+      }
+      body.pop_back();
+      body += ",\"executions\":" + executions.dump() + "}";
     }
-    r.body.pop_back();
-    r.body += ",\"executions\":" + executions.dump() + "}";
+    doc = std::make_shared<const EncodedDocument>(EncodeDocument(std::move(body)));
+    // Only a final job's document stays as it is (until its executions change: the hub says).
+    if (cache && IsFinal(job->state)) cache->Put(id, doc, epoch);
   }
-  return r;
+  return EncodedResponse(*doc, request);
 }
 
 HttpResponse Router::CancelJob(const std::string& id) {
@@ -549,6 +594,9 @@ HttpResponse Router::CancelJob(const std::string& id) {
                          "job " + id + " is already " +
                              std::string(ToString(now ? now->state : JobState::kCancelled)));
   }
+  // Only final documents are cached, and a cancelled job was not final: dropped all the same,
+  // so that no reader of the old state can leave it behind.
+  if (config_.cache) config_.cache->Invalidate(id);
   if (config_.hooks.cancelled) config_.hooks.cancelled(id);
   return Json(200, {{"id", id}, {"status", "cancelled"}});
 }

@@ -454,7 +454,7 @@ TEST(OpenApiDocumentTest, EveryStatusCodeOfApiMd) {
   const std::map<std::pair<std::string, std::string>, std::set<std::string>> expected = {
       {{"post", "/v1/jobs"}, {"202", "400", "401", "403", "413", "429", "503"}},
       {{"get", "/v1/jobs"}, {"200", "400", "401", "403"}},
-      {{"get", "/v1/jobs/{id}"}, {"200", "401", "403", "404"}},
+      {{"get", "/v1/jobs/{id}"}, {"200", "304", "401", "403", "404"}},  // 304: issue 17
       {{"delete", "/v1/jobs/{id}"}, {"200", "401", "403", "404", "409"}},
       {{"get", "/v1/jobs/{id}/events"}, {"200", "401", "403", "404"}},
       {{"get", "/healthz"}, {"200", "503"}},

@@ -4,6 +4,9 @@ target_compile_definitions(server_worker_test PRIVATE
   SPRINGTUNE_WORKER="$<TARGET_FILE:springtune-worker>")
 add_dependencies(server_worker_test springtune-worker)
 springtune_add_test(server_router_test SOURCES router_test.cpp LIBS springtune::server_router)
+# The encoded job documents (issue 17): cache, ETag, gzip (decoded with zlib), HEAD.
+springtune_add_test(server_router_cache_test SOURCES router_cache_test.cpp
+  LIBS springtune::server_router ZLIB::ZLIB)
 
 # The real daemon over loopback, through the client library (daemon_process.hpp starts it).
 springtune_add_test(server_daemon_test SOURCES daemon_test.cpp
@@ -12,7 +15,7 @@ target_compile_definitions(server_daemon_test PRIVATE
   SPRINGTUNED="$<TARGET_FILE:springtuned>" SPRINGTUNE_CLI="$<TARGET_FILE:springtune>")
 add_dependencies(server_daemon_test springtuned springtune-worker springtune)
 springtune_add_test(server_http_limits_test SOURCES http_limits_test.cpp LIBS Boost::headers
-  Threads::Threads)
+  Threads::Threads ZLIB::ZLIB)
 target_compile_definitions(server_http_limits_test PRIVATE SPRINGTUNED="$<TARGET_FILE:springtuned>")
 add_dependencies(server_http_limits_test springtuned springtune-worker)
 springtune_add_test(server_daemon_cli_test SOURCES daemon_cli_test.cpp LIBS nlohmann_json::nlohmann_json)

@@ -1,11 +1,19 @@
 // The daemon's HTTP front over raw loopback sockets, where a client library would hide what
 // is tested: pipelined requests answered in order, Expect: 100-continue, a malformed request,
-// the 413 sent before a too-large body is read, the read timeout, and the connection cap.
+// the 413 sent before a too-large body is read, the read timeout, and the connection cap; and a
+// finished job's document on the wire (issue 17): HEAD (GET's header, no body), ETag and 304,
+// gzip that decodes (zlib) to the identity bytes.
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <boost/asio.hpp>
+#include <boost/beast/core.hpp>
+#include <boost/beast/http.hpp>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
 
 #include "daemon_process.hpp"
@@ -14,6 +22,7 @@ namespace springtune {
 namespace {
 
 namespace net = boost::asio;
+namespace http = boost::beast::http;
 using tcp = net::ip::tcp;
 using springtune::testing::DaemonProcess;
 using springtune::testing::MakeTempDir;
@@ -134,6 +143,86 @@ TEST_F(HttpLimitsTest, ConnectionsBeyondTheCapGet503) {
   net::write(a, net::buffer(std::string("GET /healthz HTTP/1.1\r\nHost: x\r\nConnection: "
                                         "close\r\n\r\n")));
   EXPECT_EQ(ReadAll(a, std::chrono::seconds(5)).rfind("HTTP/1.1 200", 0), 0u);
+}
+
+std::string Gunzip(const std::string& in) {
+  z_stream z{};
+  EXPECT_EQ(inflateInit2(&z, 15 + 16), Z_OK);
+  std::string out(in.size() * 50 + 1024, '\0');
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(in.data()));
+  z.avail_in = static_cast<uInt>(in.size());
+  z.next_out = reinterpret_cast<Bytef*>(out.data());
+  z.avail_out = static_cast<uInt>(out.size());
+  EXPECT_EQ(inflate(&z, Z_FINISH), Z_STREAM_END);
+  out.resize(z.total_out);
+  inflateEnd(&z);
+  return out;
+}
+
+class JobDocumentWireTest : public HttpLimitsTest {
+ protected:
+  // One request on `s`, its answer read with Beast (a HEAD's answer has no body to read).
+  http::response<http::string_body> Ask(tcp::socket& s, http::verb verb, const std::string& target,
+                                        const std::map<std::string, std::string>& headers = {},
+                                        const std::string& body = "") {
+    http::request<http::string_body> req(verb, target, 11);
+    req.set(http::field::host, "x");
+    for (const auto& [name, value] : headers) req.set(name, value);
+    if (!body.empty()) {
+      req.set(http::field::content_type, "application/json");
+      req.body() = body;
+      req.prepare_payload();
+    }
+    http::write(s, req);
+    http::response_parser<http::string_body> parser;
+    parser.body_limit(16 << 20);
+    parser.skip(verb == http::verb::head);
+    http::read(s, buffer_, parser);
+    return parser.release();
+  }
+  boost::beast::flat_buffer buffer_;
+};
+
+TEST_F(JobDocumentWireTest, HeadEtagAndGzipOfAFinishedJob) {
+  Start({"--workers", "1"});
+  auto s = Open();
+  std::ifstream in(std::string(SPRINGTUNE_SOURCE_DIR) + "/examples/table2_sea_j1.json");
+  std::stringstream task;
+  task << in.rdbuf();
+  const auto posted = Ask(s, http::verb::post, "/v1/jobs", {}, task.str());
+  ASSERT_EQ(posted.result_int(), 202u) << posted.body();
+  const std::string location(posted[http::field::location]);
+  ASSERT_EQ(location.rfind("/v1/jobs/", 0), 0u);
+  http::response<http::string_body> got;
+  for (int i = 0; i < 300; ++i) {  // 30 s at most
+    got = Ask(s, http::verb::get, location);
+    if (got.body().find("\"status\":\"succeeded\"") != std::string::npos) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_NE(got.body().find("\"status\":\"succeeded\""), std::string::npos) << got.body();
+  const std::string etag(got[http::field::etag]);
+  ASSERT_FALSE(etag.empty());
+  EXPECT_EQ(got[http::field::content_length], std::to_string(got.body().size()));
+
+  // HEAD: the same header, the body's length, and no body (the next answer on the connection
+  // parses, so none was sent).
+  const auto head = Ask(s, http::verb::head, location);
+  EXPECT_EQ(head.result_int(), 200u);
+  EXPECT_EQ(head[http::field::content_length], std::to_string(got.body().size()));
+  EXPECT_EQ(head[http::field::etag], etag);
+  const auto again = Ask(s, http::verb::get, location);
+  EXPECT_EQ(again.body(), got.body());  // from the cache now: the same bytes
+
+  const auto same = Ask(s, http::verb::get, location, {{"If-None-Match", etag}});
+  EXPECT_EQ(same.result_int(), 304u);
+  EXPECT_TRUE(same.body().empty());
+
+  const auto zipped = Ask(s, http::verb::get, location, {{"Accept-Encoding", "gzip"}});
+  EXPECT_EQ(zipped.result_int(), 200u);
+  EXPECT_EQ(zipped[http::field::content_encoding], "gzip");
+  EXPECT_EQ(Gunzip(zipped.body()), got.body());
+
+  EXPECT_EQ(Ask(s, http::verb::head, "/healthz").result_int(), 200u);
 }
 
 }  // namespace

@@ -78,17 +78,17 @@ TEST_F(RouterDashboardTest, TheFilesAreServedWithoutATokenWithTheirTypesAndETags
   Router router(*store_, config);
 
   const HttpResponse page = router.Route(Request("GET", "/"));
-  ASSERT_EQ(page.status, 200) << page.body;
+  ASSERT_EQ(page.status, 200) << page.Body();
   EXPECT_EQ(page.content_type, "text/html; charset=utf-8");
-  EXPECT_EQ(page.body, "<!doctype html><title>springtune</title>");
+  EXPECT_EQ(page.Body(), "<!doctype html><title>springtune</title>");
   EXPECT_NE(HeaderOf(page, "Content-Security-Policy").find("default-src 'self'"),
             std::string::npos);
-  EXPECT_EQ(router.Route(Request("GET", "/index.html")).body, page.body);
+  EXPECT_EQ(router.Route(Request("GET", "/index.html")).Body(), page.Body());
 
   const HttpResponse script = router.Route(Request("GET", "/assets/app.js"));
   ASSERT_EQ(script.status, 200);
   EXPECT_EQ(script.content_type, "text/javascript; charset=utf-8");
-  EXPECT_EQ(script.body, "export const x = 1;\n");
+  EXPECT_EQ(script.Body(), "export const x = 1;\n");
   EXPECT_EQ(router.Route(Request("GET", "/assets/style.css")).content_type,
             "text/css; charset=utf-8");
 
@@ -98,7 +98,7 @@ TEST_F(RouterDashboardTest, TheFilesAreServedWithoutATokenWithTheirTypesAndETags
   const HttpResponse same =
       router.Route(Request("GET", "/assets/app.js", {{"if-none-match", etag}}));
   EXPECT_EQ(same.status, 304);
-  EXPECT_TRUE(same.body.empty());
+  EXPECT_TRUE(same.Body().empty());
   EXPECT_EQ(router.Route(Request("GET", "/assets/app.js", {{"if-none-match", "\"old\""}})).status,
             200);
   EXPECT_NE(HeaderOf(page, "ETag"), etag);
@@ -113,7 +113,7 @@ TEST_F(RouterDashboardTest, WithoutADashboardTheRootSaysHowToGetOne) {
   Router router(*store_, {});
   const HttpResponse r = router.Route(Request("GET", "/"));
   EXPECT_EQ(r.status, 404);
-  EXPECT_NE(json::parse(r.body)["error"]["message"].get<std::string>().find("--dashboard"),
+  EXPECT_NE(json::parse(r.Body())["error"]["message"].get<std::string>().find("--dashboard"),
             std::string::npos);
 }
 
@@ -132,7 +132,7 @@ TEST_F(RouterDashboardTest, LoadingRefusesWhatCannotBeADashboard) {
 }
 
 TEST_F(RouterDashboardTest, WhoAmITellsTheTokensRoles) {
-  const json open = json::parse(Router(*store_, {}).Route(Request("GET", "/v1/whoami")).body);
+  const json open = json::parse(Router(*store_, {}).Route(Request("GET", "/v1/whoami")).Body());
   EXPECT_EQ(open, json::parse(R"({"auth": false, "roles": ["admin"]})"));
 
   std::string error;
@@ -141,12 +141,12 @@ TEST_F(RouterDashboardTest, WhoAmITellsTheTokensRoles) {
   Router router(*store_, config);
   EXPECT_EQ(router.Route(Request("GET", "/v1/whoami")).status, 401);
   EXPECT_EQ(router.Route(Request("GET", "/v1/whoami", As("wrong"))).status, 401);
-  EXPECT_EQ(json::parse(router.Route(Request("GET", "/v1/whoami", As("r0"))).body)["roles"],
+  EXPECT_EQ(json::parse(router.Route(Request("GET", "/v1/whoami", As("r0"))).Body())["roles"],
             json::parse(R"(["read"])"));
   // A driver-only token may ask too (it could not GET anything else).
-  EXPECT_EQ(json::parse(router.Route(Request("GET", "/v1/whoami", As("d0"))).body)["roles"],
+  EXPECT_EQ(json::parse(router.Route(Request("GET", "/v1/whoami", As("d0"))).Body())["roles"],
             json::parse(R"(["driver"])"));
-  const json lab = json::parse(router.Route(Request("GET", "/v1/whoami", As("lab"))).body);
+  const json lab = json::parse(router.Route(Request("GET", "/v1/whoami", As("lab"))).Body());
   EXPECT_EQ(lab["auth"], true);
   EXPECT_EQ(lab["roles"].size(), 2u);
   EXPECT_EQ(router.Route(Request("POST", "/v1/whoami", As("lab"))).status, 405);
@@ -168,7 +168,8 @@ TEST_F(RouterDashboardTest, TheAllJobsStreamNeedsRead) {
 TEST_F(RouterDashboardTest, TheListCarriesEachJobsSummary) {
   Router router(*store_, {});
   auto submit = [&](const std::string& example) -> std::string {
-    return json::parse(router.Route(Request("POST", "/v1/jobs", {}, Example(example))).body)["id"];
+    return json::parse(
+        router.Route(Request("POST", "/v1/jobs", {}, Example(example))).Body())["id"];
   };
   const std::string fourier = submit("table2_sea_j2.json");
   const std::string optimize = submit("table3_sea_j2_optimize.json");
@@ -177,7 +178,7 @@ TEST_F(RouterDashboardTest, TheListCarriesEachJobsSummary) {
   store_->Finish(fourier, JobState::kSucceeded,
                  R"({"stiffness": [0.157, null], "savings_vs_rigid": 0.54})", "");
 
-  const json list = json::parse(router.Route(Request("GET", "/v1/jobs")).body)["jobs"];
+  const json list = json::parse(router.Route(Request("GET", "/v1/jobs")).Body())["jobs"];
   ASSERT_EQ(list.size(), 3u);
   const json& p = list[0];
   const json& o = list[1];

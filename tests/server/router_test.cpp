@@ -48,18 +48,18 @@ TEST_F(RouterTest, SubmitThenGetThenCancel) {
   Router router(*store_, {});
   const HttpResponse submitted =
       router.Route(Request("POST", "/v1/jobs", Example("table2_sea_j1.json")));
-  ASSERT_EQ(submitted.status, 202) << submitted.body;
-  const json s = json::parse(submitted.body);
+  ASSERT_EQ(submitted.status, 202) << submitted.Body();
+  const json s = json::parse(submitted.Body());
   EXPECT_EQ(s["status"], "queued");
   const std::string id = s["id"];
   const HttpResponse got = router.Route(Request("GET", "/v1/jobs/" + id));
   ASSERT_EQ(got.status, 200);
-  const json g = json::parse(got.body);
+  const json g = json::parse(got.Body());
   EXPECT_EQ(g["id"], id);
   EXPECT_EQ(g["status"], "queued");
   EXPECT_TRUE(g["progress"].is_object());
   EXPECT_EQ(router.Route(Request("DELETE", "/v1/jobs/" + id)).status, 200);
-  EXPECT_EQ(json::parse(router.Route(Request("GET", "/v1/jobs/" + id)).body)["status"],
+  EXPECT_EQ(json::parse(router.Route(Request("GET", "/v1/jobs/" + id)).Body())["status"],
             "cancelled");
   EXPECT_EQ(router.Route(Request("DELETE", "/v1/jobs/" + id)).status, 409);
 }
@@ -67,18 +67,18 @@ TEST_F(RouterTest, SubmitThenGetThenCancel) {
 TEST_F(RouterTest, AFinishedJobCarriesItsResultOrError) {
   Router router(*store_, {});
   const std::string a = json::parse(
-      router.Route(Request("POST", "/v1/jobs", Example("table2_sea_j2.json"))).body)["id"];
+      router.Route(Request("POST", "/v1/jobs", Example("table2_sea_j2.json"))).Body())["id"];
   const std::string b = json::parse(
-      router.Route(Request("POST", "/v1/jobs", Example("table2_sea_j2.json"))).body)["id"];
+      router.Route(Request("POST", "/v1/jobs", Example("table2_sea_j2.json"))).Body())["id"];
   store_->ClaimNext();
   store_->Finish(a, JobState::kSucceeded, R"({"stiffness": [0.1, 0.2]})", "");
   store_->ClaimNext();
   store_->Finish(b, JobState::kFailed, "",
                  R"({"error": {"code": "solver_failed", "message": "x"}})");
-  const json ja = json::parse(router.Route(Request("GET", "/v1/jobs/" + a)).body);
+  const json ja = json::parse(router.Route(Request("GET", "/v1/jobs/" + a)).Body());
   EXPECT_EQ(ja["status"], "succeeded");
   EXPECT_EQ(ja["result"]["stiffness"][1], 0.2);
-  const json jb = json::parse(router.Route(Request("GET", "/v1/jobs/" + b)).body);
+  const json jb = json::parse(router.Route(Request("GET", "/v1/jobs/" + b)).Body());
   EXPECT_EQ(jb["status"], "failed");
   EXPECT_EQ(jb["error"]["code"], "solver_failed");
 }
@@ -89,7 +89,7 @@ TEST_F(RouterTest, AnInvalidTaskIs400WithItsPathAndNothingIsStored) {
   task["robot"]["links"][0]["lenght"] = 0.1;
   const HttpResponse r = router.Route(Request("POST", "/v1/jobs", task.dump()));
   EXPECT_EQ(r.status, 400);
-  const json e = json::parse(r.body);
+  const json e = json::parse(r.Body());
   EXPECT_EQ(e["error"]["code"], "unknown_field");
   EXPECT_EQ(e["error"]["path"], "/robot/links/0/lenght");
   EXPECT_EQ(router.Route(Request("POST", "/v1/jobs", "{not json")).status, 400);
@@ -102,7 +102,7 @@ TEST_F(RouterTest, AnIdempotencyKeyReturnsTheSameJob) {
     return json::parse(router
                            .Route(Request("POST", "/v1/jobs", Example("table2_sea_j1.json"),
                                           {{"idempotency-key", "k1"}}))
-                           .body)["id"];
+                           .Body())["id"];
   };
   EXPECT_EQ(post(), post());
   EXPECT_EQ(store_->Count(JobState::kQueued), 1);
@@ -117,7 +117,7 @@ TEST_F(RouterTest, AFullQueueIs429WithRetryAfter) {
   EXPECT_EQ(router.Route(Request("POST", "/v1/jobs", task)).status, 202);
   const HttpResponse full = router.Route(Request("POST", "/v1/jobs", task));
   EXPECT_EQ(full.status, 429);
-  EXPECT_EQ(json::parse(full.body)["error"]["code"], "queue_full");
+  EXPECT_EQ(json::parse(full.Body())["error"]["code"], "queue_full");
   bool retry_after = false;
   for (const auto& [name, value] : full.headers)
     retry_after |= name == "Retry-After" && value == "5";
@@ -129,14 +129,14 @@ TEST_F(RouterTest, ListIsNewestFirstAndPaged) {
   std::vector<std::string> ids;
   for (int i = 0; i < 5; ++i) {
     ids.push_back(json::parse(
-        router.Route(Request("POST", "/v1/jobs", Example("table2_sea_j1.json"))).body)["id"]);
+        router.Route(Request("POST", "/v1/jobs", Example("table2_sea_j1.json"))).Body())["id"]);
   }
-  const json page = json::parse(router.Route(Request("GET", "/v1/jobs?limit=2")).body);
+  const json page = json::parse(router.Route(Request("GET", "/v1/jobs?limit=2")).Body());
   ASSERT_EQ(page["jobs"].size(), 2u);
   EXPECT_EQ(page["jobs"][0]["id"], ids[4]);
   const std::string next = page["next"];
   const json page2 =
-      json::parse(router.Route(Request("GET", "/v1/jobs?limit=2&before=" + next)).body);
+      json::parse(router.Route(Request("GET", "/v1/jobs?limit=2&before=" + next)).Body());
   EXPECT_EQ(page2["jobs"][0]["id"], ids[2]);
   EXPECT_EQ(router.Route(Request("GET", "/v1/jobs?limit=zero")).status, 400);
 }
@@ -168,11 +168,11 @@ TEST_F(RouterTest, TokensAndRoles) {
   const HttpResponse forbidden =
       router.Route(Request("POST", "/v1/jobs", task, as("reader-token")));
   EXPECT_EQ(forbidden.status, 403);
-  EXPECT_EQ(json::parse(forbidden.body)["error"]["code"], "forbidden");
+  EXPECT_EQ(json::parse(forbidden.Body())["error"]["code"], "forbidden");
   EXPECT_EQ(router.Route(Request("POST", "/v1/jobs", task, as("arm"))).status, 403);
   const HttpResponse ok = router.Route(Request("POST", "/v1/jobs", task, as("lab-token")));
   ASSERT_EQ(ok.status, 202);
-  const std::string id = json::parse(ok.body)["id"];
+  const std::string id = json::parse(ok.Body())["id"];
   EXPECT_EQ(router.Route(Request("GET", "/v1/jobs/" + id, "", as("reader-token"))).status, 200);
   EXPECT_EQ(router.Route(Request("DELETE", "/v1/jobs/" + id, "", as("reader-token"))).status, 403);
   EXPECT_EQ(router.Route(Request("DELETE", "/v1/jobs/" + id, "", as("root-token"))).status, 200);
@@ -195,7 +195,7 @@ TEST_F(RouterTest, HooksHearOfSubmitsAndCancelsButNotOfARetriedSubmit) {
   Router router(*store_, config);
   const auto post =
       Request("POST", "/v1/jobs", Example("table2_sea_j1.json"), {{"idempotency-key", "k1"}});
-  const std::string id = json::parse(router.Route(post).body)["id"];
+  const std::string id = json::parse(router.Route(post).Body())["id"];
   router.Route(post);
   EXPECT_EQ(submitted, std::vector<std::string>{id});
   EXPECT_EQ(router.Route(Request("DELETE", "/v1/jobs/" + id)).status, 200);
@@ -207,7 +207,7 @@ TEST_F(RouterTest, HooksHearOfSubmitsAndCancelsButNotOfARetriedSubmit) {
 TEST_F(RouterTest, EventsOfAKnownJobBecomeAStreamAndTheSnapshotCarriesItsState) {
   Router router(*store_, {});
   const std::string id = json::parse(
-      router.Route(Request("POST", "/v1/jobs", Example("table2_sea_j1.json"))).body)["id"];
+      router.Route(Request("POST", "/v1/jobs", Example("table2_sea_j1.json"))).Body())["id"];
   const HttpResponse stream = router.Route(Request("GET", "/v1/jobs/" + id + "/events"));
   EXPECT_EQ(stream.stream_job, id);
   EXPECT_EQ(router.Route(Request("GET", "/v1/jobs/nope/events")).status, 404);
@@ -228,15 +228,15 @@ TEST_F(RouterTest, HealthMetricsAndOpenApi) {
   config.hooks.metrics = [] { return std::string("springtune_queue_depth 0\n"); };
   config.hooks.workers = [] { return 3; };
   Router router(*store_, config);
-  const json health = json::parse(router.Route(Request("GET", "/healthz")).body);
+  const json health = json::parse(router.Route(Request("GET", "/healthz")).Body());
   EXPECT_EQ(health["workers"], 3);
   EXPECT_EQ(health["queued"], 0);
   const HttpResponse metrics = router.Route(Request("GET", "/metrics"));
   EXPECT_EQ(metrics.content_type, "text/plain; version=0.0.4");
-  EXPECT_EQ(metrics.body, "springtune_queue_depth 0\n");
+  EXPECT_EQ(metrics.Body(), "springtune_queue_depth 0\n");
   const HttpResponse api = router.Route(Request("GET", "/v1/openapi.json"));
   ASSERT_EQ(api.status, 200);
-  EXPECT_TRUE(json::parse(api.body)["paths"].contains("/v1/jobs/{id}/events"));
+  EXPECT_TRUE(json::parse(api.Body())["paths"].contains("/v1/jobs/{id}/events"));
   EXPECT_EQ(router.Route(Request("POST", "/healthz")).status, 405);
 }
 
@@ -247,7 +247,7 @@ TEST_F(RouterTest, DrainingRefusesNewJobsWith503AndHealthSaysSo) {
   const HttpResponse post =
       router.Route(Request("POST", "/v1/jobs", Example("table2_sea_j1.json")));
   EXPECT_EQ(post.status, 503);
-  EXPECT_EQ(json::parse(post.body)["error"]["code"], "unavailable");
+  EXPECT_EQ(json::parse(post.Body())["error"]["code"], "unavailable");
   EXPECT_EQ(store_->Count(JobState::kQueued), 0);
   EXPECT_EQ(router.Route(Request("GET", "/v1/jobs")).status, 200);  // reads go on
 }

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -36,6 +37,9 @@ struct DriverHubOptions {
   double heartbeat_s = 2.0;                     // asked of every driver in the welcome
   int missed_heartbeats = 3;                    // silence of this many intervals drops a driver
   std::int64_t max_telemetry_samples = 200000;  // stored per execution; later batches dropped
+  // Called after an execution of `job` was created or changed state in the store: the job's
+  // document lists its executions (the router's cache drops it). May be empty.
+  std::function<void(const std::string& job)> executions_changed;
 };
 
 // The answer to a dispatch request: 202 with the execution, or an error status and code.
@@ -83,11 +87,13 @@ class DriverHub {
     std::shared_ptr<DriverLink> link;
     std::string state = "idle";  // idle | running
     std::string execution;       // dispatched or running
+    std::string job;             // of that execution
     std::chrono::steady_clock::time_point last_seen;
     std::int64_t connected_ms = 0;
     int executions = 0;
   };
   void Watchdog();
+  void ExecutionsChanged(const std::string& job) const;
   // What the hub keeps of a dispatched execution until it ends.
   struct Pending {
     nlohmann::json record;  // {"springs": {...}, "predicted": {...}}: stored with every update

@@ -26,6 +26,7 @@ struct HttpServerOptions {
   std::chrono::milliseconds read_timeout{30000};  // a request (or keep-alive idle) must arrive
   std::size_t max_connections = 1024;
   std::chrono::milliseconds stream_keepalive{15000};  // SSE comment interval
+  int access_log_every = 1;                           // one request in this many is logged; 0: none
 };
 
 class HttpServer {

@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "springtune/server/driver_hub.hpp"
+#include "springtune/server/job_document_cache.hpp"
 #include "springtune/server/job_store.hpp"
 #include "springtune/server/static_assets.hpp"
 
@@ -32,6 +34,9 @@ struct HttpRequest {
 struct HttpResponse {
   int status = 200;
   std::string body;  // JSON, unless content_type says otherwise
+  // Set instead of `body` for a body shared with a cache (a job document): the session writes
+  // these bytes as they are, without a copy.
+  std::shared_ptr<const std::string> shared_body;
   std::string content_type = "application/json";
   std::vector<std::pair<std::string, std::string>> headers;
   // Set for GET /v1/jobs/{id}/events once authorised and found: the session turns the
@@ -43,6 +48,8 @@ struct HttpResponse {
   // Set for an authorised GET /v1/events: the session turns the connection into the stream of
   // every job's state changes (the dashboard's live list).
   bool stream_all = false;
+
+  const std::string& Body() const { return shared_body ? *shared_body : body; }
 };
 
 enum class Role { kSubmit, kRead, kDriver, kAdmin };
@@ -75,12 +82,15 @@ struct RouterConfig {
   DriverHub* drivers = nullptr;  // none: the driver calls answer 503
   // The dashboard's files, served at / and /assets/ without a token; none: 404 saying so.
   const StaticAssets* dashboard = nullptr;
+  // The encoded documents of finished jobs (issue 17); none: every GET reads the store.
+  JobDocumentCache* cache = nullptr;
 };
 
 class Router {
  public:
   Router(JobStore& store, RouterConfig config);
-  HttpResponse Route(const HttpRequest& request);  // thread-safe
+  // Thread-safe. HEAD is routed as GET; the session leaves the body out (its length stays).
+  HttpResponse Route(const HttpRequest& request);
   // The data of an SSE `state` event with the job's stored state; nothing for an unknown job.
   std::optional<std::string> StateEventOf(const std::string& id);
   // What a job's event stream can learn from the store alone: its status, that status as a
@@ -96,8 +106,10 @@ class Router {
   void SetDraining(bool draining) { draining_ = draining; }
 
  private:
+  // `verb` names the request's method in a 405 (HEAD routes as GET but is shown as HEAD).
+  HttpResponse RouteAs(const HttpRequest& request, const std::string& verb);
   HttpResponse SubmitJob(const HttpRequest& request);
-  HttpResponse GetJob(const std::string& id);
+  HttpResponse GetJob(const std::string& id, const HttpRequest& request);
   HttpResponse CancelJob(const std::string& id);
   HttpResponse ListJobs(const std::map<std::string, std::string>& query);
   HttpResponse Health();
