@@ -1,8 +1,20 @@
 // The embedded SQLite job store (job_store.hpp). SQLite rather than a hand-written log: it is
-// a Debian package (libsqlite3-dev), crash-safe with WAL + synchronous=FULL, and queries like
-// "oldest queued" and "newest first, paged" come for free.
+// a Debian package (libsqlite3-dev), crash-safe in WAL mode, and queries like "oldest queued"
+// and "newest first, paged" come for free.
+//
+// Commit settings (issue 17): in WAL mode a commit is in the log file when it returns, so a
+// kill -9 of the daemon loses nothing whatever `synchronous` says; what synchronous=FULL adds
+// is an fsync per commit against a power cut. The submit, the one answer a client acts on
+// (202: "we have it"), keeps it; the daemon's own writes (claims, progress, outcomes) commit
+// with NORMAL, which syncs at checkpoints: a power cut may undo the last of them, and the
+// restart then requeues the job, as after a crash mid-solve.
+//
+// Reads (issue 17): one writing connection behind a mutex, and a read-only connection per
+// thread that reads (WAL lets readers and the writer go on at once), so that the HTTP threads'
+// GETs wait neither for each other nor for a commit.
 #include <sqlite3.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <mutex>
@@ -12,6 +24,7 @@
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
+#include <vector>
 
 #include "random_id.hpp"
 #include "springtune/server/job_store.hpp"
@@ -196,7 +209,7 @@ class SqliteJobStore : public JobStore {
     }
     sqlite3_busy_timeout(db_, 5000);
     Exec("PRAGMA journal_mode=WAL");
-    Exec("PRAGMA synchronous=FULL");
+    Exec("PRAGMA synchronous=NORMAL");
     Exec(
         "CREATE TABLE IF NOT EXISTS jobs ("
         " seq INTEGER PRIMARY KEY AUTOINCREMENT,"
@@ -238,6 +251,7 @@ class SqliteJobStore : public JobStore {
   }
 
   ~SqliteJobStore() override {
+    readers_.clear();
     statements_.Clear();
     sqlite3_close(db_);
   }
@@ -261,29 +275,35 @@ class SqliteJobStore : public JobStore {
     r.progress = "{}";
     r.idempotency_key = key;
     r.created_ms = NowMs();
-    Statement s(statements_,
-                "INSERT INTO jobs (id, state, task, idempotency_key, created_ms)"
-                " VALUES (?1, 'queued', ?2, ?3, ?4)");
-    s.Bind(1, r.id).Bind(2, task).Bind(3, key).Bind(4, r.created_ms).Step();
+    // The one commit synced to the disk (the file header says why).
+    Exec("PRAGMA synchronous=FULL");
+    try {
+      Statement s(statements_,
+                  "INSERT INTO jobs (id, state, task, idempotency_key, created_ms)"
+                  " VALUES (?1, 'queued', ?2, ?3, ?4)");
+      s.Bind(1, r.id).Bind(2, task).Bind(3, key).Bind(4, r.created_ms).Step();
+    } catch (...) {
+      Exec("PRAGMA synchronous=NORMAL");
+      throw;
+    }
+    Exec("PRAGMA synchronous=NORMAL");
     out.job = r;
     return out;
   }
 
   std::optional<JobRecord> Get(const std::string& id) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(statements_, (std::string("SELECT ") + kColumns + " FROM jobs WHERE id = ?1"));
+    Statement s(Reader(), (std::string("SELECT ") + kColumns + " FROM jobs WHERE id = ?1"));
     s.Bind(1, id);
     if (!s.Step()) return std::nullopt;
     return ReadRecord(s);
   }
 
   std::vector<JobSummary> List(int limit, const std::string& before) override {
-    std::lock_guard<std::mutex> lock(mutex_);
     std::vector<JobSummary> out;
     const std::string cut =
         before.empty() ? "" : " WHERE seq < (SELECT seq FROM jobs WHERE id = ?2)";
-    Statement s(statements_, (std::string(kSummaryColumns) + " FROM jobs" + cut +
-                              " ORDER BY seq DESC LIMIT ?1"));
+    Statement s(Reader(), (std::string(kSummaryColumns) + " FROM jobs" + cut +
+                           " ORDER BY seq DESC LIMIT ?1"));
     s.Bind(1, static_cast<std::int64_t>(limit));
     if (!before.empty()) s.Bind(2, before);
     while (s.Step()) {
@@ -411,8 +431,7 @@ class SqliteJobStore : public JobStore {
   }
 
   std::optional<ExecutionRecord> GetExecution(const std::string& id) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(statements_,
+    Statement s(Reader(),
                 (std::string("SELECT ") + kExecutionColumns + " FROM executions WHERE id = ?1"));
     s.Bind(1, id);
     if (!s.Step()) return std::nullopt;
@@ -420,9 +439,8 @@ class SqliteJobStore : public JobStore {
   }
 
   std::vector<ExecutionRecord> ExecutionsOf(const std::string& job) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(statements_, (std::string("SELECT ") + kExecutionColumns +
-                              " FROM executions WHERE job = ?1 ORDER BY seq"));
+    Statement s(Reader(), (std::string("SELECT ") + kExecutionColumns +
+                           " FROM executions WHERE job = ?1 ORDER BY seq"));
     s.Bind(1, job);
     std::vector<ExecutionRecord> out;
     while (s.Step()) out.push_back(ReadExecution(s));
@@ -463,8 +481,7 @@ class SqliteJobStore : public JobStore {
   }
 
   std::vector<std::string> Telemetry(const std::string& id) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(statements_, "SELECT batch FROM telemetry WHERE execution = ?1 ORDER BY seq");
+    Statement s(Reader(), "SELECT batch FROM telemetry WHERE execution = ?1 ORDER BY seq");
     s.Bind(1, id);
     std::vector<std::string> out;
     while (s.Step()) out.push_back(s.Text(0));
@@ -481,8 +498,7 @@ class SqliteJobStore : public JobStore {
   }
 
   int Count(JobState state) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(statements_, "SELECT COUNT(*) FROM jobs WHERE state = ?1");
+    Statement s(Reader(), "SELECT COUNT(*) FROM jobs WHERE state = ?1");
     s.Bind(1, std::string(ToString(state)));
     s.Step();
     return static_cast<int>(s.Int(0));
@@ -498,9 +514,51 @@ class SqliteJobStore : public JobStore {
     }
   }
 
-  std::mutex mutex_;
+  // A read-only connection and its statements, used by one thread only.
+  struct ReadConnection {
+    sqlite3* db = nullptr;
+    StatementCache statements{db};
+    ~ReadConnection() {
+      statements.Clear();
+      sqlite3_close(db);
+    }
+  };
+
+  // This thread's read connection to this store, opened on its first read. Found through a
+  // thread_local map keyed by the store's serial number (never reused, unlike its address);
+  // owned by the store, so that they close with it.
+  StatementCache& Reader() {
+    thread_local std::unordered_map<std::uint64_t, ReadConnection*> mine;
+    if (const auto it = mine.find(serial_); it != mine.end()) return it->second->statements;
+    auto reader = std::make_unique<ReadConnection>();
+    const char* file = sqlite3_db_filename(db_, "main");
+    if (sqlite3_open_v2(file, &reader->db, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX, nullptr) !=
+        SQLITE_OK) {
+      const std::string why = reader->db ? sqlite3_errmsg(reader->db) : "out of memory";
+      throw std::runtime_error(std::string("job store: cannot open a reader of ") + file + ": " +
+                               why);
+    }
+    sqlite3_busy_timeout(reader->db, 5000);
+    ReadConnection* raw = reader.get();
+    {
+      std::lock_guard<std::mutex> lock(readers_mutex_);
+      readers_.push_back(std::move(reader));
+    }
+    mine[serial_] = raw;
+    return raw->statements;
+  }
+
+  static std::uint64_t NextSerial() {
+    static std::atomic<std::uint64_t> serial{0};
+    return ++serial;
+  }
+
+  std::mutex mutex_;  // the writing connection's
   sqlite3* db_ = nullptr;
   StatementCache statements_{db_};
+  const std::uint64_t serial_ = NextSerial();
+  std::mutex readers_mutex_;  // taken once per thread, at its first read
+  std::vector<std::unique_ptr<ReadConnection>> readers_;
 };
 
 }  // namespace

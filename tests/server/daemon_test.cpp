@@ -304,6 +304,43 @@ TEST_F(DaemonTest, KillingTheDaemonMidSolveLosesNoAcceptedJob) {
   EXPECT_EQ(c.GetJob(ids[1])->at("attempts"), 1);
 }
 
+// The commit settings of issue 17: only the submit is synced to the disk, the daemon's own
+// writes commit with synchronous=NORMAL. A kill -9 right after a burst of 202s, and after jobs
+// finished, must still lose neither a submit nor an outcome.
+TEST_F(DaemonTest, KillingTheDaemonRightAfterSubmitsAndOutcomesLosesNeither) {
+  std::string url = Start({"--workers", "1"});
+  std::vector<std::string> finished, accepted;
+  std::map<std::string, std::string> results;
+  {
+    auto c = Connect(url);
+    for (int i = 0; i < 3; ++i) finished.push_back(c.Submit(Example("table2_sea_j2.json"))->id);
+    for (const std::string& id : finished) {
+      const auto done = WaitFinished(c, id);
+      ASSERT_EQ(done.status, "succeeded") << done.document.dump();
+      results[id] = done.document.at("result").dump();
+    }
+    for (int i = 0; i < 20; ++i) {
+      auto submitted = c.Submit(SlowTask(30));
+      ASSERT_TRUE(submitted) << submitted.error().message;
+      accepted.push_back(submitted->id);
+    }
+  }
+  daemon_->Kill(SIGKILL);  // at once after the last 202
+
+  auto c = Connect(Start({"--workers", "0"}));
+  for (const std::string& id : finished) {
+    const auto job = c.GetJob(id);
+    ASSERT_TRUE(job) << id << ": " << job.error().message;
+    EXPECT_EQ(job->at("status"), "succeeded");
+    EXPECT_EQ(job->at("result").dump(), results[id]);
+  }
+  for (const std::string& id : accepted) {
+    const auto job = c.GetJob(id);
+    ASSERT_TRUE(job) << id << ": " << job.error().message;
+    EXPECT_EQ(job->at("status"), "queued");
+  }
+}
+
 TEST_F(DaemonTest, AJobInterruptedTooOftenFailsWithInterrupted) {
   std::string id;
   for (int round = 0; round < 2; ++round) {
