@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
 
 namespace springtune::server {
 namespace {
@@ -44,6 +46,20 @@ double JobLimitSeconds(const json& task, const WorkerPoolOptions& options) {
     limit = std::min(limit, own + options.time_limit_grace_s);
   }
   return limit;
+}
+
+// The result of a worker's `succeeded` line for job `id`, as the text it is (issue 17): the
+// worker prints the line with sorted keys, {"event":"succeeded","job":ID,"result":RESULT}, so
+// RESULT is the line between that prefix and the last brace. Parsing a result of ~80 KB and
+// printing it again for the store was most of the daemon's CPU per job. Nothing when the line
+// has another shape (the caller then parses it).
+std::optional<std::string> SucceededResultText(const std::string& line, const std::string& id) {
+  const std::string prefix = R"({"event":"succeeded","job":")" + id + R"(","result":)";
+  if (line.size() <= prefix.size() + 1 || line.compare(0, prefix.size(), prefix) != 0 ||
+      line.back() != '}') {
+    return std::nullopt;
+  }
+  return line.substr(prefix.size(), line.size() - prefix.size() - 1);
 }
 
 }  // namespace
@@ -243,11 +259,25 @@ void WorkerPool::RunJob(Slot& slot, std::unique_ptr<WorkerProcess>& worker, cons
   } else {
     done = false;
   }
+  auto succeed = [&](const std::string& result) {
+    if (!latest_progress.empty()) store_progress(latest_progress);
+    const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
+    if (finish(JobState::kSucceeded, result, "")) {
+      metrics_.ObserveSolveSeconds(seconds);
+      spdlog::info("job {} succeeded in {:.1f} ms", id, seconds * 1e3);
+      events_.Publish(id, "state", StateEvent(id, JobState::kSucceeded));
+    }
+  };
   std::vector<std::string> lines;
   while (!done) {
     lines.clear();
     const auto status = worker->Read(50, &lines);
     for (const std::string& line : lines) {
+      if (const auto result = SucceededResultText(line, id)) {
+        succeed(*result);
+        done = true;
+        break;
+      }
       json msg = json::parse(line, nullptr, false);
       if (msg.is_discarded() || !msg.is_object() || !msg.contains("event")) {
         spdlog::warn("worker {}: unreadable line ignored", slot.index);
@@ -272,13 +302,7 @@ void WorkerPool::RunJob(Slot& slot, std::unique_ptr<WorkerProcess>& worker, cons
           latest_progress.clear();
         }
       } else if (event == "succeeded") {
-        if (!latest_progress.empty()) store_progress(latest_progress);
-        const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
-        if (finish(JobState::kSucceeded, Dump(msg["result"]), "")) {
-          metrics_.ObserveSolveSeconds(seconds);
-          spdlog::info("job {} succeeded in {:.1f} ms", id, seconds * 1e3);
-          events_.Publish(id, "state", StateEvent(id, JobState::kSucceeded));
-        }
+        succeed(Dump(msg["result"]));
         done = true;
       } else if (event == "failed") {
         const json error = msg.contains("error") ? msg["error"] : ErrorBody("solver_failed", "");
