@@ -1,6 +1,7 @@
 // The pure router (router.hpp).
 #include "springtune/server/router.hpp"
 
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -56,11 +57,44 @@ HttpResponse Json(int status, const json& body) {
   return r;
 }
 
-// Stored JSON text as a value; null when empty (or, never expected, not JSON).
-json JsonOrNull(const std::string& text) {
-  if (text.empty()) return nullptr;
-  json value = json::parse(text, nullptr, false);
-  return value.is_discarded() ? json() : value;
+// `text` as a JSON string, escaped as nlohmann::json escapes (the text is valid UTF-8: it was
+// read out of a document the daemon validated).
+void AppendJsonString(std::string& out, const std::string& text) {
+  out += '"';
+  for (const char c : text) {
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\b':
+        out += "\\b";
+        break;
+      case '\f':
+        out += "\\f";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char escaped[8];
+          std::snprintf(escaped, sizeof escaped, "\\u%04x", static_cast<unsigned>(c));
+          out += escaped;
+        } else {
+          out += c;
+        }
+    }
+  }
+  out += '"';
 }
 
 json ErrorOf(const JobRecord& job) {
@@ -615,25 +649,50 @@ HttpResponse Router::ListJobs(const std::map<std::string, std::string>& query) {
   const auto before = query.find("before");
   const std::vector<JobSummary> list =
       store_.List(limit, before == query.end() ? "" : before->second);
-  json jobs = json::array();
-  auto text_or_null = [](const std::string& s) { return s.empty() ? json() : json(s); };
+  // Written as text, members in the order nlohmann's sorted objects gave: a DOM of 50 items
+  // built and printed again was most of a page's CPU (bench/README.md, bench_reads).
+  std::string body = "{\"jobs\":[";
+  body.reserve(512 * list.size() + 64);
+  auto text_or_null = [&body](const std::string& text) {
+    if (text.empty()) {
+      body += "null";
+    } else {
+      AppendJsonString(body, text);
+    }
+  };
   for (const JobSummary& j : list) {
-    json item = {{"id", j.id},
-                 {"status", ToString(j.state)},
-                 {"created_ms", j.created_ms},
-                 {"name", text_or_null(j.name)},
-                 {"index", text_or_null(j.index)},
-                 {"actuator", text_or_null(j.actuator)},
-                 {"trajectory", text_or_null(j.trajectory)},
-                 {"savings_vs_rigid", j.savings_vs_rigid ? json(*j.savings_vs_rigid) : json()},
-                 {"stiffness", JsonOrNull(j.stiffness)}};
-    if (j.started_ms) item["started_ms"] = j.started_ms;
-    if (j.finished_ms) item["finished_ms"] = j.finished_ms;
-    jobs.push_back(std::move(item));
+    if (&j != &list.front()) body += ',';
+    body += "{\"actuator\":";
+    text_or_null(j.actuator);
+    body += ",\"created_ms\":" + std::to_string(j.created_ms);
+    if (j.finished_ms) body += ",\"finished_ms\":" + std::to_string(j.finished_ms);
+    body += ",\"id\":";
+    AppendJsonString(body, j.id);
+    body += ",\"index\":";
+    text_or_null(j.index);
+    body += ",\"name\":";
+    text_or_null(j.name);
+    body += ",\"savings_vs_rigid\":";
+    body += j.savings_vs_rigid ? json(*j.savings_vs_rigid).dump() : "null";
+    if (j.started_ms) body += ",\"started_ms\":" + std::to_string(j.started_ms);
+    body += ",\"status\":\"";
+    body += ToString(j.state);
+    // The stiffness array as the store read it out of the result (JSON the daemon wrote).
+    body += "\",\"stiffness\":";
+    body += j.stiffness.empty() ? "null" : j.stiffness;
+    body += ",\"trajectory\":";
+    text_or_null(j.trajectory);
+    body += '}';
   }
-  json body = {{"jobs", jobs}};
-  if (static_cast<int>(list.size()) == limit) body["next"] = list.back().id;
-  return Json(200, body);
+  body += ']';
+  if (static_cast<int>(list.size()) == limit) {
+    body += ",\"next\":";
+    AppendJsonString(body, list.back().id);
+  }
+  body += '}';
+  HttpResponse r;
+  r.body = std::move(body);
+  return r;
 }
 
 }  // namespace springtune::server

@@ -141,19 +141,33 @@ constexpr const char* kColumns =
     "id, state, task, progress, result, error, idempotency_key, attempts, created_ms, "
     "started_ms, finished_ms";
 
-// The list's columns: a few members read out of the stored documents (text the daemon wrote
-// after validation, but guarded by json_valid all the same: a list never fails on one row).
+// The list's members of a task and of a result document (text the daemon wrote after
+// validation, guarded by json_valid all the same: a list never fails on one row), as SQL over
+// the document `doc`. They are read out once, when the document is written, into columns of
+// their own (issue 17): reading them out of 50 stored results on every GET /v1/jobs parsed
+// megabytes of JSON a page (26 pages/s).
+std::string TaskListColumns(const std::string& doc) {
+  const std::string valid = "CASE WHEN json_valid(" + doc + ") THEN ";
+  return valid + "json_extract(" + doc + ", '$.name') END, " + valid + "json_extract(" + doc +
+         ", '$.index') END, " + valid + "json_extract(" + doc + ", '$.actuator.type') END," +
+         " CASE WHEN NOT json_valid(" + doc + ") THEN NULL" + " WHEN json_type(" + doc +
+         ", '$.trajectory.optimize') IS NOT NULL THEN 'optimize'" + " WHEN json_type(" + doc +
+         ", '$.trajectory.samples') IS NOT NULL THEN 'samples'" + " WHEN json_type(" + doc +
+         ", '$.trajectory.fourier') IS NOT NULL THEN 'fourier' END";
+}
+
+std::string ResultListColumns(const std::string& doc) {
+  const std::string valid = "CASE WHEN json_valid(" + doc + ") THEN ";
+  return valid + "json_extract(" + doc + ", '$.savings_vs_rigid') END, " + valid + "json_extract(" +
+         doc + ", '$.stiffness') END";
+}
+
+constexpr const char* kTaskListNames = "list_name, list_index, list_actuator, list_trajectory";
+constexpr const char* kResultListNames = "list_savings, list_stiffness";
+
 constexpr const char* kSummaryColumns =
-    "SELECT id, state, attempts, created_ms, started_ms, finished_ms,"
-    " CASE WHEN json_valid(task) THEN json_extract(task, '$.name') END,"
-    " CASE WHEN json_valid(task) THEN json_extract(task, '$.index') END,"
-    " CASE WHEN json_valid(task) THEN json_extract(task, '$.actuator.type') END,"
-    " CASE WHEN NOT json_valid(task) THEN NULL"
-    "   WHEN json_type(task, '$.trajectory.optimize') IS NOT NULL THEN 'optimize'"
-    "   WHEN json_type(task, '$.trajectory.samples') IS NOT NULL THEN 'samples'"
-    "   WHEN json_type(task, '$.trajectory.fourier') IS NOT NULL THEN 'fourier' END,"
-    " CASE WHEN json_valid(result) THEN json_extract(result, '$.savings_vs_rigid') END,"
-    " CASE WHEN json_valid(result) THEN json_extract(result, '$.stiffness') END";
+    "SELECT id, state, attempts, created_ms, started_ms, finished_ms, list_name, list_index,"
+    " list_actuator, list_trajectory, list_savings, list_stiffness";
 
 JobRecord ReadRecord(const Statement& s) {
   JobRecord r;
@@ -228,6 +242,13 @@ class SqliteJobStore : public JobStore {
         "CREATE UNIQUE INDEX IF NOT EXISTS jobs_idempotency ON jobs(idempotency_key)"
         " WHERE idempotency_key != ''");
     Exec("CREATE INDEX IF NOT EXISTS jobs_state ON jobs(state, seq)");
+    AddListColumns();
+    // A covering index of the list: a page reads it alone, never a row's documents (a row is
+    // ~80 KB of task and result in overflow pages, which the columns after them sit behind).
+    Exec(
+        "CREATE INDEX IF NOT EXISTS jobs_list ON jobs(seq, id, state, attempts, created_ms,"
+        " started_ms, finished_ms, list_name, list_index, list_actuator, list_trajectory,"
+        " list_savings, list_stiffness)");
     Exec(
         "CREATE TABLE IF NOT EXISTS executions ("
         " seq INTEGER PRIMARY KEY AUTOINCREMENT,"
@@ -279,8 +300,9 @@ class SqliteJobStore : public JobStore {
     Exec("PRAGMA synchronous=FULL");
     try {
       Statement s(statements_,
-                  "INSERT INTO jobs (id, state, task, idempotency_key, created_ms)"
-                  " VALUES (?1, 'queued', ?2, ?3, ?4)");
+                  std::string("INSERT INTO jobs (id, state, task, idempotency_key, created_ms, ") +
+                      kTaskListNames + ") SELECT ?1, 'queued', ?2, ?3, ?4, " +
+                      TaskListColumns("?2"));
       s.Bind(1, r.id).Bind(2, task).Bind(3, key).Bind(4, r.created_ms).Step();
     } catch (...) {
       Exec("PRAGMA synchronous=NORMAL");
@@ -365,9 +387,10 @@ class SqliteJobStore : public JobStore {
       throw std::invalid_argument("job store: Finish takes succeeded or failed");
     }
     std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(statements_,
-                "UPDATE jobs SET state = ?2, result = ?3, error = ?4, finished_ms = ?5"
-                " WHERE id = ?1 AND state = 'running'");
+    Statement s(statements_, std::string("UPDATE jobs SET state = ?2, result = ?3, error = ?4,"
+                                         " finished_ms = ?5, (") +
+                                 kResultListNames + ") = (" + ResultListColumns("?3") +
+                                 ") WHERE id = ?1 AND state = 'running'");
     s.Bind(1, id).Bind(2, std::string(ToString(state))).Bind(3, result).Bind(4, error);
     s.Bind(5, NowMs()).Step();
     return sqlite3_changes(db_) > 0;
@@ -505,6 +528,32 @@ class SqliteJobStore : public JobStore {
   }
 
  private:
+  // The list's columns, added to (and filled in for) a store an older daemon made.
+  void AddListColumns() {
+    bool present = false;
+    {
+      Statement info(statements_,
+                     "SELECT 1 FROM pragma_table_info('jobs') WHERE name = 'list_name'");
+      present = info.Step();
+    }
+    if (present) return;
+    Exec("BEGIN IMMEDIATE");
+    try {
+      for (const char* column :
+           {"list_name TEXT", "list_index TEXT", "list_actuator TEXT", "list_trajectory TEXT",
+            "list_savings REAL", "list_stiffness TEXT"}) {
+        Exec((std::string("ALTER TABLE jobs ADD COLUMN ") + column).c_str());
+      }
+      Exec((std::string("UPDATE jobs SET (") + kTaskListNames + ", " + kResultListNames + ") = (" +
+            TaskListColumns("task") + ", " + ResultListColumns("result") + ")")
+               .c_str());
+      Exec("COMMIT");
+    } catch (...) {
+      Exec("ROLLBACK");
+      throw;
+    }
+  }
+
   void Exec(const char* sql) {
     char* message = nullptr;
     if (sqlite3_exec(db_, sql, nullptr, nullptr, &message) != SQLITE_OK) {

@@ -421,6 +421,7 @@ TEST_F(DaemonTest, FiftyJobsAtOnceOnTwoWorkersAllSucceedWithTheInProcessResults)
   for (const auto& name : examples) expected[name] = SolveInProcess(Example(name));
   std::vector<std::pair<std::string, std::string>> jobs[5];  // (id, example) per thread
   std::vector<std::thread> threads;
+  threads.reserve(5);
   for (int t = 0; t < 5; ++t) {
     threads.emplace_back([&, t] {
       auto c = Connect(url);

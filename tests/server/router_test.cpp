@@ -127,6 +127,7 @@ TEST_F(RouterTest, AFullQueueIs429WithRetryAfter) {
 TEST_F(RouterTest, ListIsNewestFirstAndPaged) {
   Router router(*store_, {});
   std::vector<std::string> ids;
+  ids.reserve(5);
   for (int i = 0; i < 5; ++i) {
     ids.push_back(json::parse(
         router.Route(Request("POST", "/v1/jobs", Example("table2_sea_j1.json"))).Body())["id"]);
@@ -139,6 +140,32 @@ TEST_F(RouterTest, ListIsNewestFirstAndPaged) {
       json::parse(router.Route(Request("GET", "/v1/jobs?limit=2&before=" + next)).Body());
   EXPECT_EQ(page2["jobs"][0]["id"], ids[2]);
   EXPECT_EQ(router.Route(Request("GET", "/v1/jobs?limit=zero")).status, 400);
+}
+
+// The list is written as text (issue 17): what it says must be what a JSON printer would.
+TEST_F(RouterTest, TheListIsTheJsonOfItsJobsWhateverTheirNames) {
+  Router router(*store_, {});
+  json task = json::parse(Example("table2_sea_j1.json"));
+  const std::string name = "arm \"B\"\\ 1\n\t\u00e9\x01";
+  task["name"] = name;
+  const HttpResponse posted = router.Route(Request("POST", "/v1/jobs", task.dump()));
+  ASSERT_EQ(posted.status, 202) << posted.Body();
+  const std::string id = json::parse(posted.Body())["id"];
+  store_->ClaimNext();
+  store_->Finish(id, JobState::kSucceeded, R"({"savings_vs_rigid": 0.125, "stiffness": [0.5, 2]})",
+                 "");
+  const HttpResponse got = router.Route(Request("GET", "/v1/jobs?limit=1"));
+  ASSERT_EQ(got.status, 200);
+  const json page = json::parse(got.Body());
+  EXPECT_EQ(got.Body(), page.dump());  // byte for byte what nlohmann prints
+  const json& job = page["jobs"][0];
+  EXPECT_EQ(job["name"], name);
+  EXPECT_EQ(job["id"], id);
+  EXPECT_EQ(job["status"], "succeeded");
+  EXPECT_EQ(job["savings_vs_rigid"], 0.125);
+  EXPECT_EQ(job["stiffness"], json::parse("[0.5, 2]"));
+  EXPECT_EQ(job["trajectory"], "fourier");
+  EXPECT_EQ(page["next"], id);
 }
 
 TEST_F(RouterTest, UnknownThingsAre404And405) {
