@@ -1,13 +1,30 @@
 // The fan-out of job events (job_events.hpp).
 #include "springtune/server/job_events.hpp"
 
+#include <algorithm>
+
 namespace springtune::server {
+namespace {
+
+// Bounds of what is kept for late subscribers: iterations a job, and running jobs.
+constexpr std::size_t kRetainedIterations = 4096;
+constexpr std::size_t kRetainedJobs = 256;
+
+bool StatusIs(const std::string& data, const char* status) {
+  return data.find(std::string("\"status\":\"") + status + '"') != std::string::npos;
+}
+
+}  // namespace
 
 std::shared_ptr<void> JobEvents::Subscribe(const std::string& job, Listener listener) {
   std::uint64_t key = 0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     key = next_key_++;
+    // Under the mutex: no iteration is heard twice or missed between the replay and the rest.
+    if (const auto kept = retained_.find(job); kept != retained_.end()) {
+      for (const std::string& data : kept->second) listener("progress", data);
+    }
     listeners_.emplace(job, std::make_pair(key, std::move(listener)));
   }
   // The handle owns nothing but the unsubscription; the hub outlives every session.
@@ -16,6 +33,7 @@ std::shared_ptr<void> JobEvents::Subscribe(const std::string& job, Listener list
 
 void JobEvents::Publish(const std::string& job, const std::string& event, const std::string& data) {
   std::lock_guard<std::mutex> lock(mutex_);
+  Retain(job, event, data);
   const auto [begin, end] = listeners_.equal_range(job);
   for (auto it = begin; it != end; ++it) it->second.second(event, data);
   if (event != "state") return;  // the list follows states, not every solver iteration
@@ -26,6 +44,27 @@ void JobEvents::Publish(const std::string& job, const std::string& event, const 
 std::size_t JobEvents::Subscribers() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return listeners_.size();
+}
+
+void JobEvents::Retain(const std::string& job, const std::string& event, const std::string& data) {
+  if (event == "progress") {
+    const auto kept = retained_.find(job);
+    if (kept == retained_.end()) return;  // not seen running here
+    kept->second.push_back(data);
+    if (kept->second.size() > kRetainedIterations) kept->second.pop_front();
+    return;
+  }
+  if (event != "state") return;
+  // A new attempt starts afresh; any other state ends what a late subscriber needs.
+  const auto erase = [this](const std::string& id) {
+    if (retained_.erase(id) == 0) return;
+    retained_order_.erase(std::find(retained_order_.begin(), retained_order_.end(), id));
+  };
+  erase(job);
+  if (!StatusIs(data, "running")) return;
+  if (retained_.size() >= kRetainedJobs) erase(retained_order_.front());
+  retained_[job];
+  retained_order_.push_back(job);
 }
 
 void JobEvents::Unsubscribe(const std::string& job, std::uint64_t key) {

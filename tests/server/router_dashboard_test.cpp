@@ -202,6 +202,26 @@ TEST_F(RouterDashboardTest, TheListCarriesEachJobsSummary) {
   EXPECT_FALSE(o.contains("started_ms"));
 }
 
+TEST(JobEventsTest, ALateSubscriberOfARunningJobHearsItsIterationsSoFarOnce) {
+  JobEvents events;
+  events.Publish("a", "progress", R"({"iteration":0})");  // not running yet: not kept
+  events.Publish("a", "state", R"({"id":"a","status":"running"})");
+  events.Publish("a", "progress", R"({"iteration":1})");
+  events.Publish("a", "progress", R"({"iteration":2})");
+  std::vector<std::string> heard;
+  auto late = events.Subscribe("a", [&](const std::string& event, const std::string& data) {
+    heard.push_back(event + " " + data);
+  });
+  events.Publish("a", "progress", R"({"iteration":3})");
+  EXPECT_EQ(heard,
+            (std::vector<std::string>{R"(progress {"iteration":1})", R"(progress {"iteration":2})",
+                                      R"(progress {"iteration":3})"}));
+  events.Publish("a", "state", R"({"id":"a","status":"succeeded"})");
+  std::size_t after = 0;
+  auto later = events.Subscribe("a", [&](const std::string&, const std::string&) { ++after; });
+  EXPECT_EQ(after, 0u);  // finished: nothing kept
+}
+
 TEST(JobEventsTest, TheAllJobsListenerHearsEveryJobsStatesButNotItsIterations) {
   JobEvents events;
   std::vector<std::string> all, one;

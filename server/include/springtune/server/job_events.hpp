@@ -1,10 +1,14 @@
 // The daemon's in-memory fan-out of job events to Server-Sent Events streams
 // (GET /v1/jobs/{id}/events): the worker pool publishes each state change and each solver
 // iteration; every open stream of that job receives it, in order. Nothing here is durable —
-// the store is — so a stream that opens late starts from the job's stored state.
+// the store is — so a stream that opens late starts from the job's stored state; but the
+// iterations of a job that is running are kept here (bounded), and a new subscriber of that job
+// hears them first (issue 17): a solve of a few ms may otherwise be half done between a
+// client's 202 and its stream's subscription, and the client would miss its first iterations.
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <map>
 #include <memory>
@@ -29,10 +33,15 @@ class JobEvents {
 
  private:
   void Unsubscribe(const std::string& job, std::uint64_t key);
+  // Keeps a running job's iterations for late subscribers (under the mutex).
+  void Retain(const std::string& job, const std::string& event, const std::string& data);
 
   mutable std::mutex mutex_;
   std::uint64_t next_key_ = 0;
   std::multimap<std::string, std::pair<std::uint64_t, Listener>> listeners_;
+  // The progress events of running jobs, oldest job first in `retained_order_`.
+  std::map<std::string, std::deque<std::string>> retained_;
+  std::deque<std::string> retained_order_;
 };
 
 }  // namespace springtune::server
