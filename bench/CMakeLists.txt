@@ -38,3 +38,17 @@ add_dependencies(bench_daemon springtuned springtune-worker)
 add_executable(bench_robot robot_bench.cpp)
 target_link_libraries(bench_robot PRIVATE springtune::proto)
 target_compile_definitions(bench_robot PRIVATE SPRINGTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The daemon's reads beside nginx (issue 17): springtuned and Debian's nginx (`nginx-light`,
+# looked for at SPRINGTUNE_NGINX when it runs) serving the same bytes, wrk as the load.
+set(SPRINGTUNE_NGINX /usr/sbin/nginx CACHE FILEPATH "nginx for bench_reads")
+add_executable(bench_reads reads_bench.cpp)
+target_link_libraries(bench_reads PRIVATE springtune::client nlohmann_json::nlohmann_json
+  Boost::headers Threads::Threads)
+target_include_directories(bench_reads PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
+target_compile_definitions(bench_reads PRIVATE
+  SPRINGTUNED="$<TARGET_FILE:springtuned>"
+  SPRINGTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SPRINGTUNE_WRK="${SPRINGTUNE_WRK}"
+  SPRINGTUNE_NGINX="${SPRINGTUNE_NGINX}")
+add_dependencies(bench_reads springtuned springtune-worker)
