@@ -225,6 +225,15 @@ int main(int argc, char** argv) {
     v[name] = value;
   }
 
+  // Signals are taken by sigwait in this thread only: block them before any thread starts
+  // (the async logger's own thread, next, would otherwise take a SIGTERM and die of it).
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  ::signal(SIGPIPE, SIG_IGN);  // a worker or peer gone is an error code, not a death
+
   // Logs go to stderr: stdout carries the bound address for whoever started the daemon. An
   // async logger: a request's line is queued, never written by the I/O thread (when the queue
   // is full the oldest line is dropped rather than the thread made to wait).
@@ -233,6 +242,14 @@ int main(int argc, char** argv) {
       "springtuned", std::make_shared<spdlog::sinks::stderr_color_sink_mt>(), spdlog::thread_pool(),
       spdlog::async_overflow_policy::overrun_oldest);
   spdlog::set_default_logger(logger);
+  // Destroyed last of main's locals: the queued lines are written out after every destructor
+  // that may still log (a driver session closing, the pool stopping) has run.
+  struct FlushLogAtExit {
+    FlushLogAtExit() = default;
+    FlushLogAtExit(const FlushLogAtExit&) = delete;
+    FlushLogAtExit& operator=(const FlushLogAtExit&) = delete;
+    ~FlushLogAtExit() { spdlog::shutdown(); }
+  } flush_log_at_exit;
   const auto level = spdlog::level::from_str(v["log-level"]);
   if (level == spdlog::level::off && v["log-level"] != "off") {
     Die("--log-level must be trace, debug, info, warn, error or off, not \"" + v["log-level"] +
@@ -293,14 +310,6 @@ int main(int argc, char** argv) {
   const int max_attempts = static_cast<int>(Integer(v, "max-attempts", 1, 100));
   const int io_threads = static_cast<int>(Integer(v, "io-threads", 1, 64));
   const double grace = Seconds(v, "grace");
-
-  // Signals are taken by sigwait in this thread only: block them before any thread starts.
-  sigset_t stop_signals;
-  sigemptyset(&stop_signals);
-  sigaddset(&stop_signals, SIGTERM);
-  sigaddset(&stop_signals, SIGINT);
-  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
-  ::signal(SIGPIPE, SIG_IGN);  // a worker or peer gone is an error code, not a death
 
   std::unique_ptr<JobStore> store;
   const std::string store_url = v["store"];
@@ -398,6 +407,5 @@ int main(int argc, char** argv) {
   pool.Stop(std::chrono::milliseconds(static_cast<long>(grace * 1000)));
   server.Stop();
   spdlog::info("stopped; {} job(s) queued for the next start", store->Count(JobState::kQueued));
-  spdlog::shutdown();  // the async logger's queue written out
   return 0;
 }
