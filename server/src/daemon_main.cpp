@@ -9,6 +9,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <spdlog/async.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -26,6 +27,7 @@
 #include <vector>
 
 #include "springtune/server/http_server.hpp"
+#include "springtune/server/job_document_cache.hpp"
 #include "springtune/server/job_events.hpp"
 #include "springtune/server/job_store.hpp"
 #include "springtune/server/metrics.hpp"
@@ -44,6 +46,7 @@ using springtune::server::DriverHub;
 using springtune::server::DriverHubOptions;
 using springtune::server::HttpServer;
 using springtune::server::HttpServerOptions;
+using springtune::server::JobDocumentCache;
 using springtune::server::JobEvents;
 using springtune::server::JobState;
 using springtune::server::JobStore;
@@ -80,6 +83,12 @@ std::vector<Flag> Flags() {
       {"workers", "N", std::to_string(cores), "solver processes (0: store and serve only)"},
       {"tokens", "FILE", "", "bearer tokens, `TOKEN ROLE[,ROLE...]` a line; none: open, loopback"},
       {"log-level", "LEVEL", "info", "trace, debug, info, warn, error or off"},
+      {"access-log", "EVERY", "1",
+       "log one request in EVERY at info level (1: all, 0: none); the log never blocks an I/O "
+       "thread"},
+      {"cache-mb", "MB", "64",
+       "memory for the encoded documents of finished jobs, served without a store read "
+       "(0: none)"},
       {"io-threads", "N", "2", "HTTP I/O threads (they never solve)"},
       {"max-body", "BYTES", "1048576", "largest request body; 413 beyond"},
       {"max-connections", "N", "1024", "open connections; 503 beyond"},
@@ -247,9 +256,32 @@ int main(int argc, char** argv) {
     v[name] = value;
   }
 
-  // Logs go to stderr: stdout carries the bound address for whoever started the daemon.
-  auto logger = spdlog::stderr_color_mt("springtuned");
+  // Signals are taken by sigwait in this thread only: block them before any thread starts
+  // (the async logger's own thread, next, would otherwise take a SIGTERM and die of it).
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  ::signal(SIGPIPE, SIG_IGN);  // a worker or peer gone is an error code, not a death
+  ::signal(SIGXFSZ, SIG_IGN);  // so is a file-size limit: the store reports the failed write
+
+  // Logs go to stderr: stdout carries the bound address for whoever started the daemon. An
+  // async logger: a request's line is queued, never written by the I/O thread (when the queue
+  // is full the oldest line is dropped rather than the thread made to wait).
+  spdlog::init_thread_pool(8192, 1);
+  auto logger = std::make_shared<spdlog::async_logger>(
+      "springtuned", std::make_shared<spdlog::sinks::stderr_color_sink_mt>(), spdlog::thread_pool(),
+      spdlog::async_overflow_policy::overrun_oldest);
   spdlog::set_default_logger(logger);
+  // Destroyed last of main's locals: the queued lines are written out after every destructor
+  // that may still log (a driver session closing, the pool stopping) has run.
+  struct FlushLogAtExit {
+    FlushLogAtExit() = default;
+    FlushLogAtExit(const FlushLogAtExit&) = delete;
+    FlushLogAtExit& operator=(const FlushLogAtExit&) = delete;
+    ~FlushLogAtExit() { spdlog::shutdown(); }
+  } flush_log_at_exit;
   const auto level = spdlog::level::from_str(v["log-level"]);
   if (level == spdlog::level::off && v["log-level"] != "off") {
     Die("--log-level must be trace, debug, info, warn, error or off, not \"" + v["log-level"] +
@@ -300,6 +332,8 @@ int main(int argc, char** argv) {
       static_cast<std::size_t>(Integer(v, "max-connections", 1, 1000000));
   http_options.read_timeout =
       std::chrono::milliseconds(static_cast<long>(Seconds(v, "read-timeout") * 1000));
+  http_options.access_log_every = static_cast<int>(Integer(v, "access-log", 0, 1000000));
+  const auto cache_bytes = static_cast<std::size_t>(Integer(v, "cache-mb", 0, 1L << 20)) << 20;
 
   WorkerPoolOptions pool_options;
   pool_options.workers = static_cast<int>(Integer(v, "workers", 0, 256));
@@ -308,15 +342,6 @@ int main(int argc, char** argv) {
   const int max_attempts = static_cast<int>(Integer(v, "max-attempts", 1, 100));
   const int io_threads = static_cast<int>(Integer(v, "io-threads", 1, 64));
   const double grace = Seconds(v, "grace");
-
-  // Signals are taken by sigwait in this thread only: block them before any thread starts.
-  sigset_t stop_signals;
-  sigemptyset(&stop_signals);
-  sigaddset(&stop_signals, SIGTERM);
-  sigaddset(&stop_signals, SIGINT);
-  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
-  ::signal(SIGPIPE, SIG_IGN);  // a worker or peer gone is an error code, not a death
-  ::signal(SIGXFSZ, SIG_IGN);  // so is a file-size limit: the store reports the failed write
 
   std::unique_ptr<JobStore> store;
   const std::string store_url = v["store"];
@@ -361,10 +386,16 @@ int main(int argc, char** argv) {
   const int aborted = store->AbortUnfinishedExecutions("the daemon restarted during the run");
   if (aborted > 0) spdlog::warn("{} execution(s) aborted: the daemon restarted", aborted);
 
+  // Another daemon on a shared store may dispatch a job's execution unheard: its cached
+  // document then lives a second at most.
+  JobDocumentCache cache(cache_bytes,
+                         shared ? std::chrono::milliseconds(1000) : std::chrono::milliseconds(0));
+  if (cache_bytes > 0) router_config.cache = &cache;
   JobEvents events;
   Metrics metrics;
   DriverHubOptions hub_options;
   hub_options.heartbeat_s = Seconds(v, "heartbeat");
+  hub_options.executions_changed = [&cache](const std::string& job) { cache.Invalidate(job); };
   DriverHub drivers(*store, hub_options);
   router_config.drivers = &drivers;
   WorkerPool pool(*store, events, metrics, pool_options);

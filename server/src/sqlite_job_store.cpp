@@ -1,8 +1,20 @@
 // The embedded SQLite job store (job_store.hpp). SQLite rather than a hand-written log: it is
-// a Debian package (libsqlite3-dev), crash-safe with WAL + synchronous=FULL, and queries like
-// "oldest queued" and "newest first, paged" come for free.
+// a Debian package (libsqlite3-dev), crash-safe in WAL mode, and queries like "oldest queued"
+// and "newest first, paged" come for free.
+//
+// Commit settings (issue 17): in WAL mode a commit is in the log file when it returns, so a
+// kill -9 of the daemon loses nothing whatever `synchronous` says; what synchronous=FULL adds
+// is an fsync per commit against a power cut. The submit, the one answer a client acts on
+// (202: "we have it"), keeps it; the daemon's own writes (claims, progress, outcomes) commit
+// with NORMAL, which syncs at checkpoints: a power cut may undo the last of them, and the
+// restart then requeues the job, as after a crash mid-solve.
+//
+// Reads (issue 17): one writing connection behind a mutex, and a read-only connection per
+// thread that reads (WAL lets readers and the writer go on at once), so that the HTTP threads'
+// GETs wait neither for each other nor for a commit.
 #include <sqlite3.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <mutex>
@@ -12,6 +24,7 @@
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
+#include <vector>
 
 #include "random_id.hpp"
 #include "springtune/server/job_store.hpp"
@@ -128,19 +141,33 @@ constexpr const char* kColumns =
     "id, state, task, progress, result, error, idempotency_key, attempts, created_ms, "
     "started_ms, finished_ms";
 
-// The list's columns: a few members read out of the stored documents (text the daemon wrote
-// after validation, but guarded by json_valid all the same: a list never fails on one row).
+// The list's members of a task and of a result document (text the daemon wrote after
+// validation, guarded by json_valid all the same: a list never fails on one row), as SQL over
+// the document `doc`. They are read out once, when the document is written, into columns of
+// their own (issue 17): reading them out of 50 stored results on every GET /v1/jobs parsed
+// megabytes of JSON a page (26 pages/s).
+std::string TaskListColumns(const std::string& doc) {
+  const std::string valid = "CASE WHEN json_valid(" + doc + ") THEN ";
+  return valid + "json_extract(" + doc + ", '$.name') END, " + valid + "json_extract(" + doc +
+         ", '$.index') END, " + valid + "json_extract(" + doc + ", '$.actuator.type') END," +
+         " CASE WHEN NOT json_valid(" + doc + ") THEN NULL" + " WHEN json_type(" + doc +
+         ", '$.trajectory.optimize') IS NOT NULL THEN 'optimize'" + " WHEN json_type(" + doc +
+         ", '$.trajectory.samples') IS NOT NULL THEN 'samples'" + " WHEN json_type(" + doc +
+         ", '$.trajectory.fourier') IS NOT NULL THEN 'fourier' END";
+}
+
+std::string ResultListColumns(const std::string& doc) {
+  const std::string valid = "CASE WHEN json_valid(" + doc + ") THEN ";
+  return valid + "json_extract(" + doc + ", '$.savings_vs_rigid') END, " + valid + "json_extract(" +
+         doc + ", '$.stiffness') END";
+}
+
+constexpr const char* kTaskListNames = "list_name, list_index, list_actuator, list_trajectory";
+constexpr const char* kResultListNames = "list_savings, list_stiffness";
+
 constexpr const char* kSummaryColumns =
-    "SELECT id, state, attempts, created_ms, started_ms, finished_ms,"
-    " CASE WHEN json_valid(task) THEN json_extract(task, '$.name') END,"
-    " CASE WHEN json_valid(task) THEN json_extract(task, '$.index') END,"
-    " CASE WHEN json_valid(task) THEN json_extract(task, '$.actuator.type') END,"
-    " CASE WHEN NOT json_valid(task) THEN NULL"
-    "   WHEN json_type(task, '$.trajectory.optimize') IS NOT NULL THEN 'optimize'"
-    "   WHEN json_type(task, '$.trajectory.samples') IS NOT NULL THEN 'samples'"
-    "   WHEN json_type(task, '$.trajectory.fourier') IS NOT NULL THEN 'fourier' END,"
-    " CASE WHEN json_valid(result) THEN json_extract(result, '$.savings_vs_rigid') END,"
-    " CASE WHEN json_valid(result) THEN json_extract(result, '$.stiffness') END";
+    "SELECT id, state, attempts, created_ms, started_ms, finished_ms, list_name, list_index,"
+    " list_actuator, list_trajectory, list_savings, list_stiffness";
 
 JobRecord ReadRecord(const Statement& s) {
   JobRecord r;
@@ -196,7 +223,7 @@ class SqliteJobStore : public JobStore {
     }
     sqlite3_busy_timeout(db_, 5000);
     Exec("PRAGMA journal_mode=WAL");
-    Exec("PRAGMA synchronous=FULL");
+    Exec("PRAGMA synchronous=NORMAL");
     Exec(
         "CREATE TABLE IF NOT EXISTS jobs ("
         " seq INTEGER PRIMARY KEY AUTOINCREMENT,"
@@ -215,6 +242,13 @@ class SqliteJobStore : public JobStore {
         "CREATE UNIQUE INDEX IF NOT EXISTS jobs_idempotency ON jobs(idempotency_key)"
         " WHERE idempotency_key != ''");
     Exec("CREATE INDEX IF NOT EXISTS jobs_state ON jobs(state, seq)");
+    AddListColumns();
+    // A covering index of the list: a page reads it alone, never a row's documents (a row is
+    // ~80 KB of task and result in overflow pages, which the columns after them sit behind).
+    Exec(
+        "CREATE INDEX IF NOT EXISTS jobs_list ON jobs(seq, id, state, attempts, created_ms,"
+        " started_ms, finished_ms, list_name, list_index, list_actuator, list_trajectory,"
+        " list_savings, list_stiffness)");
     Exec(
         "CREATE TABLE IF NOT EXISTS executions ("
         " seq INTEGER PRIMARY KEY AUTOINCREMENT,"
@@ -238,6 +272,7 @@ class SqliteJobStore : public JobStore {
   }
 
   ~SqliteJobStore() override {
+    readers_.clear();
     statements_.Clear();
     sqlite3_close(db_);
   }
@@ -261,10 +296,19 @@ class SqliteJobStore : public JobStore {
     r.progress = "{}";
     r.idempotency_key = key;
     r.created_ms = NowMs();
-    Statement s(statements_,
-                "INSERT INTO jobs (id, state, task, idempotency_key, created_ms)"
-                " VALUES (?1, 'queued', ?2, ?3, ?4)");
-    s.Bind(1, r.id).Bind(2, task).Bind(3, key).Bind(4, r.created_ms).Step();
+    // The one commit synced to the disk (the file header says why).
+    Exec("PRAGMA synchronous=FULL");
+    try {
+      Statement s(statements_,
+                  std::string("INSERT INTO jobs (id, state, task, idempotency_key, created_ms, ") +
+                      kTaskListNames + ") SELECT ?1, 'queued', ?2, ?3, ?4, " +
+                      TaskListColumns("?2"));
+      s.Bind(1, r.id).Bind(2, task).Bind(3, key).Bind(4, r.created_ms).Step();
+    } catch (...) {
+      Exec("PRAGMA synchronous=NORMAL");
+      throw;
+    }
+    Exec("PRAGMA synchronous=NORMAL");
     out.job = r;
     return out;
   }
@@ -280,20 +324,18 @@ class SqliteJobStore : public JobStore {
   }
 
   std::optional<JobRecord> Get(const std::string& id) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(statements_, (std::string("SELECT ") + kColumns + " FROM jobs WHERE id = ?1"));
+    Statement s(Reader(), (std::string("SELECT ") + kColumns + " FROM jobs WHERE id = ?1"));
     s.Bind(1, id);
     if (!s.Step()) return std::nullopt;
     return ReadRecord(s);
   }
 
   std::vector<JobSummary> List(int limit, const std::string& before) override {
-    std::lock_guard<std::mutex> lock(mutex_);
     std::vector<JobSummary> out;
     const std::string cut =
         before.empty() ? "" : " WHERE seq < (SELECT seq FROM jobs WHERE id = ?2)";
-    Statement s(statements_, (std::string(kSummaryColumns) + " FROM jobs" + cut +
-                              " ORDER BY seq DESC LIMIT ?1"));
+    Statement s(Reader(), (std::string(kSummaryColumns) + " FROM jobs" + cut +
+                           " ORDER BY seq DESC LIMIT ?1"));
     s.Bind(1, static_cast<std::int64_t>(limit));
     if (!before.empty()) s.Bind(2, before);
     while (s.Step()) {
@@ -355,9 +397,10 @@ class SqliteJobStore : public JobStore {
       throw std::invalid_argument("job store: Finish takes succeeded or failed");
     }
     std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(statements_,
-                "UPDATE jobs SET state = ?2, result = ?3, error = ?4, finished_ms = ?5"
-                " WHERE id = ?1 AND state = 'running'");
+    Statement s(statements_, std::string("UPDATE jobs SET state = ?2, result = ?3, error = ?4,"
+                                         " finished_ms = ?5, (") +
+                                 kResultListNames + ") = (" + ResultListColumns("?3") +
+                                 ") WHERE id = ?1 AND state = 'running'");
     s.Bind(1, id).Bind(2, std::string(ToString(state))).Bind(3, result).Bind(4, error);
     s.Bind(5, NowMs()).Step();
     return sqlite3_changes(db_) > 0;
@@ -421,8 +464,7 @@ class SqliteJobStore : public JobStore {
   }
 
   std::optional<ExecutionRecord> GetExecution(const std::string& id) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(statements_,
+    Statement s(Reader(),
                 (std::string("SELECT ") + kExecutionColumns + " FROM executions WHERE id = ?1"));
     s.Bind(1, id);
     if (!s.Step()) return std::nullopt;
@@ -430,9 +472,8 @@ class SqliteJobStore : public JobStore {
   }
 
   std::vector<ExecutionRecord> ExecutionsOf(const std::string& job) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(statements_, (std::string("SELECT ") + kExecutionColumns +
-                              " FROM executions WHERE job = ?1 ORDER BY seq"));
+    Statement s(Reader(), (std::string("SELECT ") + kExecutionColumns +
+                           " FROM executions WHERE job = ?1 ORDER BY seq"));
     s.Bind(1, job);
     std::vector<ExecutionRecord> out;
     while (s.Step()) out.push_back(ReadExecution(s));
@@ -473,8 +514,7 @@ class SqliteJobStore : public JobStore {
   }
 
   std::vector<std::string> Telemetry(const std::string& id) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(statements_, "SELECT batch FROM telemetry WHERE execution = ?1 ORDER BY seq");
+    Statement s(Reader(), "SELECT batch FROM telemetry WHERE execution = ?1 ORDER BY seq");
     s.Bind(1, id);
     std::vector<std::string> out;
     while (s.Step()) out.push_back(s.Text(0));
@@ -491,14 +531,39 @@ class SqliteJobStore : public JobStore {
   }
 
   int Count(JobState state) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    Statement s(statements_, "SELECT COUNT(*) FROM jobs WHERE state = ?1");
+    Statement s(Reader(), "SELECT COUNT(*) FROM jobs WHERE state = ?1");
     s.Bind(1, std::string(ToString(state)));
     s.Step();
     return static_cast<int>(s.Int(0));
   }
 
  private:
+  // The list's columns, added to (and filled in for) a store an older daemon made.
+  void AddListColumns() {
+    bool present = false;
+    {
+      Statement info(statements_,
+                     "SELECT 1 FROM pragma_table_info('jobs') WHERE name = 'list_name'");
+      present = info.Step();
+    }
+    if (present) return;
+    Exec("BEGIN IMMEDIATE");
+    try {
+      for (const char* column :
+           {"list_name TEXT", "list_index TEXT", "list_actuator TEXT", "list_trajectory TEXT",
+            "list_savings REAL", "list_stiffness TEXT"}) {
+        Exec((std::string("ALTER TABLE jobs ADD COLUMN ") + column).c_str());
+      }
+      Exec((std::string("UPDATE jobs SET (") + kTaskListNames + ", " + kResultListNames + ") = (" +
+            TaskListColumns("task") + ", " + ResultListColumns("result") + ")")
+               .c_str());
+      Exec("COMMIT");
+    } catch (...) {
+      Exec("ROLLBACK");
+      throw;
+    }
+  }
+
   void Exec(const char* sql) {
     char* message = nullptr;
     if (sqlite3_exec(db_, sql, nullptr, nullptr, &message) != SQLITE_OK) {
@@ -508,9 +573,51 @@ class SqliteJobStore : public JobStore {
     }
   }
 
-  std::mutex mutex_;
+  // A read-only connection and its statements, used by one thread only.
+  struct ReadConnection {
+    sqlite3* db = nullptr;
+    StatementCache statements{db};
+    ~ReadConnection() {
+      statements.Clear();
+      sqlite3_close(db);
+    }
+  };
+
+  // This thread's read connection to this store, opened on its first read. Found through a
+  // thread_local map keyed by the store's serial number (never reused, unlike its address);
+  // owned by the store, so that they close with it.
+  StatementCache& Reader() {
+    thread_local std::unordered_map<std::uint64_t, ReadConnection*> mine;
+    if (const auto it = mine.find(serial_); it != mine.end()) return it->second->statements;
+    auto reader = std::make_unique<ReadConnection>();
+    const char* file = sqlite3_db_filename(db_, "main");
+    if (sqlite3_open_v2(file, &reader->db, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX, nullptr) !=
+        SQLITE_OK) {
+      const std::string why = reader->db ? sqlite3_errmsg(reader->db) : "out of memory";
+      throw std::runtime_error(std::string("job store: cannot open a reader of ") + file + ": " +
+                               why);
+    }
+    sqlite3_busy_timeout(reader->db, 5000);
+    ReadConnection* raw = reader.get();
+    {
+      std::lock_guard<std::mutex> lock(readers_mutex_);
+      readers_.push_back(std::move(reader));
+    }
+    mine[serial_] = raw;
+    return raw->statements;
+  }
+
+  static std::uint64_t NextSerial() {
+    static std::atomic<std::uint64_t> serial{0};
+    return ++serial;
+  }
+
+  std::mutex mutex_;  // the writing connection's
   sqlite3* db_ = nullptr;
   StatementCache statements_{db_};
+  const std::uint64_t serial_ = NextSerial();
+  std::mutex readers_mutex_;  // taken once per thread, at its first read
+  std::vector<std::unique_ptr<ReadConnection>> readers_;
 };
 
 }  // namespace
