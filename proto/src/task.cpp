@@ -818,12 +818,13 @@ Task ParseDocument(const json& document) {
     }
     // A NUL was kept in the result but cut in the job list (SQLite's text functions stop at
     // it, PostgreSQL's jsonb refuses it): a name is free text for people, without controls.
-    for (const char c : task.name) {
-      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+    for (std::size_t i = 0; i < task.name.size(); ++i) {
+      const auto c = static_cast<unsigned char>(task.name[i]);
+      if (c < 0x20 || c == 0x7f) {
         Fail("invalid_value", "/name",
              "/name: expected free text without control characters (U+0000..U+001F, U+007F), "
              "got one at byte " +
-                 std::to_string(&c - task.name.data()));
+                 std::to_string(i));
       }
     }
   }

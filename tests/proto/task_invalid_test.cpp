@@ -548,6 +548,15 @@ TEST(InvalidTaskMessageTest, ParseErrorGivesTheByteOffset) {
   EXPECT_NE(parsed.error->message.find("at byte "), std::string::npos) << parsed.error->message;
 }
 
+TEST(InvalidTaskMessageTest, AControlCharacterInTheNameIsPlaced) {
+  json task = ContractTask();
+  task["name"] = "lab\nrun";
+  const ParsedTask parsed = ParseTask(task.dump());
+  ASSERT_TRUE(parsed.error);
+  EXPECT_NE(parsed.error->message.find("got one at byte 3"), std::string::npos)
+      << parsed.error->message;
+}
+
 TEST(InvalidTaskMessageTest, SaysWhatWasExpectedAndWhatCame) {
   json task = ContractTask();
   Link(task, 1)["mass"] = -0.25;

@@ -183,7 +183,9 @@ TEST_F(RouterTest, ListIsNewestFirstAndPaged) {
 TEST_F(RouterTest, TheListIsTheJsonOfItsJobsWhateverTheirNames) {
   Router router(*store_, {});
   json task = json::parse(Example("table2_sea_j1.json"));
-  const std::string name = "arm \"B\"\\ 1\n\t\u00e9\x01";
+  // Quotes, a backslash and non-ASCII text: what the printer escapes (control characters are
+  // refused in a name, issue 18).
+  const std::string name = "arm \"B\"\\ 1 \u00e9 \u6a5f";
   task["name"] = name;
   const HttpResponse posted = router.Route(Request("POST", "/v1/jobs", task.dump()));
   ASSERT_EQ(posted.status, 202) << posted.Body();
