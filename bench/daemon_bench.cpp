@@ -46,6 +46,7 @@
 #include <vector>
 
 #include "daemon_process.hpp"
+#include "process_cpu.hpp"
 #include "springtune/client/client.hpp"
 #include "wrk.hpp"
 
@@ -65,6 +66,7 @@ using springtune::testing::DaemonProcess;
 using springtune::testing::MakeTempDir;
 using Clock = std::chrono::steady_clock;
 using springtune::bench::PrintWrk;
+using springtune::bench::ProcessCpuSeconds;
 using springtune::bench::RunWrk;
 using springtune::bench::WrkRun;
 
@@ -138,21 +140,6 @@ long StatusKb(pid_t pid, const std::string& field) {
 }
 
 double KbToMb(long kb) { return static_cast<double>(kb) * 1024.0 / 1e6; }
-
-// User + system CPU seconds of a process so far (/proc/PID/stat); 0 when it cannot be read.
-double ProcessCpuSeconds(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const auto close_paren = text.rfind(')');
-  if (close_paren == std::string::npos) return 0.0;
-  std::istringstream fields(text.substr(close_paren + 2));
-  std::string field;
-  double ticks = 0.0;
-  for (int i = 3; i <= 15 && fields >> field; ++i) {
-    if (i >= 14) ticks += std::atof(field.c_str());  // utime, stime
-  }
-  return ticks / static_cast<double>(sysconf(_SC_CLK_TCK));
-}
 
 // The 1-minute load average: other work on the machine shows up in every figure here.
 std::string LoadAverage() {

@@ -42,6 +42,7 @@
 #include <vector>
 
 #include "daemon_process.hpp"
+#include "process_cpu.hpp"
 #include "springtune/client/client.hpp"
 #include "wrk.hpp"
 
@@ -60,6 +61,7 @@ namespace net = boost::asio;
 namespace client = springtune::client;
 namespace fs = std::filesystem;
 using nlohmann::json;
+using springtune::bench::ProcessCpuSeconds;
 using springtune::bench::RunWrk;
 using springtune::bench::WrkRun;
 using springtune::testing::DaemonProcess;
@@ -93,20 +95,6 @@ double Percentile(std::vector<double> v, double p) {
   const auto i = static_cast<std::size_t>(std::floor(x));
   const std::size_t k = std::min(i + 1, v.size() - 1);
   return v[i] + (x - static_cast<double>(i)) * (v[k] - v[i]);
-}
-
-double CpuSeconds(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const auto close_paren = text.rfind(')');
-  if (close_paren == std::string::npos) return 0.0;
-  std::istringstream fields(text.substr(close_paren + 2));
-  std::string field;
-  double ticks = 0.0;
-  for (int i = 3; i <= 15 && fields >> field; ++i) {
-    if (i >= 14) ticks += std::atof(field.c_str());  // utime, stime
-  }
-  return ticks / static_cast<double>(sysconf(_SC_CLK_TCK));
 }
 
 // "http://127.0.0.1:PORT" -> PORT.
@@ -319,9 +307,9 @@ int Run(const Options& options) {
               "ratio", "us/req ours");
   for (int round = 1; round <= options.rounds; ++round) {
     for (const Pair& p : pairs) {
-      const double cpu0 = CpuSeconds(daemon.pid());
+      const double cpu0 = ProcessCpuSeconds(daemon.pid());
       const WrkRun a = RunWrk(p.ours, options.seconds, p.wrk_options);
-      const double cpu = CpuSeconds(daemon.pid()) - cpu0;
+      const double cpu = ProcessCpuSeconds(daemon.pid()) - cpu0;
       Record(&ours[p.label], a, cpu);
       double b_rate = std::nan("");
       if (p.has_peer) {

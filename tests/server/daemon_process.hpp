@@ -30,6 +30,13 @@ inline std::string MakeTempDir(const std::string& tag) {
 }
 
 // True while the process runs; a zombie (dead, not yet reaped by whoever adopted it) is not.
+// How many times `what` occurs in `text` (a daemon's log lines, say).
+inline int CountOccurrences(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
 inline bool IsAlive(pid_t pid) {
   std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
   std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());

@@ -25,6 +25,7 @@ namespace beast = boost::beast;
 namespace http = beast::http;
 using tcp = net::ip::tcp;
 using nlohmann::json;
+using springtune::testing::CountOccurrences;
 using springtune::testing::DaemonProcess;
 using springtune::testing::MakeTempDir;
 using WebSocket = beast::websocket::stream<tcp::socket>;
@@ -76,11 +77,6 @@ class DriverConnectionTest : public ::testing::Test {
     std::vector<std::string> names;
     for (const auto& d : json::parse(res.body())) names.push_back(d["name"]);
     return names;
-  }
-  static int Count(const std::string& text, const std::string& what) {
-    int n = 0;
-    for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-    return n;
   }
 
   net::io_context io_;
@@ -137,8 +133,8 @@ TEST_F(DriverConnectionTest, ClientTextIsEscapedInTheLogAndMalformedMessagesAreR
   const std::string log = daemon_->Log();
   EXPECT_EQ(log.find("\n[info] job FAKE"), std::string::npos) << log;
   EXPECT_NE(log.find("sim 1.0\\x0a[info] job FAKE succeeded"), std::string::npos) << log;
-  EXPECT_LE(Count(log, "malformed message"), 10) << log;
-  EXPECT_GE(Count(log, "malformed message"), 1) << log;
+  EXPECT_LE(CountOccurrences(log, "malformed message"), 10) << log;
+  EXPECT_GE(CountOccurrences(log, "malformed message"), 1) << log;
 }
 
 }  // namespace

@@ -29,6 +29,7 @@ namespace {
 namespace net = boost::asio;
 namespace http = boost::beast::http;
 using tcp = net::ip::tcp;
+using springtune::testing::CountOccurrences;
 using springtune::testing::DaemonProcess;
 using springtune::testing::MakeTempDir;
 
@@ -96,11 +97,6 @@ class HttpLimitsTest : public ::testing::Test {
     ws->handshake("127.0.0.1", "/v1/drivers/connect");
     return ws;
   }
-  static int Count(const std::string& text, const std::string& what) {
-    int n = 0;
-    for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-    return n;
-  }
 
   net::io_context io_;
   std::string data_;
@@ -115,8 +111,8 @@ TEST_F(HttpLimitsTest, PipelinedRequestsAreAnsweredInOrder) {
   const std::string last = "GET /v1/jobs/none HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n";
   net::write(s, net::buffer(get + get + get + last));
   const std::string answer = ReadAll(s, std::chrono::seconds(5));
-  EXPECT_EQ(Count(answer, "HTTP/1.1 200 OK"), 3) << answer;
-  EXPECT_EQ(Count(answer, "HTTP/1.1 404"), 1);
+  EXPECT_EQ(CountOccurrences(answer, "HTTP/1.1 200 OK"), 3) << answer;
+  EXPECT_EQ(CountOccurrences(answer, "HTTP/1.1 404"), 1);
   EXPECT_GT(answer.rfind("HTTP/1.1 404"), answer.rfind("HTTP/1.1 200"));
 }
 
@@ -195,8 +191,8 @@ TEST_F(HttpLimitsTest, DescriptorExhaustionPausesTheAcceptLoopAndItRecovers) {
   const double cpu = CpuSeconds() - cpu0;
   EXPECT_LT(cpu, 0.3) << "the accept loop spins";
   const std::string log = daemon_->Log();
-  EXPECT_GE(Count(log, "accept: "), 1) << log.substr(0, 2000);
-  EXPECT_LE(Count(log, "accept: "), 10) << "not rate-limited";
+  EXPECT_GE(CountOccurrences(log, "accept: "), 1) << log.substr(0, 2000);
+  EXPECT_LE(CountOccurrences(log, "accept: "), 10) << "not rate-limited";
   idle.clear();  // the sessions close (read timeout or peer gone): descriptors free again
   std::string answer;
   for (int i = 0; i < 30 && answer.rfind("HTTP/1.1 200", 0) != 0; ++i) {
