@@ -121,7 +121,7 @@ void DriverSession::WriteNext() {
   ws_.async_write(net::buffer(outbox_.front()),
                   [self = shared_from_this()](beast::error_code ec, std::size_t) {
                     self->writing_ = false;
-                    self->outbox_.pop_front();
+                    self->outbox_.pop_front();  // Ended() keeps the message being written
                     if (ec) return self->Ended(ec.message());
                     self->WriteNext();
                   });
@@ -130,7 +130,10 @@ void DriverSession::WriteNext() {
 void DriverSession::Ended(const std::string& why) {
   if (ended_) return;
   ended_ = true;
-  outbox_.clear();
+  // The message being written stays until its write completes: the write reads from it, and
+  // its completion pops it (dropping it here freed it under the write, and popped an empty
+  // queue: a double free when a driver broke the protocol mid-write).
+  while (outbox_.size() > (writing_ ? 1U : 0U)) outbox_.pop_back();
   if (!name_.empty()) hub_.Unregister(name_, this, why);
   beast::error_code ignored;
   beast::get_lowest_layer(ws_).socket().close(ignored);

@@ -119,7 +119,7 @@ TEST_F(DriverConnectionTest, ClientTextIsEscapedInTheLogAndMalformedMessagesAreR
     ASSERT_EQ(json::parse(Receive(*ws))["type"], "welcome");
   }
   int sent = 0;
-  for (int i = 0; i < 40; ++i) {
+  for (int i = 0; i < 100; ++i) {
     try {  // the daemon closes each one: a reset now and then is no matter here
       auto ws = Connect();
       ws->text(true);
@@ -129,7 +129,10 @@ TEST_F(DriverConnectionTest, ClientTextIsEscapedInTheLogAndMalformedMessagesAreR
     } catch (const std::exception&) {
     }
   }
-  ASSERT_GE(sent, 20);
+  // All but the odd reset: a session dropped mid-write freed the message under the write and
+  // killed the daemon with a double free, after which every connect was refused.
+  ASSERT_GE(sent, 90);
+  ASSERT_TRUE(testing::IsAlive(daemon_->pid()));
   const std::string log = daemon_->Log();
   EXPECT_EQ(log.find("\n[info] job FAKE"), std::string::npos) << log;
   EXPECT_NE(log.find("sim 1.0\\x0a[info] job FAKE succeeded"), std::string::npos) << log;
