@@ -5,9 +5,9 @@
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
-#include <thread>
 #include <optional>
 #include <string>
+#include <thread>
 
 namespace springtune::server {
 namespace {
