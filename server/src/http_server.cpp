@@ -307,7 +307,8 @@ class Session : public std::enable_shared_from_this<Session> {
   template <typename Response>
   void Write(std::shared_ptr<Response> res, std::shared_ptr<const std::string> keep) {
     http::async_write(stream_, *res,
-                      [self = shared_from_this(), res, keep](beast::error_code ec, std::size_t) {
+                      [self = shared_from_this(), res, keep = std::move(keep)](beast::error_code ec,
+                                                                               std::size_t) {
                         if (ec) return self->Close();
                         if (!res->keep_alive()) return self->Drain();
                         self->ReadHeader();
