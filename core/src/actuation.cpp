@@ -60,15 +60,11 @@ template <typename L, typename Store>
   Series* f = ddq + n;
   for (int m0 = 0; m0 < M; m0 += kLanes) {
     for (int j = 0; j < n; ++j) {
-      q[j].c[0] = Gather<L>(kin.d[0], j, m0);
-      q[j].c[1] = Gather<L>(kin.d[1], j, m0);
-      q[j].c[2] = 0.5 * Gather<L>(kin.d[2], j, m0);
-      dq[j].c[0] = q[j].c[1];
-      dq[j].c[1] = Gather<L>(kin.d[2], j, m0);
-      dq[j].c[2] = 0.5 * Gather<L>(kin.d[3], j, m0);
-      ddq[j].c[0] = dq[j].c[1];
-      ddq[j].c[1] = Gather<L>(kin.d[3], j, m0);
-      ddq[j].c[2] = 0.5 * Gather<L>(kin.d[4], j, m0);
+      L d[5];  // q and its four derivatives at the block's samples, each read once
+      for (int r = 0; r < 5; ++r) d[r] = Gather<L>(kin.d[r], j, m0);
+      q[j].c = {d[0], d[1], 0.5 * d[2]};
+      dq[j].c = {d[1], d[2], 0.5 * d[3]};
+      ddq[j].c = {d[2], d[3], 0.5 * d[4]};
     }
     if (planar) {
       PlanarInverseDynamics(*model.planar, *planar, q, dq, ddq, f);
