@@ -76,18 +76,24 @@ std::size_t EncodedDocument::bytes() const {
   return (body ? body->size() : 0) + (gzip ? gzip->size() : 0) + etag.size() + gzip_etag.size();
 }
 
+bool EncodedDocument::compressible() const { return body && body->size() >= kMinGzipBytes; }
+
 EncodedDocument EncodeDocument(std::string body) {
   EncodedDocument doc;
   char tag[48];
   std::snprintf(tag, sizeof tag, "\"%016llx-%zx\"", static_cast<unsigned long long>(Fnv1a(body)),
                 body.size());
   doc.etag = tag;
-  if (body.size() >= kMinGzipBytes) {
-    doc.gzip = std::make_shared<const std::string>(Gzip(body));
-    doc.gzip_etag = doc.etag.substr(0, doc.etag.size() - 1) + "-gz\"";
-  }
   doc.body = std::make_shared<const std::string>(std::move(body));
   return doc;
+}
+
+EncodedDocument WithGzip(const EncodedDocument& doc) {
+  EncodedDocument out = doc;
+  if (!doc.compressible() || doc.gzip) return out;
+  out.gzip = std::make_shared<const std::string>(Gzip(*doc.body));
+  out.gzip_etag = doc.etag.substr(0, doc.etag.size() - 1) + "-gz\"";
+  return out;
 }
 
 bool AcceptsGzip(const std::string& accept_encoding) {

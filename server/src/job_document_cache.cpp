@@ -33,9 +33,14 @@ void JobDocumentCache::Put(const std::string& id, std::shared_ptr<const EncodedD
   const std::size_t size = doc->bytes() + id.size();
   std::lock_guard<std::mutex> lock(mutex_);
   if (epoch != epoch_ || size > max_bytes_) return;
-  if (const auto it = index_.find(id); it != index_.end()) EraseLocked(it->second);
+  // The same document again (its gzip form added): it keeps the age of what was read.
+  auto stored = std::chrono::steady_clock::now();
+  if (const auto it = index_.find(id); it != index_.end()) {
+    if (it->second->doc->etag == doc->etag) stored = it->second->stored;
+    EraseLocked(it->second);
+  }
   while (bytes_ + size > max_bytes_ && !lru_.empty()) EraseLocked(std::prev(lru_.end()));
-  lru_.push_front(Entry{id, std::move(doc), std::chrono::steady_clock::now()});
+  lru_.push_front(Entry{id, std::move(doc), stored});
   index_[id] = lru_.begin();
   bytes_ += size;
 }

@@ -227,14 +227,20 @@ Role RequiredRole(const std::string& method) {
 
 // The answer with an encoded document: gzip when the client takes it, 304 when its copy is the
 // one it names. Either way one of the document's buffers, shared, not copied.
+bool WantsGzip(const EncodedDocument& doc, const HttpRequest& request) {
+  if (!doc.compressible()) return false;
+  const auto accept = request.headers.find("accept-encoding");
+  return accept != request.headers.end() && AcceptsGzip(accept->second);
+}
+
+// `doc` must have its gzip form when WantsGzip.
 HttpResponse EncodedResponse(const EncodedDocument& doc, const HttpRequest& request) {
   HttpResponse r;
-  const auto accept = request.headers.find("accept-encoding");
-  const bool gzip = doc.gzip && accept != request.headers.end() && AcceptsGzip(accept->second);
+  const bool gzip = WantsGzip(doc, request);
   const std::string& etag = gzip ? doc.gzip_etag : doc.etag;
   r.headers.emplace_back("ETag", etag);
   r.headers.emplace_back("Cache-Control", "no-cache");
-  if (doc.gzip) r.headers.emplace_back("Vary", "Accept-Encoding");
+  if (doc.compressible()) r.headers.emplace_back("Vary", "Accept-Encoding");
   const auto match = request.headers.find("if-none-match");
   if (match != request.headers.end() && NoneMatchHits(match->second, etag)) {
     r.status = 304;
@@ -673,9 +679,13 @@ HttpResponse Router::SubmitJob(const HttpRequest& request) {
 
 HttpResponse Router::GetJob(const std::string& id, const HttpRequest& request) {
   JobDocumentCache* cache = config_.cache;
+  // Read before the cache and the store are: a document read before a later invalidation is
+  // refused by Put (it may be stale).
+  const std::uint64_t epoch = cache ? cache->epoch() : 0;
   std::shared_ptr<const EncodedDocument> doc = cache ? cache->Find(id) : nullptr;
+  bool cacheable = doc != nullptr;
+  bool changed = false;
   if (!doc) {
-    const std::uint64_t epoch = cache ? cache->epoch() : 0;
     const auto job = store_.Get(id);
     if (!job) return ErrorResponse(404, "not_found", "no job " + id);
     std::string body = JobDocumentText(*job);
@@ -693,8 +703,14 @@ HttpResponse Router::GetJob(const std::string& id, const HttpRequest& request) {
     }
     doc = std::make_shared<const EncodedDocument>(EncodeDocument(std::move(body)));
     // Only a final job's document stays as it is (until its executions change: the hub says).
-    if (cache && IsFinal(job->state)) cache->Put(id, doc, epoch);
+    cacheable = IsFinal(job->state);
+    changed = true;
   }
+  if (WantsGzip(*doc, request) && !doc->gzip) {
+    doc = std::make_shared<const EncodedDocument>(WithGzip(*doc));
+    changed = true;
+  }
+  if (cache && cacheable && changed) cache->Put(id, doc, epoch);
   return EncodedResponse(*doc, request);
 }
 

@@ -1,6 +1,7 @@
 // The encoded job documents (issue 17), through the pure router over a real SQLite store and a
 // real driver hub: a cached read is byte-equal to an uncached one; the ETag gives 304 on
-// If-None-Match; gzip (decoded here with zlib) gives the same document; HEAD gives GET's
+// If-None-Match; gzip (decoded here with zlib, and made only once a client asks for it) gives
+// the same document; HEAD gives GET's
 // header and no body; a cancel, a new execution and an execution's change of state are seen
 // by the next read; the cache keeps to its bytes.
 #include <gtest/gtest.h>
@@ -176,6 +177,26 @@ TEST_F(RouterCacheTest, GzipDecodesToTheSameDocument) {
   EXPECT_EQ(refused.Body(), plain.Body());
 }
 
+TEST_F(RouterCacheTest, GzipIsMadeOnceWhenFirstAskedFor) {
+  JobDocumentCache cache(1 << 20);
+  RouterConfig config;
+  config.cache = &cache;
+  Router router(*store_, config);
+  const HttpResponse plain = router.Route(Get("/v1/jobs/" + done_));
+  const std::size_t identity_bytes = cache.bytes();
+  EXPECT_FALSE(cache.Find(done_)->gzip);  // no client has asked for it yet
+  EXPECT_EQ(Header(plain, "Vary"), "Accept-Encoding");
+  const HttpResponse first = router.Route(Get("/v1/jobs/" + done_, {{"accept-encoding", "gzip"}}));
+  ASSERT_TRUE(cache.Find(done_)->gzip);
+  EXPECT_GT(cache.bytes(), identity_bytes);  // the cache charges for the gzip form too
+  EXPECT_EQ(cache.entries(), 1u);
+  const HttpResponse second = router.Route(Get("/v1/jobs/" + done_, {{"accept-encoding", "gzip"}}));
+  EXPECT_EQ(second.shared_body.get(), first.shared_body.get());  // made once, then shared
+  EXPECT_EQ(Gunzip(second.Body()), plain.Body());
+  // The identity bytes stay the very buffer they were.
+  EXPECT_EQ(router.Route(Get("/v1/jobs/" + done_)).shared_body.get(), plain.shared_body.get());
+}
+
 TEST_F(RouterCacheTest, HeadIsGetWithoutTheStreamAndWithTheSameHeaders) {
   JobDocumentCache cache(1 << 20);
   RouterConfig config;
@@ -245,7 +266,7 @@ TEST_F(RouterCacheTest, ANewExecutionAndItsChangesAreSeenByTheNextRead) {
 }
 
 TEST_F(RouterCacheTest, TheCacheKeepsToItsBytesAndRefusesAStaleDocument) {
-  const EncodedDocument doc = EncodeDocument(std::string(3000, 'x'));
+  const EncodedDocument doc = WithGzip(EncodeDocument(std::string(3000, 'x')));
   ASSERT_TRUE(doc.gzip);
   auto shared = std::make_shared<const EncodedDocument>(doc);
   const std::size_t one = doc.bytes() + 1;  // and the one-letter id
@@ -284,7 +305,8 @@ TEST(EncodedDocumentTest, AcceptEncodingAndIfNoneMatchAreReadAsTheRfcSays) {
   EXPECT_FALSE(NoneMatchHits("", "\"b\""));
   EXPECT_EQ(EncodeDocument("x").etag, EncodeDocument("x").etag);
   EXPECT_NE(EncodeDocument("x").etag, EncodeDocument("y").etag);
-  EXPECT_FALSE(EncodeDocument("x").gzip);
+  EXPECT_FALSE(EncodeDocument(std::string(3000, 'x')).gzip);  // made when asked for
+  EXPECT_FALSE(WithGzip(EncodeDocument("x")).gzip);           // too small to gain
 }
 
 }  // namespace

@@ -32,6 +32,7 @@ class JobDocumentCache {
   // The invalidation count, read before the store is: Put refuses a document read before an
   // invalidation that came after (it may be stale).
   std::uint64_t epoch() const;
+  // A document replacing one with the same ETag (its gzip form added) keeps the age of the old.
   void Put(const std::string& id, std::shared_ptr<const EncodedDocument> doc, std::uint64_t epoch);
   void Invalidate(const std::string& id);
 
