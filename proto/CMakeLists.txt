@@ -45,6 +45,7 @@ add_library(springtune_proto
   src/plausibility.cpp
   src/spring_choice.cpp
   src/result.cpp
+  src/list_fields.cpp
   src/solve.cpp
   src/urdf_robot.cpp
   src/task_file.cpp

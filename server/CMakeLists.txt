@@ -8,7 +8,7 @@ add_library(springtune_server_store src/sqlite_job_store.cpp src/postgres_job_st
 add_library(springtune::server_store ALIAS springtune_server_store)
 target_include_directories(springtune_server_store PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(springtune_server_store PUBLIC SQLite::SQLite3
+target_link_libraries(springtune_server_store PUBLIC SQLite::SQLite3 springtune::proto
   PRIVATE PkgConfig::LIBPQ Threads::Threads)
 
 # The pure router: HTTP request -> response over the store, no sockets (router.hpp), and the
@@ -29,6 +29,10 @@ add_library(springtune_server
   src/worker_pool.cpp
   src/worker_process.cpp
 )
+# The worker's line protocol, shared by the pool (reading) and the worker (writing).
+add_library(springtune_worker_protocol STATIC src/worker_protocol.cpp)
+target_link_libraries(springtune_worker_protocol PUBLIC springtune::proto)
+target_link_libraries(springtune_server PRIVATE springtune_worker_protocol)
 add_library(springtune::server ALIAS springtune_server)
 target_link_libraries(springtune_server PUBLIC springtune::server_router
   PRIVATE Boost::headers spdlog::spdlog Threads::Threads)
@@ -40,7 +44,8 @@ add_dependencies(springtuned springtune-worker)
 
 # The worker process: one solve at a time, JSON lines over stdin/stdout (worker_main.cpp).
 add_executable(springtune-worker src/worker_main.cpp)
-target_link_libraries(springtune-worker PRIVATE springtune::proto Threads::Threads)
+target_link_libraries(springtune-worker PRIVATE springtune::proto springtune_worker_protocol
+  Threads::Threads)
 install(TARGETS springtuned springtune-worker RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The dashboard (dashboard/README.md): assembled into build/server/dashboard, where springtuned

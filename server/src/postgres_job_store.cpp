@@ -238,7 +238,9 @@ class PostgresJobStore : public JobStore {
   PostgresJobStore(const PostgresJobStore&) = delete;
   PostgresJobStore& operator=(const PostgresJobStore&) = delete;
 
-  SubmitOutcome Submit(const std::string& task, const std::string& key) override {
+  // The list fields are read from the stored documents by List (jsonb), not kept as columns.
+  SubmitOutcome Submit(const std::string& task, const std::string& key,
+                       const proto::TaskListFields& /*list*/) override {
     std::lock_guard<std::mutex> lock(mutex_);
     SubmitOutcome out;
     const Rows made = db_.Exec(
@@ -344,7 +346,7 @@ class PostgresJobStore : public JobStore {
   }
 
   bool Finish(const std::string& id, JobState state, const std::string& result,
-              const std::string& error) override {
+              const std::string& error, const proto::ResultListFields& /*list*/) override {
     if (state != JobState::kSucceeded && state != JobState::kFailed) {
       throw std::invalid_argument("job store: Finish takes succeeded or failed");
     }

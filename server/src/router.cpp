@@ -660,7 +660,7 @@ HttpResponse Router::SubmitJob(const HttpRequest& request) {
       r.headers.emplace_back("Retry-After", std::to_string(config_.retry_after_s));
       return r;
     }
-    SubmitOutcome out = store_.Submit(request.body, idempotency);
+    SubmitOutcome out = store_.Submit(request.body, idempotency, proto::ListFieldsOf(*parsed.task));
     if (out.existed) {
       earlier = std::move(out.job);  // a concurrent submit with the key came first
     } else if (config_.hooks.submitted) {

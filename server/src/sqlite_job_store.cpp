@@ -112,6 +112,22 @@ class Statement {
     sqlite3_bind_int64(stmt_, i, v);
     return *this;
   }
+  // NULL when absent or empty: the list reads a missing member as NULL.
+  Statement& Bind(int i, const std::optional<double>& v) {
+    if (v) {
+      sqlite3_bind_double(stmt_, i, *v);
+    } else {
+      sqlite3_bind_null(stmt_, i);
+    }
+    return *this;
+  }
+  Statement& BindTextOrNull(int i, const std::string& v) {
+    if (v.empty()) {
+      sqlite3_bind_null(stmt_, i);
+      return *this;
+    }
+    return Bind(i, v);
+  }
   // True while a row is available.
   bool Step() {
     const int rc = sqlite3_step(stmt_);
@@ -141,11 +157,10 @@ constexpr const char* kColumns =
     "id, state, task, progress, result, error, idempotency_key, attempts, created_ms, "
     "started_ms, finished_ms";
 
-// The list's members of a task and of a result document (text the daemon wrote after
-// validation, guarded by json_valid all the same: a list never fails on one row), as SQL over
-// the document `doc`. They are read out once, when the document is written, into columns of
-// their own (issue 17): reading them out of 50 stored results on every GET /v1/jobs parsed
-// megabytes of JSON a page (26 pages/s).
+// The list's members of a task and of a result document as SQL over the stored document `doc`
+// (guarded by json_valid: an upgrade never fails on one row): only to fill in the list columns
+// of a store an older daemon made (AddListColumns). A running daemon is given them by proto
+// (list_fields.hpp) with every submit and finish, and stores them as they are.
 std::string TaskListColumns(const std::string& doc) {
   const std::string valid = "CASE WHEN json_valid(" + doc + ") THEN ";
   return valid + "json_extract(" + doc + ", '$.name') END, " + valid + "json_extract(" + doc +
@@ -277,7 +292,8 @@ class SqliteJobStore : public JobStore {
     sqlite3_close(db_);
   }
 
-  SubmitOutcome Submit(const std::string& task, const std::string& key) override {
+  SubmitOutcome Submit(const std::string& task, const std::string& key,
+                       const proto::TaskListFields& list) override {
     std::lock_guard<std::mutex> lock(mutex_);
     SubmitOutcome out;
     if (!key.empty()) {
@@ -301,9 +317,10 @@ class SqliteJobStore : public JobStore {
     try {
       Statement s(statements_,
                   std::string("INSERT INTO jobs (id, state, task, idempotency_key, created_ms, ") +
-                      kTaskListNames + ") SELECT ?1, 'queued', ?2, ?3, ?4, " +
-                      TaskListColumns("?2"));
-      s.Bind(1, r.id).Bind(2, task).Bind(3, key).Bind(4, r.created_ms).Step();
+                      kTaskListNames + ") VALUES (?1, 'queued', ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+      s.Bind(1, r.id).Bind(2, task).Bind(3, key).Bind(4, r.created_ms);
+      s.BindTextOrNull(5, list.name).BindTextOrNull(6, list.index);
+      s.BindTextOrNull(7, list.actuator).BindTextOrNull(8, list.trajectory).Step();
     } catch (...) {
       Exec("PRAGMA synchronous=NORMAL");
       throw;
@@ -392,17 +409,17 @@ class SqliteJobStore : public JobStore {
   }
 
   bool Finish(const std::string& id, JobState state, const std::string& result,
-              const std::string& error) override {
+              const std::string& error, const proto::ResultListFields& list) override {
     if (state != JobState::kSucceeded && state != JobState::kFailed) {
       throw std::invalid_argument("job store: Finish takes succeeded or failed");
     }
     std::lock_guard<std::mutex> lock(mutex_);
     Statement s(statements_, std::string("UPDATE jobs SET state = ?2, result = ?3, error = ?4,"
                                          " finished_ms = ?5, (") +
-                                 kResultListNames + ") = (" + ResultListColumns("?3") +
-                                 ") WHERE id = ?1 AND state = 'running'");
+                                 kResultListNames +
+                                 ") = (?6, ?7) WHERE id = ?1 AND state = 'running'");
     s.Bind(1, id).Bind(2, std::string(ToString(state))).Bind(3, result).Bind(4, error);
-    s.Bind(5, NowMs()).Step();
+    s.Bind(5, NowMs()).Bind(6, list.savings_vs_rigid).BindTextOrNull(7, list.stiffness).Step();
     return sqlite3_changes(db_) > 0;
   }
 

@@ -3,9 +3,11 @@
 //
 //   in   {"job": ID, "task": {...task document...}}     solve this (one at a time, in order)
 //        {"cancel": ID}                                  stop job ID if it is running
-//   out  {"job": ID, "event": "progress", "harmonics": H, "iteration": I,
-//         "objective": F, "infeasibility": V}          after every optimiser iteration
-//        {"job": ID, "event": "succeeded", "result": {...result document...}}
+//   out  {"job": ID, "event": "progress", "progress": {"harmonics": H, "iteration": I,
+//         "objective": F, "infeasibility": V}}        after every optimiser iteration
+//        {"job": ID, "event": "succeeded", "list": {...the result's list fields...},
+//         "result": {...result document...}}
+// (those two exactly as worker_protocol.hpp writes them: the daemon reads them as text)
 //        {"job": ID, "event": "failed", "error": {"code", "message", "path"}}
 //        {"job": ID, "event": "cancelled"}
 //
@@ -26,6 +28,7 @@
 #include "springtune/proto/error.hpp"
 #include "springtune/proto/solve.hpp"
 #include "springtune/proto/task.hpp"
+#include "worker_protocol.hpp"
 
 namespace {
 
@@ -34,12 +37,14 @@ using nlohmann::json;
 std::mutex out_mutex;
 std::FILE* protocol_out = nullptr;  // the real stdout; fd 1 itself goes to stderr (see main)
 
-void Emit(const json& line) {
-  const std::string text = line.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
+void Emit(std::string text) {
+  text += '\n';
   std::lock_guard<std::mutex> lock(out_mutex);
   std::fwrite(text.data(), 1, text.size(), protocol_out);
   std::fflush(protocol_out);
 }
+
+void Emit(const json& line) { Emit(line.dump(-1, ' ', false, json::error_handler_t::replace)); }
 
 struct Inbox {
   std::mutex mutex;
@@ -146,12 +151,10 @@ int main(int argc, char** argv) {
     }
     const auto outcome =
         springtune::proto::SolveTask(*parsed.task, [&](const springtune::IterationInfo& info) {
-          Emit({{"job", id},
-                {"event", "progress"},
-                {"harmonics", info.harmonics},
-                {"iteration", info.iteration},
-                {"objective", info.objective},
-                {"infeasibility", info.infeasibility}});
+          Emit(springtune::server::ProgressLine(id, {{"harmonics", info.harmonics},
+                                                     {"iteration", info.iteration},
+                                                     {"objective", info.objective},
+                                                     {"infeasibility", info.infeasibility}}));
           return !inbox.stop.load();
         });
     if (inbox.stop.load()) {
@@ -161,7 +164,7 @@ int main(int argc, char** argv) {
             {"event", "failed"},
             {"error", springtune::proto::ErrorDocument(*outcome.error)["error"]}});
     } else {
-      Emit({{"job", id}, {"event", "succeeded"}, {"result", *outcome.result}});
+      Emit(springtune::server::SucceededLine(id, *outcome.result));
     }
     std::lock_guard<std::mutex> lock(inbox.mutex);
     inbox.running.clear();

@@ -9,6 +9,8 @@
 #include <string>
 #include <thread>
 
+#include "worker_protocol.hpp"
+
 namespace springtune::server {
 namespace {
 
@@ -41,20 +43,6 @@ double JobLimitSeconds(const json& task, const WorkerPoolOptions& options) {
       optimize ? number_at(json::json_pointer("/trajectory/optimize/solver/time_limit"), 120.0)
                : number_at(json::json_pointer("/integration/time_limit"), 60.0);
   return std::min(options.job_timeout_s, own + options.time_limit_grace_s);
-}
-
-// The result of a worker's `succeeded` line for job `id`, as the text it is (issue 17): the
-// worker prints the line with sorted keys, {"event":"succeeded","job":ID,"result":RESULT}, so
-// RESULT is the line between that prefix and the last brace. Parsing a result of ~80 KB and
-// printing it again for the store was most of the daemon's CPU per job. Nothing when the line
-// has another shape (the caller then parses it).
-std::optional<std::string> SucceededResultText(const std::string& line, const std::string& id) {
-  const std::string prefix = R"({"event":"succeeded","job":")" + id + R"(","result":)";
-  if (line.size() <= prefix.size() + 1 || line.compare(0, prefix.size(), prefix) != 0 ||
-      line.back() != '}') {
-    return std::nullopt;
-  }
-  return line.substr(prefix.size(), line.size() - prefix.size() - 1);
 }
 
 }  // namespace
@@ -174,12 +162,12 @@ void WorkerPool::RunSlot(Slot& slot) {
 }
 
 bool WorkerPool::RecordOutcome(const std::string& id, JobState state, const std::string& result,
-                               const std::string& error) {
+                               const std::string& error, const proto::ResultListFields& list) {
   std::string failure;
   for (std::size_t attempt = 0; attempt <= options_.store_retry_delays.size(); ++attempt) {
     if (attempt > 0) std::this_thread::sleep_for(options_.store_retry_delays[attempt - 1]);
     try {
-      const bool recorded = store_.Finish(id, state, result, error);
+      const bool recorded = store_.Finish(id, state, result, error, list);
       store_health_.Succeeded();
       return recorded;  // false: no longer running (cancelled meanwhile), the outcome dropped
     } catch (const std::exception& e) {
@@ -210,7 +198,7 @@ void WorkerPool::RecordUnrecorded() {
   for (const auto& [id, document] : pending) {
     bool recorded = false;
     try {
-      recorded = store_.Finish(id, JobState::kFailed, "", document);
+      recorded = store_.Finish(id, JobState::kFailed, "", document, {});
       store_health_.Succeeded();
     } catch (const std::exception& e) {
       store_health_.Failed(e.what());
@@ -274,15 +262,13 @@ void WorkerPool::RunJob(Slot& slot, std::unique_ptr<WorkerProcess>& worker, cons
       return false;
     }
   };
-  auto finish = [&](JobState state, const std::string& result, const std::string& error) {
-    return RecordOutcome(id, state, result, error);
-  };
+
   auto store_progress = [&](const std::string& progress) {
     guarded("store progress", [&] { return store_.UpdateProgress(id, progress); });
   };
   auto fail = [&](const std::string& code, const std::string& message) {
     const json error = ErrorBody(code, message);
-    if (finish(JobState::kFailed, "", Dump({{"error", error}}))) {
+    if (RecordOutcome(id, JobState::kFailed, "", Dump({{"error", error}}), {})) {
       spdlog::warn("job {} failed: {}: {}", id, code, message);
       events_.Publish(id, "state", StateEvent(id, JobState::kFailed, error));
     }
@@ -315,10 +301,10 @@ void WorkerPool::RunJob(Slot& slot, std::unique_ptr<WorkerProcess>& worker, cons
   } else {
     done = false;
   }
-  auto succeed = [&](const std::string& result) {
+  auto succeed = [&](const SucceededText& outcome) {
     if (!latest_progress.empty()) store_progress(latest_progress);
     const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
-    if (finish(JobState::kSucceeded, result, "")) {
+    if (RecordOutcome(id, JobState::kSucceeded, outcome.result, "", outcome.list)) {
       metrics_.ObserveSolveSeconds(seconds);
       spdlog::info("job {} succeeded in {:.1f} ms", id, seconds * 1e3);
       events_.Publish(id, "state", StateEvent(id, JobState::kSucceeded));
@@ -329,11 +315,24 @@ void WorkerPool::RunJob(Slot& slot, std::unique_ptr<WorkerProcess>& worker, cons
     lines.clear();
     const auto status = worker->Read(50, &lines);
     for (const std::string& line : lines) {
-      if (const auto result = SucceededResultText(line, id)) {
-        succeed(*result);
+      if (const auto outcome = ReadSucceededLine(line, id)) {
+        succeed(*outcome);
         done = true;
         break;
       }
+      if (auto progress = ReadProgressLine(line, id)) {
+        latest_progress = std::move(*progress);
+        events_.Publish(id, "progress", latest_progress);
+        // Every iteration reaches the streams; the store (a durable write) gets it 4 times a
+        // second at most, since losing progress to a crash costs nothing.
+        if (Clock::now() - last_progress_store >= options_.progress_store_interval) {
+          store_progress(latest_progress);
+          last_progress_store = Clock::now();
+          latest_progress.clear();
+        }
+        continue;
+      }
+      // The other lines are rare (worker_main.cpp): read as documents.
       json msg = json::parse(line, nullptr, false);
       if (msg.is_discarded() || !msg.is_object() || !msg.contains("event")) {
         spdlog::warn("worker {}: unreadable line ignored", slot.index);
@@ -345,24 +344,9 @@ void WorkerPool::RunJob(Slot& slot, std::unique_ptr<WorkerProcess>& worker, cons
         continue;
       }
       if (msg.value("job", "") != id) continue;  // a late line of an earlier job
-      if (event == "progress") {
-        msg.erase("job");
-        msg.erase("event");
-        latest_progress = Dump(msg);
-        events_.Publish(id, "progress", latest_progress);
-        // Every iteration reaches the streams; the store (a durable write) gets it 4 times a
-        // second at most, since losing progress to a crash costs nothing.
-        if (Clock::now() - last_progress_store >= options_.progress_store_interval) {
-          store_progress(latest_progress);
-          last_progress_store = Clock::now();
-          latest_progress.clear();
-        }
-      } else if (event == "succeeded") {
-        succeed(Dump(msg["result"]));
-        done = true;
-      } else if (event == "failed") {
+      if (event == "failed") {
         const json error = msg.contains("error") ? msg["error"] : ErrorBody("solver_failed", "");
-        if (finish(JobState::kFailed, "", Dump({{"error", error}}))) {
+        if (RecordOutcome(id, JobState::kFailed, "", Dump({{"error", error}}), {})) {
           spdlog::info("job {} failed: {}", id, error.value("code", ""));
           events_.Publish(id, "state", StateEvent(id, JobState::kFailed, error));
         }

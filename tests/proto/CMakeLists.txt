@@ -5,7 +5,7 @@ springtune_add_test(proto_task_test
   LIBS springtune::proto)
 
 springtune_add_test(proto_result_test
-  SOURCES result_document_test.cpp solve_time_limit_test.cpp
+  SOURCES result_document_test.cpp solve_time_limit_test.cpp list_fields_test.cpp
   LIBS springtune::proto)
 
 springtune_add_test(proto_openapi_test

@@ -1,5 +1,7 @@
 springtune_add_test(server_store_test SOURCES job_store_test.cpp LIBS springtune::server_store)
-springtune_add_test(server_worker_test SOURCES worker_test.cpp LIBS springtune::proto)
+springtune_add_test(server_worker_test SOURCES worker_test.cpp
+  LIBS springtune::proto springtune_worker_protocol)
+target_include_directories(server_worker_test PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
 target_compile_definitions(server_worker_test PRIVATE
   SPRINGTUNE_WORKER="$<TARGET_FILE:springtune-worker>")
 add_dependencies(server_worker_test springtune-worker)

@@ -54,9 +54,10 @@ class DriverHubTest : public ::testing::Test {
     ASSERT_TRUE(parsed.ok());
     const auto solved = proto::SolveTask(*parsed.task, nullptr);
     ASSERT_TRUE(solved.result);
-    job_id_ = store_->Submit(text.str(), "").job.id;
+    job_id_ = store_->Submit(text.str(), "", {}).job.id;
     store_->ClaimNext();
-    store_->Finish(job_id_, JobState::kSucceeded, solved.result->dump(), "");
+    store_->Finish(job_id_, JobState::kSucceeded, solved.result->dump(), "",
+                   proto::ListFieldsOf(*solved.result));
     predicted_ = (*solved.result)["indices"];
   }
   void TearDown() override {

@@ -65,7 +65,7 @@ class JobStoreTest : public SqliteJobStoreTest, public ::testing::WithParamInter
 
 TEST_P(JobStoreTest, AJobGoesFromQueuedToSucceeded) {
   auto store = Open();
-  const SubmitOutcome s = store->Submit(R"({"index": "J2"})", "");
+  const SubmitOutcome s = store->Submit(R"({"index": "J2"})", "", {});
   EXPECT_FALSE(s.existed);
   EXPECT_EQ(s.job.id.size(), 32u);
   EXPECT_EQ(s.job.state, JobState::kQueued);
@@ -80,7 +80,7 @@ TEST_P(JobStoreTest, AJobGoesFromQueuedToSucceeded) {
   EXPECT_FALSE(store->ClaimNext());  // nothing else queued
 
   EXPECT_TRUE(store->UpdateProgress(s.job.id, R"({"iteration": 3})"));
-  EXPECT_TRUE(store->Finish(s.job.id, JobState::kSucceeded, R"({"stiffness": [0.2]})", ""));
+  EXPECT_TRUE(store->Finish(s.job.id, JobState::kSucceeded, R"({"stiffness": [0.2]})", "", {}));
   const auto done = store->Get(s.job.id);
   ASSERT_TRUE(done);
   EXPECT_EQ(done->state, JobState::kSucceeded);
@@ -90,42 +90,43 @@ TEST_P(JobStoreTest, AJobGoesFromQueuedToSucceeded) {
   EXPECT_GE(done->finished_ms, done->started_ms);
   // A final job takes no more progress, outcome or cancellation.
   EXPECT_FALSE(store->UpdateProgress(s.job.id, "{}"));
-  EXPECT_FALSE(store->Finish(s.job.id, JobState::kFailed, "", "{}"));
+  EXPECT_FALSE(store->Finish(s.job.id, JobState::kFailed, "", "{}", {}));
   EXPECT_FALSE(store->Cancel(s.job.id));
   EXPECT_FALSE(store->Get("no-such-job"));
 }
 
 TEST_P(JobStoreTest, CancelStopsQueuedAndRunningJobsAndDropsALateOutcome) {
   auto store = Open();
-  const std::string a = store->Submit("{}", "").job.id;
-  const std::string b = store->Submit("{}", "").job.id;
+  const std::string a = store->Submit("{}", "", {}).job.id;
+  const std::string b = store->Submit("{}", "", {}).job.id;
   EXPECT_TRUE(store->Cancel(b));  // queued
   const auto running = store->ClaimNext();
   ASSERT_TRUE(running);
   EXPECT_EQ(running->id, a);
-  EXPECT_FALSE(store->ClaimNext());                                // b was cancelled, not claimable
-  EXPECT_TRUE(store->Cancel(a));                                   // running
-  EXPECT_FALSE(store->Finish(a, JobState::kSucceeded, "{}", ""));  // the worker was too late
+  EXPECT_FALSE(store->ClaimNext());  // b was cancelled, not claimable
+  EXPECT_TRUE(store->Cancel(a));     // running
+  EXPECT_FALSE(store->Finish(a, JobState::kSucceeded, "{}", "", {}));  // the worker was too late
   EXPECT_EQ(store->Get(a)->state, JobState::kCancelled);
   EXPECT_EQ(store->Count(JobState::kCancelled), 2);
 }
 
 TEST_P(JobStoreTest, AnIdempotencyKeyReturnsTheSameJob) {
   auto store = Open();
-  const SubmitOutcome first = store->Submit(R"({"a": 1})", "key-1");
-  const SubmitOutcome again = store->Submit(R"({"a": 1})", "key-1");
+  const SubmitOutcome first = store->Submit(R"({"a": 1})", "key-1", {});
+  const SubmitOutcome again = store->Submit(R"({"a": 1})", "key-1", {});
   EXPECT_FALSE(first.existed);
   EXPECT_TRUE(again.existed);
   EXPECT_EQ(again.job.id, first.job.id);
-  EXPECT_NE(store->Submit(R"({"a": 1})", "key-2").job.id, first.job.id);
-  EXPECT_NE(store->Submit(R"({"a": 1})", "").job.id, store->Submit(R"({"a": 1})", "").job.id);
+  EXPECT_NE(store->Submit(R"({"a": 1})", "key-2", {}).job.id, first.job.id);
+  EXPECT_NE(store->Submit(R"({"a": 1})", "", {}).job.id,
+            store->Submit(R"({"a": 1})", "", {}).job.id);
   EXPECT_EQ(store->Count(JobState::kQueued), 4);
 }
 
 TEST_P(JobStoreTest, ClaimsAreFirstInFirstOutAndListsNewestFirstInPages) {
   auto store = Open();
   std::vector<std::string> ids;
-  for (int i = 0; i < 7; ++i) ids.push_back(store->Submit("{}", "").job.id);
+  for (int i = 0; i < 7; ++i) ids.push_back(store->Submit("{}", "", {}).job.id);
   EXPECT_EQ(store->ClaimNext()->id, ids[0]);
   EXPECT_EQ(store->ClaimNext()->id, ids[1]);
   const auto page1 = store->List(3, "");
@@ -144,12 +145,12 @@ TEST_F(SqliteJobStoreTest, AReopenedStoreKeepsEveryJobAndRequeuesTheInterruptedO
   std::string done, interrupted, queued, worn_out;
   {
     auto store = OpenSqliteJobStore(path_);
-    done = store->Submit("{}", "").job.id;
-    interrupted = store->Submit("{}", "").job.id;
-    worn_out = store->Submit("{}", "").job.id;
-    queued = store->Submit("{}", "").job.id;
+    done = store->Submit("{}", "", {}).job.id;
+    interrupted = store->Submit("{}", "", {}).job.id;
+    worn_out = store->Submit("{}", "", {}).job.id;
+    queued = store->Submit("{}", "", {}).job.id;
     store->ClaimNext();
-    store->Finish(done, JobState::kSucceeded, R"({"ok": true})", "");
+    store->Finish(done, JobState::kSucceeded, R"({"ok": true})", "", {});
     store->ClaimNext();  // interrupted: running when the daemon "dies"
     store->ClaimNext();  // worn_out: also running, with attempts to be raised below
     // The store object goes away without any shutdown: what was committed must persist.
@@ -188,7 +189,7 @@ TEST_P(JobStoreTest, ConcurrentSubmitsAndClaimsLoseNothingAndClaimEachJobOnce) {
   std::vector<std::thread> threads;
   for (int t = 0; t < kThreads; ++t) {
     threads.emplace_back([&] {
-      for (int i = 0; i < kEach; ++i) store->Submit("{}", "");
+      for (int i = 0; i < kEach; ++i) store->Submit("{}", "", {});
     });
   }
   for (auto& th : threads) th.join();
@@ -213,7 +214,7 @@ TEST_P(JobStoreTest, ConcurrentSubmitsAndClaimsLoseNothingAndClaimEachJobOnce) {
 
 TEST_P(JobStoreTest, ARequeuedJobRunsAgainWithoutCountingTheStoppedAttempt) {
   auto store = Open();
-  const std::string id = store->Submit("{}", "").job.id;
+  const std::string id = store->Submit("{}", "", {}).job.id;
   EXPECT_FALSE(store->Requeue(id));  // queued, not running
   ASSERT_TRUE(store->ClaimNext());
   ASSERT_TRUE(store->UpdateProgress(id, R"({"iteration": 3})"));
@@ -230,7 +231,7 @@ TEST_P(JobStoreTest, ExecutionsGoFromDispatchedToAFinalStateAndSurviveAReopen) {
   std::string done, running;
   {
     auto store = Open();
-    const std::string job = store->Submit("{}", "").job.id;
+    const std::string job = store->Submit("{}", "", {}).job.id;
     const ExecutionRecord e = store->CreateExecution(job, "arm-1", 5);
     EXPECT_EQ(e.state, ExecutionState::kDispatched);
     EXPECT_EQ(e.id.size(), 32u);
@@ -267,14 +268,17 @@ TEST_P(JobStoreTest, TheListReadsTheTaskAndResultMembersAndNeverFailsOnARow) {
       store
           ->Submit(R"({"name": "arm A", "index": "JT", "actuator": {"type": "pea"},)"
                    R"( "trajectory": {"optimize": {"harmonics": 3}}})",
-                   "")
+                   "", {"arm A", "JT", "pea", "optimize"})
           .job.id;
-  const std::string fourier =
-      store->Submit(R"({"index": "J2", "trajectory": {"fourier": {}}})", "").job.id;
-  const std::string broken = store->Submit("not json {", "").job.id;
+  const std::string fourier = store
+                                  ->Submit(R"({"index": "J2", "trajectory": {"fourier": {}}})", "",
+                                           {"", "J2", "", "fourier"})
+                                  .job.id;
+  const std::string broken = store->Submit("not json {", "", {}).job.id;
   ASSERT_EQ(store->ClaimNext()->id, optimize);
   ASSERT_TRUE(store->Finish(optimize, JobState::kSucceeded,
-                            R"({"savings_vs_rigid": 0.25, "stiffness": [0.5, 2]})", ""));
+                            R"({"savings_vs_rigid": 0.25, "stiffness": [0.5, 2]})", "",
+                            {0.25, "[0.5,2]"}));
   const auto list = store->List(10, "");
   ASSERT_EQ(list.size(), 3u);
   EXPECT_EQ(list[0].id, broken);

@@ -55,8 +55,8 @@ TEST_F(PostgresJobStoreTest, FourClaimersOnTwoStoresTakeEachOfTwoHundredJobsOnce
   auto a = Open();
   auto b = Open();
   for (int i = 0; i < 100; ++i) {
-    a->Submit("{}", "");
-    b->Submit("{}", "");
+    a->Submit("{}", "", {});
+    b->Submit("{}", "", {});
   }
   std::vector<std::vector<std::string>> claimed(4);
   std::vector<std::thread> threads;
@@ -65,7 +65,7 @@ TEST_F(PostgresJobStoreTest, FourClaimersOnTwoStoresTakeEachOfTwoHundredJobsOnce
       JobStore& store = t % 2 == 0 ? *a : *b;
       while (auto job = store.ClaimNext()) {
         claimed[t].push_back(job->id);
-        store.Finish(job->id, JobState::kSucceeded, R"({"by": )" + std::to_string(t) + "}", "");
+        store.Finish(job->id, JobState::kSucceeded, R"({"by": )" + std::to_string(t) + "}", "", {});
       }
     });
   }
@@ -94,18 +94,18 @@ TEST_F(PostgresJobStoreTest, FourClaimersOnTwoStoresTakeEachOfTwoHundredJobsOnce
 TEST_F(PostgresJobStoreTest, ALiveStoreKeepsItsLeaseAndOnlyItsOwnerMayFinish) {
   auto a = Open(600ms);
   auto b = Open(600ms);
-  const std::string id = a->Submit("{}", "").job.id;
+  const std::string id = a->Submit("{}", "", {}).job.id;
   ASSERT_EQ(a->ClaimNext()->id, id);
   std::this_thread::sleep_for(1500ms);  // 2.5 leases: renewed meanwhile
   EXPECT_FALSE(b->ClaimNext());
   EXPECT_EQ(b->RecoverInterrupted(3), 0);  // a live daemon's job is not "interrupted"
   EXPECT_FALSE(b->UpdateProgress(id, R"({"iteration": 1})"));
-  EXPECT_FALSE(b->Finish(id, JobState::kSucceeded, "{}", ""));
+  EXPECT_FALSE(b->Finish(id, JobState::kSucceeded, "{}", "", {}));
   EXPECT_FALSE(b->Requeue(id));
   EXPECT_TRUE(a->UpdateProgress(id, R"({"iteration": 2})"));
   EXPECT_TRUE(b->Cancel(id));  // any daemon may cancel
   EXPECT_EQ(a->Get(id)->state, JobState::kCancelled);
-  EXPECT_FALSE(a->Finish(id, JobState::kSucceeded, "{}", ""));
+  EXPECT_FALSE(a->Finish(id, JobState::kSucceeded, "{}", "", {}));
 }
 
 TEST_F(PostgresJobStoreTest, ADeadStoresLeaseLapsesIntoAnotherClaimThenFailsInterrupted) {
@@ -113,7 +113,7 @@ TEST_F(PostgresJobStoreTest, ADeadStoresLeaseLapsesIntoAnotherClaimThenFailsInte
   std::string id;
   {
     auto dead = Open(kLease, 2, "daemon-one");
-    id = dead->Submit("{}", "").job.id;
+    id = dead->Submit("{}", "", {}).job.id;
     ASSERT_EQ(dead->ClaimNext()->attempts, 1);
   }  // gone without finishing: as a kill -9 would leave it
   auto other = Open(kLease, 2);
@@ -125,7 +125,7 @@ TEST_F(PostgresJobStoreTest, ADeadStoresLeaseLapsesIntoAnotherClaimThenFailsInte
   {
     // The first owner, back from the dead (same identity), may not overwrite the new attempt.
     auto ghost = Open(kLease, 2, "daemon-one");
-    EXPECT_FALSE(ghost->Finish(id, JobState::kSucceeded, R"({"stale": true})", ""));
+    EXPECT_FALSE(ghost->Finish(id, JobState::kSucceeded, R"({"stale": true})", "", {}));
     EXPECT_FALSE(ghost->UpdateProgress(id, "{}"));
     EXPECT_FALSE(ghost->Requeue(id));
   }
@@ -142,8 +142,8 @@ TEST_F(PostgresJobStoreTest, ADeadStoresLeaseLapsesIntoAnotherClaimThenFailsInte
 
 TEST_F(PostgresJobStoreTest, RecoverInterruptedRequeuesOnlyExpiredLeases) {
   auto live = Open(600ms);
-  const std::string mine = live->Submit("{}", "").job.id;
-  const std::string orphan = live->Submit("{}", "").job.id;
+  const std::string mine = live->Submit("{}", "", {}).job.id;
+  const std::string orphan = live->Submit("{}", "", {}).job.id;
   ASSERT_EQ(live->ClaimNext()->id, mine);
   for (int round = 1; round <= 2; ++round) {
     {
@@ -164,13 +164,13 @@ TEST_F(PostgresJobStoreTest, RecoverInterruptedRequeuesOnlyExpiredLeases) {
     EXPECT_EQ(back.attempts, round);
   }
   EXPECT_NE(live->Get(orphan)->error.find("\"interrupted\""), std::string::npos);
-  EXPECT_TRUE(live->Finish(mine, JobState::kSucceeded, "{}", ""));
+  EXPECT_TRUE(live->Finish(mine, JobState::kSucceeded, "{}", "", {}));
 }
 
 TEST_F(PostgresJobStoreTest, ExecutionsOfALiveDaemonAreLeftAloneAndADeadOnesAborted) {
   auto a = Open(600ms);
   auto b = Open(600ms);
-  const std::string job = a->Submit("{}", "").job.id;
+  const std::string job = a->Submit("{}", "", {}).job.id;
   const std::string on_a = a->CreateExecution(job, "arm-a", 1).id;
   std::string on_dead;
   {
@@ -195,7 +195,8 @@ TEST_F(PostgresJobStoreTest, ConcurrentSubmitsWithOneIdempotencyKeyMakeOneJob) {
   std::vector<std::string> ids(8);
   std::vector<std::thread> threads;
   for (int t = 0; t < 8; ++t) {
-    threads.emplace_back([&, t] { ids[t] = (t % 2 ? *a : *b).Submit("{}", "same-key").job.id; });
+    threads.emplace_back(
+        [&, t] { ids[t] = (t % 2 ? *a : *b).Submit("{}", "same-key", {}).job.id; });
   }
   for (auto& th : threads) th.join();
   EXPECT_EQ(std::set<std::string>(ids.begin(), ids.end()).size(), 1u);

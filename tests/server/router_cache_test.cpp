@@ -88,9 +88,10 @@ class RouterCacheTest : public ::testing::Test {
     ASSERT_TRUE(parsed.ok());
     const auto solved = proto::SolveTask(*parsed.task, nullptr);
     ASSERT_TRUE(solved.result);
-    done_ = store_->Submit(task, "").job.id;
+    done_ = store_->Submit(task, "", {}).job.id;
     store_->ClaimNext();
-    store_->Finish(done_, JobState::kSucceeded, solved.result->dump(), "");
+    store_->Finish(done_, JobState::kSucceeded, solved.result->dump(), "",
+                   proto::ListFieldsOf(*solved.result));
   }
   void TearDown() override {
     store_.reset();
@@ -144,7 +145,7 @@ TEST_F(RouterCacheTest, TheETagGives304OnIfNoneMatch) {
             304);
   EXPECT_EQ(router.Route(Get("/v1/jobs/" + done_, {{"if-none-match", "\"other\""}})).status, 200);
   // A queued job has an ETag too, and a new one once it changed.
-  const std::string id = store_->Submit(Example("table2_sea_j1.json"), "").job.id;
+  const std::string id = store_->Submit(Example("table2_sea_j1.json"), "", {}).job.id;
   const std::string queued = Header(router.Route(Get("/v1/jobs/" + id)), "ETag");
   EXPECT_EQ(router.Route(Get("/v1/jobs/" + id, {{"if-none-match", queued}})).status, 304);
   store_->ClaimNext();
@@ -225,7 +226,7 @@ TEST_F(RouterCacheTest, ACancelIsSeenByTheNextRead) {
   RouterConfig config;
   config.cache = &cache;
   Router router(*store_, config);
-  const std::string id = store_->Submit(Example("table2_sea_j1.json"), "").job.id;
+  const std::string id = store_->Submit(Example("table2_sea_j1.json"), "", {}).job.id;
   EXPECT_EQ(json::parse(router.Route(Get("/v1/jobs/" + id)).Body())["status"], "queued");
   EXPECT_EQ(json::parse(router.Route(Get("/v1/jobs/" + id)).Body())["status"], "queued");
   ASSERT_EQ(router.Route(Get("/v1/jobs/" + id, {}, "DELETE")).status, 200);

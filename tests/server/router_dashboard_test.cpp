@@ -176,7 +176,8 @@ TEST_F(RouterDashboardTest, TheListCarriesEachJobsSummary) {
   const std::string pea = submit("pea_vertical.json");
   ASSERT_EQ(store_->ClaimNext()->id, fourier);
   store_->Finish(fourier, JobState::kSucceeded,
-                 R"({"stiffness": [0.157, null], "savings_vs_rigid": 0.54})", "");
+                 R"({"stiffness": [0.157, null], "savings_vs_rigid": 0.54})", "",
+                 {0.54, "[0.157,null]"});
 
   const json list = json::parse(router.Route(Request("GET", "/v1/jobs")).Body())["jobs"];
   ASSERT_EQ(list.size(), 3u);

@@ -71,10 +71,11 @@ TEST_F(RouterTest, AFinishedJobCarriesItsResultOrError) {
   const std::string b = json::parse(
       router.Route(Request("POST", "/v1/jobs", Example("table2_sea_j2.json"))).Body())["id"];
   store_->ClaimNext();
-  store_->Finish(a, JobState::kSucceeded, R"({"stiffness": [0.1, 0.2]})", "");
+  store_->Finish(a, JobState::kSucceeded, R"({"stiffness": [0.1, 0.2]})", "",
+                 {std::nullopt, "[0.1,0.2]"});
   store_->ClaimNext();
   store_->Finish(b, JobState::kFailed, "",
-                 R"({"error": {"code": "solver_failed", "message": "x"}})");
+                 R"({"error": {"code": "solver_failed", "message": "x"}})", {});
   const json ja = json::parse(router.Route(Request("GET", "/v1/jobs/" + a)).Body());
   EXPECT_EQ(ja["status"], "succeeded");
   EXPECT_EQ(ja["result"]["stiffness"][1], 0.2);
@@ -192,7 +193,7 @@ TEST_F(RouterTest, TheListIsTheJsonOfItsJobsWhateverTheirNames) {
   const std::string id = json::parse(posted.Body())["id"];
   store_->ClaimNext();
   store_->Finish(id, JobState::kSucceeded, R"({"savings_vs_rigid": 0.125, "stiffness": [0.5, 2]})",
-                 "");
+                 "", {0.125, "[0.5,2]"});
   const HttpResponse got = router.Route(Request("GET", "/v1/jobs?limit=1"));
   ASSERT_EQ(got.status, 200);
   const json page = json::parse(got.Body());
@@ -353,7 +354,7 @@ TEST_F(RouterTest, EventsOfAKnownJobBecomeAStreamAndTheSnapshotCarriesItsState) 
   EXPECT_EQ(json::parse(*router.StateEventOf(id))["status"], "queued");
   ASSERT_TRUE(store_->ClaimNext());
   store_->Finish(id, JobState::kFailed, "",
-                 R"({"error": {"code": "worker_crashed", "message": "killed"}})");
+                 R"({"error": {"code": "worker_crashed", "message": "killed"}})", {});
   const json failed = json::parse(*router.StateEventOf(id));
   EXPECT_EQ(failed["status"], "failed");
   EXPECT_EQ(failed["error"]["code"], "worker_crashed");

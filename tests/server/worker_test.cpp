@@ -1,5 +1,6 @@
 // springtune-worker, the real binary over pipes: results equal the in-process solve, invalid
-// tasks fail with their error, optimisations report progress and stop on cancel.
+// tasks fail with their error, optimisations report progress and stop on cancel; the progress
+// and succeeded lines read as text by the daemon (worker_protocol.hpp) carry what they must.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -14,6 +15,7 @@
 
 #include "springtune/proto/solve.hpp"
 #include "springtune/proto/task.hpp"
+#include "worker_protocol.hpp"
 
 namespace {
 
@@ -68,8 +70,11 @@ class Worker {
     int c;
     while ((c = fgetc(from_)) != EOF && c != '\n') line.push_back(static_cast<char>(c));
     if (line.empty()) ADD_FAILURE() << "the worker's line was empty (or it closed its output)";
+    last_line_ = line;
     return line.empty() ? json() : json::parse(line);
   }
+  // The text of the line Receive read last.
+  const std::string& last_line() const { return last_line_; }
   // The first line that is not a progress event of the job.
   json Final(int* progress = nullptr) {
     while (true) {
@@ -90,6 +95,7 @@ class Worker {
   pid_t pid_ = -1;
   FILE* to_ = nullptr;
   FILE* from_ = nullptr;
+  std::string last_line_;
 };
 
 // The result without its timings.
@@ -113,6 +119,15 @@ TEST(Worker, ResultsEqualTheInProcessSolve) {
     const auto local = springtune::proto::SolveTask(*parsed.task);
     ASSERT_TRUE(local.result);
     EXPECT_EQ(Stable(reply["result"]), Stable(*local.result)) << name;
+    // As the daemon reads it: the result's text, and its list fields beside it.
+    const auto text = springtune::server::ReadSucceededLine(worker.last_line(), name);
+    ASSERT_TRUE(text) << name;
+    EXPECT_EQ(json::parse(text->result), reply["result"]) << name;
+    const auto list = springtune::proto::ListFieldsOf(*local.result);
+    EXPECT_EQ(text->list.savings_vs_rigid, list.savings_vs_rigid) << name;
+    EXPECT_EQ(text->list.stiffness, list.stiffness) << name;
+    EXPECT_FALSE(text->list.stiffness.empty()) << name;
+    EXPECT_FALSE(springtune::server::ReadSucceededLine(worker.last_line(), "another job"));
   }
   EXPECT_EQ(worker.ExitStatus(), 0);
 }
@@ -149,6 +164,13 @@ TEST(Worker, AnOptimisationReportsProgressAndStopsOnCancel) {
   worker.Send({{"job", "long"}, {"task", Example("table3_torque_limited_optimize.json")}});
   const json first = worker.Receive();
   ASSERT_EQ(first.value("event", ""), "progress") << first.dump();
+  // As the daemon reads it: the object its event streams send.
+  const auto text = springtune::server::ReadProgressLine(worker.last_line(), "long");
+  ASSERT_TRUE(text) << worker.last_line();
+  const json reported = json::parse(*text);
+  for (const char* member : {"harmonics", "iteration", "objective", "infeasibility"}) {
+    EXPECT_TRUE(reported[member].is_number()) << member << " in " << *text;
+  }
   const auto asked = std::chrono::steady_clock::now();
   worker.Send({{"cancel", "long"}});
   const json reply = worker.Final();

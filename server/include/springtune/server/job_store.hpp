@@ -4,7 +4,8 @@
 // of one daemon and a shared PostgreSQL store of several (issue 7) are interchangeable; every
 // call that changes a job is durable when it returns, so the daemon may answer 202 right after
 // Submit and nothing it accepted is lost to a crash. Documents are kept as JSON text: the store
-// neither parses nor validates them (proto/ does, before Submit).
+// neither parses nor validates them (proto/ does, before Submit); what the job list shows of
+// them comes in beside them, read out by proto (list_fields.hpp).
 #pragma once
 
 #include <chrono>
@@ -13,6 +14,8 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "springtune/proto/list_fields.hpp"
 
 namespace springtune::server {
 
@@ -37,8 +40,8 @@ struct JobRecord {
 };
 
 // A line of the job list: the record's state and times, and the few members of its documents
-// that a list shows (the dashboard's, GET /v1/jobs). The store reads them out of the stored
-// JSON text itself (SQLite's json_extract), so that a page of 50 jobs does not carry 50 results.
+// that a list shows (the dashboard's, GET /v1/jobs): the list fields given to Submit and
+// Finish, so that a page of 50 jobs neither carries nor parses 50 results.
 struct JobSummary {
   std::string id;
   JobState state = JobState::kQueued;
@@ -84,7 +87,8 @@ class JobStore {
 
   // Stores a new queued job, or returns the job an earlier Submit stored with the same
   // non-empty idempotency key.
-  virtual SubmitOutcome Submit(const std::string& task, const std::string& idempotency_key) = 0;
+  virtual SubmitOutcome Submit(const std::string& task, const std::string& idempotency_key,
+                               const proto::TaskListFields& list) = 0;
   virtual std::optional<JobRecord> Get(const std::string& id) = 0;
   // The job an earlier Submit stored with this non-empty idempotency key, if any.
   virtual std::optional<JobRecord> FindByIdempotencyKey(const std::string& key) = 0;
@@ -93,10 +97,10 @@ class JobStore {
   // The oldest queued job, now running with one more attempt; nothing when the queue is empty.
   virtual std::optional<JobRecord> ClaimNext() = 0;
   virtual bool UpdateProgress(const std::string& id, const std::string& progress) = 0;
-  // running → succeeded (result) or failed (error). False when the job is not running (for
-  // example cancelled meanwhile): the outcome is then dropped.
+  // running → succeeded (result, and its list fields) or failed (error; `list` empty). False
+  // when the job is not running (for example cancelled meanwhile): the outcome is then dropped.
   virtual bool Finish(const std::string& id, JobState state, const std::string& result,
-                      const std::string& error) = 0;
+                      const std::string& error, const proto::ResultListFields& list) = 0;
   // queued or running → cancelled; false when the job is unknown or already final.
   virtual bool Cancel(const std::string& id) = 0;
   // running → queued, the attempt not counted: for a solve the daemon itself stopped (SIGTERM

@@ -89,7 +89,7 @@ class WorkerPool {
   // Records a job's outcome, retrying; then its failure `store_failed`; then leaves that to
   // RecordUnrecorded. True when the store took the outcome itself.
   bool RecordOutcome(const std::string& id, JobState state, const std::string& result,
-                     const std::string& error);
+                     const std::string& error, const proto::ResultListFields& list);
   // Another try for each failure RecordOutcome could not record (the store refused writes).
   void RecordUnrecorded();
 
