@@ -16,14 +16,24 @@
 //       turns (3 rounds each, the median counts), with their own and their workers' CPU per job.
 //   (d) the daemon's VmRSS (/proc/PID/status) idle after start and after 250, 500 and 1,000
 //       finished stiffness-only jobs (submitted in batches of 50, each waited for).
+//   (e) issue 17: 1,000 watchers of GET /v1/events (one epoll thread, sse_watchers.hpp) held
+//       for 60 s while a stiffness-only job is submitted every second: each watcher must see
+//       every job go queued, running, succeeded; the daemon's VmRSS growth while they are held
+//       (<= 20 MB) and its descriptors after they close (none left behind).
+//   (f) issue 17: a 10-minute soak, wrk -t2 -c64 with a script mixing GETs of two finished
+//       jobs, of the list and of /healthz with a submit every 500th request: no answer other
+//       than 2xx/3xx and no socket error, VmRSS sampled every 30 s flat within 5 % (the mean of
+//       the last fifth against the second fifth; the first is the warm-up).
 // Targets on the 2-core VM: >= 20,000 requests/s; median overhead < 5 ms; 2 workers >= 1.8x of
 // 1; < 50 MB resident and flat (growth below 5 KB per job, where a result kept in memory would
 // be ~75 KB). wrk and the client share the machine with the daemon, so (a) and (b) measure the
 // pair; that is the configuration of the issue. Anything else running shows in every figure:
 // the summary prints the load average as each part started.
 //
-// Usage: bench_daemon [--quick] [--only a,b,c,d] [--keep]
-//   --quick  fewer jobs (50 in b, one round of 10 in c, checkpoints 50/100/200 in d), 3 s of wrk
+// Usage: bench_daemon [--quick] [--only a,b,c,d,e,f] [--keep]
+//   (default: a to d, under a minute; e takes ~70 s and f 10 minutes: ask for them)
+//   --quick  fewer jobs (50 in b, one round of 10 in c, checkpoints 50/100/200 in d), 3 s of wrk,
+//            200 watchers for 10 s in e, 30 s of soak in f
 //   --keep   keep each part's data folder (store and springtuned.log) and print where it is
 // The exit status is 0 when every selected part ran, MISS or not: a benchmark reports, it does
 // not judge. It is 1 when a part could not run (the summary says why), 2 on a bad argument.
@@ -36,6 +46,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -48,6 +59,7 @@
 #include "daemon_process.hpp"
 #include "process_cpu.hpp"
 #include "springtune/client/client.hpp"
+#include "sse_watchers.hpp"
 #include "wrk.hpp"
 
 #ifndef SPRINGTUNE_SOURCE_DIR
@@ -456,9 +468,198 @@ void PartD(const Options& options, std::vector<Figure>* figures) {
                       per_job_kb < 5.0 ? "PASS" : "MISS"});
 }
 
+// --- (e) 1,000 event-stream watchers -------------------------------------------------------
+
+// What each descriptor of a process is (/proc/PID/fd: "socket:[N]", a path, ...).
+std::map<std::string, std::string> Descriptors(pid_t pid) {
+  std::map<std::string, std::string> out;
+  std::error_code error;
+  for (fs::directory_iterator it("/proc/" + std::to_string(pid) + "/fd", error), end;
+       !error && it != end; it.increment(error)) {
+    std::error_code unreadable;
+    out[it->path().filename()] = fs::read_symlink(it->path(), unreadable).string();
+  }
+  return out;
+}
+
+long OpenDescriptors(pid_t pid) { return static_cast<long>(Descriptors(pid).size()); }
+
+int PortOf(const std::string& url) { return std::atoi(url.substr(url.rfind(':') + 1).c_str()); }
+
+// Whether the `state` events a watcher got hold job `id` going queued, running, succeeded.
+bool SawEveryChange(const std::vector<std::string>& states, const std::string& id) {
+  const char* expected[] = {"queued", "running", "succeeded"};
+  std::size_t next = 0;
+  for (const std::string& data : states) {
+    const json state = json::parse(data, nullptr, false);
+    if (!state.is_object() || state.value("id", "") != id) continue;
+    if (next < 3 && state.value("status", "") == expected[next]) ++next;
+  }
+  return next == 3;
+}
+
+void PartE(const Options& options, std::vector<Figure>* figures) {
+  const int count = options.quick ? 200 : 1000;
+  const int seconds = options.quick ? 10 : 60;
+  std::printf(
+      "\n(e) %d watchers of GET /v1/events held for %d s while a stiffness-only job is submitted "
+      "every second; springtuned --max-connections 1200 --log-level warn\n",
+      count, seconds);
+  Daemon daemon("e", {"--max-connections", "1200", "--log-level", "warn"}, options.keep);
+  const std::string task = Example("table2_sea_j2.json");
+  // A warm-up, so that "before" counts what the daemon keeps anyway: its store's read
+  // connection per thread (opened at a thread's first read) among them.
+  RunBatch(daemon.client(), task, 4);
+  if (!daemon.client().List()) throw BenchError("GET /v1/jobs failed");
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  const long rss_before = daemon.RssKb();
+  const auto descriptors_before = Descriptors(daemon.pid());
+  const long fds_before = static_cast<long>(descriptors_before.size());
+  springtune::bench::SseWatchers watchers(PortOf(daemon.url()), "/v1/events", count);
+  const auto connect_deadline = Clock::now() + std::chrono::seconds(30);
+  while (watchers.Ready() + watchers.Ended() < count && Clock::now() < connect_deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  if (watchers.Ready() < count) {
+    throw BenchError(std::to_string(watchers.Ready()) + " of " + std::to_string(count) +
+                     " watchers got their stream (" + std::to_string(watchers.Ended()) +
+                     " refused or ended)");
+  }
+  const long fds_held = OpenDescriptors(daemon.pid());
+  std::vector<std::string> ids;
+  long rss_peak = daemon.RssKb();
+  const auto start = Clock::now();
+  for (int s = 0; s < seconds; ++s) {
+    ids.push_back(SubmitOrThrow(daemon.client(), task));
+    std::this_thread::sleep_until(start + std::chrono::seconds(s + 1));
+    rss_peak = std::max(rss_peak, daemon.RssKb());
+  }
+  WaitFinal(daemon.client(), ids.back());
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the last events' way out
+  int complete = 0;
+  for (int i = 0; i < count; ++i) {
+    const std::vector<std::string> states = watchers.States(i);
+    bool all = true;
+    for (const std::string& id : ids) all = all && SawEveryChange(states, id);
+    complete += all ? 1 : 0;
+  }
+  const int ended = watchers.Ended();
+  watchers.Close();
+  long fds_after = -1;
+  const auto release_deadline = Clock::now() + std::chrono::seconds(5);
+  do {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    fds_after = OpenDescriptors(daemon.pid());
+  } while (fds_after > fds_before && Clock::now() < release_deadline);
+  const long rss_after = daemon.RssKb();
+  const double growth = KbToMb(rss_peak - rss_before);
+  std::printf(
+      "jobs submitted %zu; watchers with every change of every job %d of %d; streams "
+      "ended early %d\n",
+      ids.size(), complete, count, ended);
+  std::printf("VmRSS MB: before %.1f, peak while held %.1f (+%.1f), after close %.1f\n",
+              KbToMb(rss_before), KbToMb(rss_peak), growth, KbToMb(rss_after));
+  std::printf("descriptors: before %ld, while held %ld, after close %ld\n", fds_before, fds_held,
+              fds_after);
+  for (const auto& [fd, what] : Descriptors(daemon.pid())) {
+    if (descriptors_before.count(fd) == 0)
+      std::printf("  new since before: %s -> %s\n", fd.c_str(), what.c_str());
+  }
+  figures->push_back({'e', "watchers with every change", std::to_string(complete),
+                      std::to_string(count), complete == count ? "PASS" : "MISS"});
+  figures->push_back({'e', "VmRSS growth MB while held", Format("%.1f", growth), "<= 20",
+                      growth <= 20.0 ? "PASS" : "MISS"});
+  figures->push_back({'e', "descriptors left after close", std::to_string(fds_after - fds_before),
+                      "0", fds_after <= fds_before ? "PASS" : "MISS"});
+}
+
+// --- (f) soak: mixed reads and submits -----------------------------------------------------
+
+// A wrk script: GETs of two finished jobs, the list and /healthz in turn, and every 500th
+// request of each wrk thread a submit of `task`.
+std::string SoakScript(const std::string& a, const std::string& b, const std::string& task) {
+  return "local paths = {\"/v1/jobs/" + a + "\", \"/v1/jobs\", \"/healthz\", \"/v1/jobs/" + b +
+         "\"}\n"
+         "local body = [==[" +
+         task +
+         "]==]\n"
+         "local n = 0\n"
+         "request = function()\n"
+         "  n = n + 1\n"
+         "  if n % 500 == 0 then\n"
+         "    return wrk.format(\"POST\", \"/v1/jobs\", {[\"Content-Type\"] = "
+         "\"application/json\"}, body)\n"
+         "  end\n"
+         "  return wrk.format(\"GET\", paths[n % #paths + 1])\n"
+         "end\n";
+}
+
+void PartF(const Options& options, std::vector<Figure>* figures) {
+  if (access(SPRINGTUNE_WRK, X_OK) != 0)
+    throw BenchError(std::string(SPRINGTUNE_WRK) + " is missing");
+  const int seconds = options.quick ? 30 : 600;
+  const int every = options.quick ? 5 : 30;
+  std::printf(
+      "\n(f) soak: wrk -t2 -c64 for %d s of GET /v1/jobs/{id} (two finished jobs), GET /v1/jobs, "
+      "GET /healthz and, every 500th request, POST /v1/jobs; springtuned default workers, "
+      "--log-level warn; VmRSS every %d s\n",
+      seconds, every);
+  Daemon daemon("f", {"--log-level", "warn"}, options.keep);
+  const std::string task = Example("table2_sea_j2.json");
+  std::vector<std::string> finished;
+  RunBatch(daemon.client(), task, 2, &finished);
+  const std::string script_path = MakeTempDir("bench-f-script") + "/soak.lua";
+  {
+    std::ofstream script(script_path);
+    script << SoakScript(finished[0], finished[1], task);
+  }
+  std::vector<std::pair<int, long>> rss;  // (second, kB)
+  WrkRun run;
+  std::string failure;
+  std::thread load([&] {
+    try {
+      run = RunWrk(daemon.url(), seconds, "-s " + script_path);
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+  });
+  const auto start = Clock::now();
+  for (int s = every; s <= seconds; s += every) {
+    std::this_thread::sleep_until(start + std::chrono::seconds(s));
+    rss.push_back({s, daemon.RssKb()});
+    std::printf("  %4d s  VmRSS %.1f MB\n", s, KbToMb(rss.back().second));
+    std::fflush(stdout);
+  }
+  load.join();
+  fs::remove_all(fs::path(script_path).parent_path());
+  if (!failure.empty()) throw BenchError(failure);
+  PrintWrk("mixed", run);
+  // Flat: the mean of the last fifth against the mean of the second fifth (the first is the
+  // warm-up: caches and the store's pages filling).
+  auto mean_of = [&](std::size_t from, std::size_t to) {
+    double sum = 0;
+    for (std::size_t i = from; i < to; ++i) sum += static_cast<double>(rss[i].second);
+    return sum / static_cast<double>(to - from);
+  };
+  const std::size_t fifth = std::max<std::size_t>(1, rss.size() / 5);
+  const double early = mean_of(fifth, 2 * fifth);
+  const double late = mean_of(rss.size() - fifth, rss.size());
+  const double drift = 100.0 * (late - early) / early;
+  const long errors = run.non_2xx + (run.socket_errors.empty() ? 0 : 1);
+  std::printf("requests %ld, not 2xx/3xx %ld, %s; VmRSS %.1f MB early, %.1f MB late: %+.1f %%\n",
+              run.requests, run.non_2xx,
+              run.socket_errors.empty() ? "no socket errors" : run.socket_errors.c_str(),
+              KbToMb(static_cast<long>(early)), KbToMb(static_cast<long>(late)), drift);
+  figures->push_back({'f', "soak requests not 2xx/3xx", std::to_string(run.non_2xx), "0",
+                      errors == 0 ? "PASS" : "MISS"});
+  figures->push_back({'f', "soak VmRSS drift %", Format("%+.1f", drift), "within 5",
+                      std::abs(drift) <= 5.0 ? "PASS" : "MISS"});
+}
+
 int Usage(const char* why) {
   std::fprintf(stderr,
-               "bench_daemon: %s\nusage: bench_daemon [--quick] [--only a,b,c,d] [--keep]\n", why);
+               "bench_daemon: %s\nusage: bench_daemon [--quick] [--only a,b,c,d,e,f] [--keep]\n",
+               why);
   return 2;
 }
 
@@ -476,7 +677,7 @@ int main(int argc, char** argv) {
       options.parts.clear();
       for (const char c : std::string(argv[++i])) {
         if (c == ',') continue;
-        if (c < 'a' || c > 'd') return Usage("--only takes parts a, b, c and d, e.g. --only a,c");
+        if (c < 'a' || c > 'f') return Usage("--only takes parts a to f, e.g. --only a,c");
         if (options.parts.find(c) == std::string::npos) options.parts += c;
       }
       std::sort(options.parts.begin(), options.parts.end());
@@ -510,8 +711,14 @@ int main(int argc, char** argv) {
         case 'c':
           PartC(options, &figures);
           break;
-        default:
+        case 'd':
           PartD(options, &figures);
+          break;
+        case 'e':
+          PartE(options, &figures);
+          break;
+        default:
+          PartF(options, &figures);
           break;
       }
     } catch (const std::exception& e) {
