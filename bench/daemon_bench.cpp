@@ -499,8 +499,8 @@ bool SawEveryChange(const std::vector<std::string>& states, const std::string& i
 }
 
 void PartE(const Options& options, std::vector<Figure>* figures) {
-  const int count = options.quick ? 200 : 1000;
-  const int seconds = options.quick ? 10 : 60;
+  const int count = options.quick ? 1000 : 1000;
+  const int seconds = options.quick ? 25 : 60;
   std::printf(
       "\n(e) %d watchers of GET /v1/events held for %d s while a stiffness-only job is submitted "
       "every second; springtuned --max-connections 1200 --log-level warn\n",
@@ -537,12 +537,21 @@ void PartE(const Options& options, std::vector<Figure>* figures) {
   WaitFinal(daemon.client(), ids.back());
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the last events' way out
   int complete = 0;
+  std::vector<double> jobs_seen, events_seen;  // per watcher: jobs seen through, state events
   for (int i = 0; i < count; ++i) {
     const std::vector<std::string> states = watchers.States(i);
-    bool all = true;
-    for (const std::string& id : ids) all = all && SawEveryChange(states, id);
-    complete += all ? 1 : 0;
+    int seen = 0;
+    for (const std::string& id : ids) seen += SawEveryChange(states, id) ? 1 : 0;
+    complete += seen == static_cast<int>(ids.size()) ? 1 : 0;
+    jobs_seen.push_back(seen);
+    events_seen.push_back(static_cast<double>(states.size()));
   }
+  std::printf(
+      "per watcher, jobs seen through (min/median/max): %.0f/%.0f/%.0f; state events: "
+      "%.0f/%.0f/%.0f (%zu expected)\n",
+      Percentile(jobs_seen, 0), Percentile(jobs_seen, 0.5), Percentile(jobs_seen, 1),
+      Percentile(events_seen, 0), Percentile(events_seen, 0.5), Percentile(events_seen, 1),
+      3 * ids.size());
   const int ended = watchers.Ended();
   watchers.Close();
   long fds_after = -1;

@@ -400,13 +400,13 @@ int main(int argc, char** argv) {
   router_config.drivers = &drivers;
   WorkerPool pool(*store, events, metrics, pool_options);
   router_config.hooks.submitted = [&pool, &events](const std::string& id) {
-    events.Publish(id, "state", R"({"id":")" + id + R"(","status":"queued"})");
+    events.Publish(id, "state", JobEvents::StateData(id, "queued"));
     pool.Wake();
   };
   router_config.hooks.cancelled = [&pool, &events](const std::string& id) {
     spdlog::info("job {} cancelled", id);
     pool.Cancel(id);
-    events.Publish(id, "state", R"({"id":")" + id + R"(","status":"cancelled"})");
+    events.Publish(id, "state", JobEvents::StateData(id, "cancelled"));
   };
   router_config.hooks.metrics = [&metrics, &store, &pool] {
     return metrics.Render(*store, pool.size(), pool.store_health().state().ok);

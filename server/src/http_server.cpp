@@ -403,6 +403,9 @@ class Session : public std::enable_shared_from_this<Session> {
       // The same change may come twice, from this daemon's events and from the store's poll.
       const std::string status = StatusOf(data);
       if (status == last_status_) return;
+      // A job moves back to queued only when a stopping daemon hands its solve back; a
+      // `queued` after the snapshot said running is the submit's own, late (job_events.hpp).
+      if (status == "queued" && !last_status_.empty()) return;
       last_status_ = status;
       if (IsFinalStatus(status)) ending_ = true;
     }

@@ -9,6 +9,8 @@ namespace {
 // Bounds of what is kept for late subscribers: iterations a job, and running jobs.
 constexpr std::size_t kRetainedIterations = 4096;
 constexpr std::size_t kRetainedJobs = 256;
+// Jobs whose order of states is kept: far more than can be between a commit and its `queued`.
+constexpr std::size_t kAnnouncedJobs = 4096;
 
 bool StatusIs(const std::string& data, const char* status) {
   return data.find(std::string("\"status\":\"") + status + '"') != std::string::npos;
@@ -31,8 +33,30 @@ std::shared_ptr<void> JobEvents::Subscribe(const std::string& job, Listener list
   return std::shared_ptr<void>(nullptr, [this, job, key](void*) { Unsubscribe(job, key); });
 }
 
+std::string JobEvents::StateData(const std::string& job, const char* status) {
+  return R"({"id":")" + job + R"(","status":")" + status + R"("})";
+}
+
 void JobEvents::Publish(const std::string& job, const std::string& event, const std::string& data) {
   std::lock_guard<std::mutex> lock(mutex_);
+  if (event == "state" && !InOrder(job, data)) return;
+  Deliver(job, event, data);
+}
+
+bool JobEvents::InOrder(const std::string& job, const std::string& data) {
+  const bool queued = StatusIs(data, "queued");
+  if (announced_.count(job) != 0) return !queued;  // the job moved on: its queued went out
+  if (announced_.size() >= kAnnouncedJobs) {
+    announced_.erase(announced_order_.front());
+    announced_order_.pop_front();
+  }
+  announced_.insert(job);
+  announced_order_.push_back(job);
+  if (!queued) Deliver(job, "state", StateData(job, "queued"));
+  return true;
+}
+
+void JobEvents::Deliver(const std::string& job, const std::string& event, const std::string& data) {
   Retain(job, event, data);
   const auto [begin, end] = listeners_.equal_range(job);
   for (auto it = begin; it != end; ++it) it->second.second(event, data);

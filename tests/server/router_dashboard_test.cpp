@@ -233,15 +233,44 @@ TEST(JobEventsTest, TheAllJobsListenerHearsEveryJobsStatesButNotItsIterations) {
   auto b = events.Subscribe("j1", [&](const std::string& event, const std::string& data) {
     one.push_back(event + " " + data);
   });
-  events.Publish("j1", "state", "running");
+  const std::string q1 = JobEvents::StateData("j1", "queued");
+  const std::string r1 = JobEvents::StateData("j1", "running");
+  const std::string q2 = JobEvents::StateData("j2", "queued");
+  events.Publish("j1", "state", q1);
+  events.Publish("j1", "state", r1);
   events.Publish("j1", "progress", "it 1");
-  events.Publish("j2", "state", "queued");
-  EXPECT_EQ(all, (std::vector<std::string>{"state running", "state queued"}));
-  EXPECT_EQ(one, (std::vector<std::string>{"state running", "progress it 1"}));
+  events.Publish("j2", "state", q2);
+  EXPECT_EQ(all, (std::vector<std::string>{"state " + q1, "state " + r1, "state " + q2}));
+  EXPECT_EQ(one, (std::vector<std::string>{"state " + q1, "state " + r1, "progress it 1"}));
   a.reset();
-  events.Publish("j3", "state", "queued");
-  EXPECT_EQ(all.size(), 2u);
+  events.Publish("j3", "state", JobEvents::StateData("j3", "queued"));
+  EXPECT_EQ(all.size(), 3u);
   EXPECT_EQ(events.Subscribers(), 1u);
+}
+
+// The submit's `queued` goes out after the store's commit, when a worker may have claimed the
+// job already (bench_daemon (e) saw it once in 60 jobs): the streams still hear queued first.
+TEST(JobEventsTest, AJobsStatesGoOutInTheOrderTheyHappened) {
+  JobEvents events;
+  std::vector<std::string> all;
+  auto a =
+      events.Subscribe(JobEvents::kAllJobs, [&](const std::string& event, const std::string& data) {
+        all.push_back(event + " " + data);
+      });
+  const std::string queued = JobEvents::StateData("j", "queued");
+  const std::string running = JobEvents::StateData("j", "running");
+  const std::string done = JobEvents::StateData("j", "succeeded");
+  events.Publish("j", "state", running);  // claimed before the submit's hook ran
+  events.Publish("j", "state", queued);   // the hook, late: already announced
+  events.Publish("j", "state", done);
+  EXPECT_EQ(all,
+            (std::vector<std::string>{"state " + queued, "state " + running, "state " + done}));
+  events.Publish("j", "state", queued);  // later still: dropped as well
+  EXPECT_EQ(all.size(), 3u);
+  // A job first heard of cancelled (through another daemon) was queued before, too.
+  events.Publish("k", "state", JobEvents::StateData("k", "cancelled"));
+  EXPECT_EQ(all.size(), 5u);
+  EXPECT_EQ(all[3], "state " + JobEvents::StateData("k", "queued"));
 }
 
 }  // namespace

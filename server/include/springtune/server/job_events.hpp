@@ -5,6 +5,10 @@
 // iterations of a job that is running are kept here (bounded), and a new subscriber of that job
 // hears them first (issue 17): a solve of a few ms may otherwise be half done between a
 // client's 202 and its stream's subscription, and the client would miss its first iterations.
+// A job's states reach every stream in the order they happened: the submit's `queued` is
+// published after the store's commit, when a worker may have claimed the job already; so the
+// first `running` of a job not yet announced brings its `queued` first, and the late `queued`
+// is then dropped (seen by bench_daemon (e): 1 job in 60 went running before queued).
 #pragma once
 
 #include <cstdint>
@@ -14,6 +18,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <unordered_set>
 
 namespace springtune::server {
 
@@ -29,12 +34,18 @@ class JobEvents {
   // Keeps the listener registered until the returned handle is destroyed.
   std::shared_ptr<void> Subscribe(const std::string& job, Listener listener);
   void Publish(const std::string& job, const std::string& event, const std::string& data);
+  // The data of a `state` event without an error: {"id": ID, "status": STATUS}.
+  static std::string StateData(const std::string& job, const char* status);
   std::size_t Subscribers() const;
 
  private:
   void Unsubscribe(const std::string& job, std::uint64_t key);
   // Keeps a running job's iterations for late subscribers (under the mutex).
   void Retain(const std::string& job, const std::string& event, const std::string& data);
+  void Deliver(const std::string& job, const std::string& event, const std::string& data);
+  // Whether a `state` event is to go out (under the mutex): false for a late `queued`. Brings
+  // the `queued` of a job first heard of running.
+  bool InOrder(const std::string& job, const std::string& data);
 
   mutable std::mutex mutex_;
   std::uint64_t next_key_ = 0;
@@ -42,6 +53,9 @@ class JobEvents {
   // The progress events of running jobs, oldest job first in `retained_order_`.
   std::map<std::string, std::deque<std::string>> retained_;
   std::deque<std::string> retained_order_;
+  // The jobs whose state was published, oldest first (bounded: kAnnouncedJobs).
+  std::unordered_set<std::string> announced_;
+  std::deque<std::string> announced_order_;
 };
 
 }  // namespace springtune::server
