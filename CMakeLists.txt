@@ -48,7 +48,8 @@ if(SPRINGTUNE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# The core library as a CMake package: find_package(springtune) -> springtune::core.
+# The libraries as a CMake package: find_package(springtune) -> springtune::core, ::proto,
+# ::client (the C++ client of the daemon) and ::driver_sdk (what an arm's driver links).
 include(CMakePackageConfigHelpers)
 install(EXPORT springtuneTargets NAMESPACE springtune::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/springtune)

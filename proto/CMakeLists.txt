@@ -32,8 +32,10 @@ const std::string& OpenApiDocument() {
 # that the client library and the driver SDK link it without core.
 add_library(springtune_server_url src/server_url.cpp)
 add_library(springtune::server_url ALIAS springtune_server_url)
+set_target_properties(springtune_server_url PROPERTIES EXPORT_NAME server_url)
 target_include_directories(springtune_server_url PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
 add_library(springtune_proto
   src/error.cpp
@@ -63,7 +65,7 @@ pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
 target_link_libraries(springtune_proto PUBLIC springtune::core nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML)
 
-install(TARGETS springtune_proto EXPORT springtuneTargets
+install(TARGETS springtune_proto springtune_server_url EXPORT springtuneTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

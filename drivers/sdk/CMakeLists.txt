@@ -25,3 +25,8 @@ target_include_directories(springtune_driver_sdk PUBLIC
 target_link_libraries(springtune_driver_sdk
   PUBLIC springtune::proto Threads::Threads
   PRIVATE springtune::server_url Boost::headers)
+# Installed for a lab's own arm driver: find_package(springtune) -> springtune::driver_sdk.
+install(TARGETS springtune_driver_sdk EXPORT springtuneTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

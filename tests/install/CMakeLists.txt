@@ -1,5 +1,6 @@
 # `cmake --install` into a temporary prefix, then a separate project that does
-# find_package(springtune) and links springtune::core builds and runs against it.
+# find_package(springtune) and links springtune::core, ::client and ::driver_sdk builds and runs
+# against it.
 add_test(NAME install_consumer
   COMMAND ${CMAKE_COMMAND}
     -DBUILD_DIR=${PROJECT_BINARY_DIR}

@@ -1,4 +1,5 @@
-# Script mode: install springtune into WORK_DIR/prefix, configure, build and run the consumer.
+# Script mode: install springtune into WORK_DIR/prefix, configure, build and run the consumers
+# of springtune::core, springtune::client and springtune::driver_sdk.
 file(REMOVE_RECURSE ${WORK_DIR})
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -30,8 +31,16 @@ endif()
 run(${CMAKE_COMMAND} -S ${CONSUMER_DIR} -B ${WORK_DIR}/build -DCMAKE_BUILD_TYPE=Release
     -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix)
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
-run(${WORK_DIR}/build/consumer)
-message(STATUS "consumer said: ${last_output}")
-if(NOT last_output MATCHES "K = 0\\.200000")
-  message(FATAL_ERROR "consumer printed an unexpected stiffness: ${last_output}")
-endif()
+# Runs one consumer program and checks the line it printed.
+function(expect_output program pattern)
+  run(${WORK_DIR}/build/${program})
+  message(STATUS "${program} said: ${last_output}")
+  if(NOT last_output MATCHES "${pattern}")
+    message(FATAL_ERROR "${program} printed an unexpected line: ${last_output}")
+  endif()
+endfunction()
+expect_output(consumer "K = 0\\.200000")
+expect_output(client_consumer
+  "client for http://\\[::1\\]:8081; https refused: bad_url; event state queued")
+expect_output(driver_consumer
+  "driver install-consumer: bad name refused: yes; two joints: joint_count; run after stop: ok")
