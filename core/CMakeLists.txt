@@ -15,6 +15,7 @@ add_library(springtune_core
   src/ipopt_adapter.cpp
   src/newton_solver.cpp
   src/trajectory_optimizer.cpp
+  src/waypoint_kinematics.cpp
 )
 add_library(springtune::core ALIAS springtune_core)
 set_target_properties(springtune_core PROPERTIES OUTPUT_NAME springtune_core EXPORT_NAME core)

@@ -1,14 +1,11 @@
 // The Ipopt bridge (ipopt_adapter.hpp).
 #include "ipopt_adapter.hpp"
 
-#include <unistd.h>
 #include <IpIpoptApplication.hpp>
 #include <IpIpoptCalculatedQuantities.hpp>
 #include <IpIpoptData.hpp>
 #include <IpTNLP.hpp>
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <exception>
 #include <string>
 
@@ -177,16 +174,6 @@ class Tnlp : public Ipopt::TNLP {
   Clock::time_point deadline_;
 };
 
-// Ipopt's derivative checker prints to stdout only: its closing line "Derivative checker
-// detected N error(s)." is read back from the captured stream (tests only). -1: no such line.
-int CountDerivativeErrors(const std::string& output) {
-  if (output.find("No errors detected by derivative checker") != std::string::npos) return 0;
-  const std::string key = "Derivative checker detected ";
-  const std::size_t pos = output.find(key);
-  if (pos == std::string::npos) return -1;
-  return std::atoi(output.c_str() + pos + key.size());
-}
-
 }  // namespace
 
 NlpOutcome SolveWithIpopt(NlpProblem& problem, const Eigen::VectorXd& start,
@@ -211,32 +198,8 @@ NlpOutcome SolveWithIpopt(NlpProblem& problem, const Eigen::VectorXd& start,
   app->Options()->SetIntegerValue("mumps_permuting_scaling", 0);
   app->Options()->SetIntegerValue("min_refinement_steps", 0);
   app->Options()->SetIntegerValue("max_refinement_steps", 0);
-  std::string checker_output;
-  std::FILE* capture = nullptr;
-  int saved_stdout = -1;
-  if (settings.derivative_test) {
-    app->Options()->SetStringValue("derivative_test", "first-order");
-    app->Options()->SetIntegerValue("print_level", 5);
-    app->Options()->SetNumericValue("derivative_test_tol", 1e-4);
-    std::fflush(stdout);
-    capture = std::tmpfile();
-    saved_stdout = dup(fileno(stdout));
-    dup2(fileno(capture), fileno(stdout));
-  }
   Ipopt::ApplicationReturnStatus status = app->Initialize();
   if (status == Ipopt::Solve_Succeeded) status = app->OptimizeTNLP(nlp);
-  if (capture != nullptr) {
-    std::fflush(stdout);
-    dup2(saved_stdout, fileno(stdout));
-    close(saved_stdout);
-    std::rewind(capture);
-    char buffer[4096];
-    std::size_t got;
-    while ((got = std::fread(buffer, 1, sizeof buffer, capture)) > 0)
-      checker_output.append(buffer, got);
-    std::fclose(capture);
-    out.derivative_errors = CountDerivativeErrors(checker_output);
-  }
   out.iterations = nlp->iterations_;
   out.x = nlp->x_.size() == start.size() ? nlp->x_ : start;
   out.objective = nlp->objective_;

@@ -1,7 +1,11 @@
 // A thin, private bridge to Ipopt (its examples/hs071_cpp pattern): a problem object that
 // knows nothing of Ipopt, a TNLP that only maps raw arrays onto it, and one call that solves.
 // Callbacks never let an exception escape (they return false, which Ipopt treats as an
-// evaluation error). Not thread-safe: see trajectory_optimizer.hpp.
+// evaluation error). Not thread-safe: see trajectory_optimizer.hpp. Ipopt prints nothing
+// (print_level 0). Tested on Hock–Schittkowski 71 (tests/core/ipopt_adapter_test.cpp); the
+// derivatives it is handed are tested directly against central differences (the objective,
+// the motor motion, the waypoint kinematics), not with Ipopt's derivative checker, whose
+// report goes only to the process's stdout.
 #pragma once
 
 #include <Eigen/Core>
@@ -33,7 +37,6 @@ struct NlpSettings {
   double tolerance = 1e-8;
   double time_limit_s = 60.0;
   double objective_scale = 1.0;  // Ipopt's obj_scaling_factor: brings the objective near 1
-  bool derivative_test = false;  // Ipopt's first-order derivative checker (tests only)
   // The Newton method (newton_solver.hpp) only: whether the steps use the secant term that
   // learns the curvature the Hessian model misses: never, always, or as NL2SOL chooses (the
   // model, with or without it, that predicted the last step's decrease better).
@@ -60,7 +63,6 @@ struct NlpOutcome {
   Eigen::VectorXd x;
   double objective = 0.0;
   double infeasibility = 0.0;
-  int derivative_errors = -1;  // with derivative_test: how many entries Ipopt flagged
 };
 
 NlpOutcome SolveWithIpopt(NlpProblem& problem, const Eigen::VectorXd& start,

@@ -15,6 +15,7 @@
 #include "ipopt_adapter.hpp"
 #include "newton_solver.hpp"
 #include "springtune/core/kinematics.hpp"
+#include "waypoint_kinematics.hpp"
 
 namespace springtune {
 namespace {
@@ -200,24 +201,16 @@ class CoOptimizationNlp : public NlpProblem {
       }
     }
     if (cartesian_.empty()) return;
-    const int n = obj_.dof();
-    const int P = obj_.coefficients_per_joint();
     const int dims = arm_.point_dimension();
     Eigen::Index r = L_.rows();
     for (int i : cartesian_) {
       const Waypoint& w = wps_[i];
       const Eigen::RowVectorXd b0 = obj_.Basis(w.time, 0);
-      const Eigen::VectorXd q = JointsAt(x, b0);
+      const Eigen::VectorXd q = internal::JointsAtBasis(x, b0);
       const Eigen::Vector3d p = TipPosition(arm_, q);
       g->segment(r, dims) = (p - *w.point).head(dims);
       if (jac) {
-        // ∂p/∂x = ∂p/∂q · ∂q/∂x, and q_j is b0 · (joint j's coefficients).
-        const Eigen::MatrixXd J = TipJacobian(arm_, q);
-        Eigen::MatrixXd dpdx = Eigen::MatrixXd::Zero(dims, obj_.num_coefficients());
-        for (int j = 0; j < n; ++j) {
-          for (int c = 0; c < dims; ++c) dpdx.block(c, j * P, 1, P) = J(c, j) * b0;
-        }
-        jac->middleRows(r, dims) = dpdx * Z_;
+        jac->middleRows(r, dims) = internal::TipJacobianInCoefficients(arm_, q, b0, dims) * Z_;
       }
       r += dims;
     }
@@ -234,9 +227,7 @@ class CoOptimizationNlp : public NlpProblem {
     const Eigen::VectorXd x = x0_ + Z_ * y;
     Derivatives(y);
     Eigen::MatrixXd Hx = sigma * hess_cache_;
-    // The Cartesian equalities: Σ_c λ_c ∂²p_c/∂q∂q (kinematics.hpp), through q = b0 · x_j.
-    const int n = obj_.dof();
-    const int P = obj_.coefficients_per_joint();
+    // The Cartesian equalities: Σ_c λ_c ∂²p_c/∂x∂x (waypoint_kinematics.hpp).
     const int dims = arm_.point_dimension();
     Eigen::Index r = L_.rows();
     for (int i : cartesian_) {
@@ -244,21 +235,9 @@ class CoOptimizationNlp : public NlpProblem {
       weights.head(dims) = lambda.segment(r, dims);
       r += dims;
       const Eigen::RowVectorXd b0 = obj_.Basis(wps_[i].time, 0);
-      const Eigen::MatrixXd outer = b0.transpose() * b0;
-      const Eigen::MatrixXd Hq = TipHessian(arm_, JointsAt(x, b0), weights);
-      for (int a = 0; a < n; ++a) {
-        for (int b = 0; b < n; ++b) Hx.block(a * P, b * P, P, P) += Hq(a, b) * outer;
-      }
+      internal::AddTipHessianInCoefficients(arm_, internal::JointsAtBasis(x, b0), b0, weights, &Hx);
     }
     *h = Z_.transpose() * Hx * Z_;
-  }
-
-  // The joint angles at the time whose basis row is b0.
-  Eigen::VectorXd JointsAt(const Eigen::VectorXd& x, const Eigen::RowVectorXd& b0) const {
-    const int P = obj_.coefficients_per_joint();
-    Eigen::VectorXd q(obj_.dof());
-    for (int j = 0; j < obj_.dof(); ++j) q(j) = b0.dot(x.segment(j * P, P));
-    return q;
   }
 
   double MaxViolation(const Eigen::VectorXd& y) { return Violation(y, false, 0.0); }
@@ -598,7 +577,6 @@ class Optimizer {
     settings.max_iterations = options_.max_iterations;
     settings.tolerance = std::min(options_.tolerance * tolerance_factor, 1e-2);
     settings.time_limit_s = remaining;
-    settings.derivative_test = derivative_test_;
     // Indices span many decades (J2 of a small arm is ~1e-3): scale by the start's value so
     // that the tolerances mean the same for every task.
     const double start_value = std::fabs(obj.Evaluate(reduced.x0 + reduced.Z * y0, nullptr));
@@ -614,42 +592,37 @@ class Optimizer {
     bool solved = false;
     int newton_iterations = 0;
     Eigen::VectorXd ipopt_start = y0;
-    if (!derivative_test_) {
-      CoOptimizationNlp equalities(obj, arm_, task_, wps_, reduced.x0, reduced.Z, false);
-      // The secant term, measured (bench_optimize, examples/): NL2SOL's adaptive choice for
-      // J1 and J2 (Table III, automatic harmonics: 20 iterations against 34 with the term
-      // always and 25 without; the UR5 example: 52 against 87 without, the same optimum);
-      // always for the smoothed JT, whose model lacks the kink's cross terms (the JT
-      // pick-and-place: 191 iterations against 300 adaptive).
-      settings.secant =
-          index_ == CostIndex::kJT ? NlpSettings::Secant::kAlways : NlpSettings::Secant::kAdaptive;
-      std::function<bool(const Eigen::VectorXd&)> inside;
-      if (nlp.num_limit_rows() > 0) {
-        inside = [&](const Eigen::VectorXd& yy) {
-          return nlp.LimitViolation(yy) <= kFeasibilityTolerance;
-        };
-      }
-      out = internal::SolveWithNewton(equalities, y0, settings, inside);
-      newton_iterations = out.iterations;
-      solved = out.status != NlpStatus::kInfeasible && out.status != NlpStatus::kFailed;
-      if (out.status == NlpStatus::kInfeasible && out.message == internal::kLimitBinds) {
-        ipopt_start = out.x;
-        if (polish && nlp.MaxViolation(out.x) <= kFeasibilityTolerance) {
-          // A polish that already meets the limits on the converged grid keeps its point
-          // rather than call Ipopt for digits the search grid resolved.
-          solved = true;
-          out.status = NlpStatus::kSolved;
-          out.message = "the search grid's optimum meets the limits on the converged grid";
-        }
+    CoOptimizationNlp equalities(obj, arm_, task_, wps_, reduced.x0, reduced.Z, false);
+    // The secant term, measured (bench_optimize, examples/): NL2SOL's adaptive choice for
+    // J1 and J2 (Table III, automatic harmonics: 20 iterations against 34 with the term
+    // always and 25 without; the UR5 example: 52 against 87 without, the same optimum);
+    // always for the smoothed JT, whose model lacks the kink's cross terms (the JT
+    // pick-and-place: 191 iterations against 300 adaptive).
+    settings.secant =
+        index_ == CostIndex::kJT ? NlpSettings::Secant::kAlways : NlpSettings::Secant::kAdaptive;
+    std::function<bool(const Eigen::VectorXd&)> inside;
+    if (nlp.num_limit_rows() > 0) {
+      inside = [&](const Eigen::VectorXd& yy) {
+        return nlp.LimitViolation(yy) <= kFeasibilityTolerance;
+      };
+    }
+    out = internal::SolveWithNewton(equalities, y0, settings, inside);
+    newton_iterations = out.iterations;
+    solved = out.status != NlpStatus::kInfeasible && out.status != NlpStatus::kFailed;
+    if (out.status == NlpStatus::kInfeasible && out.message == internal::kLimitBinds) {
+      ipopt_start = out.x;
+      if (polish && nlp.MaxViolation(out.x) <= kFeasibilityTolerance) {
+        // A polish that already meets the limits on the converged grid keeps its point
+        // rather than call Ipopt for digits the search grid resolved.
+        solved = true;
+        out.status = NlpStatus::kSolved;
+        out.message = "the search grid's optimum meets the limits on the converged grid";
       }
     }
     if (!solved) {
       base += newton_iterations + (newton_iterations > 0 ? 1 : 0);
       out = internal::SolveWithIpopt(nlp, ipopt_start, settings);
       out.iterations += newton_iterations;
-    }
-    if (out.derivative_errors >= 0) {
-      derivative_errors_ = std::max(derivative_errors_, 0) + out.derivative_errors;
     }
     stage_iterations_ += out.iterations + 1;
     return out;
@@ -804,8 +777,6 @@ class Optimizer {
 
   int total_iterations_ = 0;
   double scaling_power_ = 2.0;
-  bool derivative_test_ = false;
-  int derivative_errors_ = -1;
   int stage_iterations_ = 0;  // history entries of the current stage so far
   std::vector<IterationInfo> history_;
 
@@ -980,10 +951,8 @@ OptimizeResult OptimizeTrajectory(const RobotModel& arm, const Actuation& act, C
   }
   OptimizeResult result;
   OptimizeSummary& sum = result.summary;
-  int* derivative_errors = nullptr;  // set once the optimiser exists (early exits check none)
   std::vector<IterationInfo>* history = nullptr;
   auto finish = [&]() -> OptimizeResult {
-    if (derivative_errors) sum.derivative_errors = *derivative_errors;
     if (history) sum.history = std::move(*history);
     sum.time_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     return result;
@@ -1007,8 +976,6 @@ OptimizeResult OptimizeTrajectory(const RobotModel& arm, const Actuation& act, C
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
                                  std::chrono::duration<double>(options.time_limit_s));
   Optimizer opt(arm, act, index, task, wps, options, deadline);
-  opt.derivative_test_ = options.check_derivatives;
-  derivative_errors = &opt.derivative_errors_;
   history = &opt.history_;
 
   // The best sinusoid through the waypoints: the start, and the comparison the paper makes.

@@ -1,14 +1,19 @@
 // The co-optimisation's objective (core/src/cooptimization_objective.hpp), checked directly:
 // its gradient against central differences on planar and spatial robots (every size of the
 // one-pass dynamics Jacobian, and the per-joint passes beyond seven joints), for J1, J2 and
-// the smoothed JT; its Gauss–Newton Hessian against the exact one where they must agree (a
-// linear joint with its spring on a bound); the half-wave grid against the full one.
+// the smoothed JT, SEA and PEA; the motor torque and speed's Jacobian (the motor limits'
+// constraint rows) against central differences with the springs inside their bounds, where
+// they move with the trajectory; its Gauss–Newton Hessian against the exact one where they
+// must agree (a linear joint with its spring on a bound); the half-wave grid against the full
+// one.
 #include "cooptimization_objective.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include "test_arms.hpp"
 #include "test_robots.hpp"
@@ -46,22 +51,104 @@ std::vector<GradientCase> GradientCases() {
           {"random 8-joint chain (per-joint passes)", testing::RandomChain(8, 5), 2.0}};
 }
 
+// The gradient's largest error relative to its largest entry, against central differences at a
+// random trajectory of 3 harmonics on 64 samples (JT smoothed at 1 % of the power scale).
+double GradientError(const GradientCase& c, const Actuation& act, CostIndex index, unsigned seed) {
+  CoOptimizationObjective obj(c.robot, act, index, c.period, 3, 64);
+  const Eigen::VectorXd x =
+      obj.FromTrajectory(testing::RandomTrajectory(c.robot.dof(), 3, c.period, seed));
+  if (index == CostIndex::kJT) obj.SetSmoothing(1e-2 * obj.PowerScale(x));
+  Eigen::VectorXd g;
+  obj.Evaluate(x, &g);
+  return RelativeError(g, NumericGradient(obj, x, 1e-6));
+}
+
 TEST(CoOptimizationObjective, GradientMatchesCentralDifferences) {
   for (const GradientCase& c : GradientCases()) {
     const int n = c.robot.dof();
     for (CostIndex index : {CostIndex::kJ2, CostIndex::kJ1, CostIndex::kJT}) {
       // Stiffness bounds that keep the springs inside (the envelope theorem's case) and a
       // motor on every joint for JT.
-      Actuation act = testing::SeaActuation(n, 0.5, 5000.0, 0.02);
-      CoOptimizationObjective obj(c.robot, act, index, c.period, 3, 64);
-      const Eigen::VectorXd x =
-          obj.FromTrajectory(testing::RandomTrajectory(n, 3, c.period, 11 + n));
-      if (index == CostIndex::kJT) obj.SetSmoothing(1e-2 * obj.PowerScale(x));
-      Eigen::VectorXd g;
-      obj.Evaluate(x, &g);
-      const double error = RelativeError(g, NumericGradient(obj, x, 1e-6));
+      const Actuation act = testing::SeaActuation(n, 0.5, 5000.0, 0.02);
+      const double error = GradientError(c, act, index, 11 + n);
       EXPECT_LT(error, 1e-6) << c.name << ", " << ToString(index);
       testing::Report("gradient_error_" + std::to_string(n) + "_" + ToString(index), error);
+    }
+  }
+}
+
+// PEA: the inner optimum is over (K, p), the preload too; JT is SEA only (the objective refuses
+// it). The bounds keep both inside on these trajectories.
+TEST(CoOptimizationObjective, PeaGradientMatchesCentralDifferences) {
+  for (const GradientCase& c : GradientCases()) {
+    const int n = c.robot.dof();
+    if (n > 6) continue;
+    for (CostIndex index : {CostIndex::kJ2, CostIndex::kJ1}) {
+      const Actuation act = testing::PeaActuation(n, 0.0, 5000.0, -10.0, 10.0);
+      const double error = GradientError(c, act, index, 31 + n);
+      EXPECT_LT(error, 1e-6) << c.name << ", " << ToString(index);
+      testing::Report("pea_gradient_error_" + std::to_string(n) + "_" + ToString(index), error);
+    }
+  }
+}
+
+// τ_j and ω_j at the optimal springs and their total derivatives by x, the rows Ipopt sees for
+// the motor torque and speed limits. With the springs inside their bounds the optimum moves
+// with the trajectory (the implicit-function term of the header); with an SEA on the planar
+// arms, J1, J2 and the smoothed JT, and with a PEA (K and the preload move) for J1 and J2.
+TEST(CoOptimizationObjective, MotorMotionJacobianMatchesCentralDifferences) {
+  struct MotionCase {
+    std::string name;
+    RobotModel robot;
+    Actuation act;
+    double period;
+  };
+  const std::vector<MotionCase> cases = {
+      {"SEA planar 2-link vertical", RobotModel(testing::PaperArm(Plane::kVertical)),
+       testing::SeaActuation(2, 0.01, 5.0), 2.0},
+      {"SEA planar 3-link vertical", RobotModel(testing::ThreeLinkArm(Plane::kVertical)),
+       testing::SeaActuation(3, 1.0, 200.0, 0.05), 2.0},
+      {"SEA UR5-like", testing::Ur5Like(), testing::SeaActuation(6, 0.5, 5000.0, 0.02), 3.0},
+      {"PEA planar 2-link vertical", RobotModel(testing::PaperArm(Plane::kVertical)),
+       testing::PeaActuation(2, 0.0, 2.0, -3.2, 3.2), 2.0},
+      {"PEA planar 3-link vertical", RobotModel(testing::ThreeLinkArm(Plane::kVertical)),
+       testing::PeaActuation(3, 0.0, 5000.0, -10.0, 10.0), 2.0}};
+  const int M = 32;
+  const double h = 1e-6;
+  for (const MotionCase& c : cases) {
+    const int n = c.robot.dof();
+    for (CostIndex index : {CostIndex::kJ2, CostIndex::kJ1, CostIndex::kJT}) {
+      if (index == CostIndex::kJT && c.act.type == ActuatorType::kPea) continue;
+      CoOptimizationObjective obj(c.robot, c.act, index, c.period, 2, M);
+      const Eigen::VectorXd x = obj.FromTrajectory(testing::RandomTrajectory(n, 2, c.period, 5));
+      if (index == CostIndex::kJT) obj.SetSmoothing(1e-2 * obj.PowerScale(x));
+      const CoOptimizationObjective::MotorMotionJacobian motion = obj.MotorMotionWithJacobian(x);
+      ASSERT_EQ(motion.dtau.size(), static_cast<std::size_t>(n));
+      std::vector<Eigen::MatrixXd> dtau(n, Eigen::MatrixXd(M, x.size()));
+      std::vector<Eigen::MatrixXd> domega(n, Eigen::MatrixXd(M, x.size()));
+      for (Eigen::Index i = 0; i < x.size(); ++i) {
+        Eigen::VectorXd a = x, b = x;
+        a(i) += h;
+        b(i) -= h;
+        const auto plus = obj.MotorMotionWithJacobian(a), minus = obj.MotorMotionWithJacobian(b);
+        for (int j = 0; j < n; ++j) {
+          dtau[j].col(i) = (plus.tau[j] - minus.tau[j]) / (2.0 * h);
+          domega[j].col(i) = (plus.omega[j] - minus.omega[j]) / (2.0 * h);
+        }
+      }
+      double worst = 0.0;
+      for (int j = 0; j < n; ++j) {
+        for (const auto& [exact, numeric, what] :
+             {std::tuple{&motion.dtau[j], &dtau[j], "torque"},
+              std::tuple{&motion.domega[j], &domega[j], "speed"}}) {
+          const double error = (*exact - *numeric).cwiseAbs().maxCoeff() /
+                               std::max(numeric->cwiseAbs().maxCoeff(), 1e-300);
+          EXPECT_LT(error, 1e-6) << c.name << ", " << ToString(index) << ", joint " << j + 1 << " "
+                                 << what;
+          worst = std::max(worst, error);
+        }
+      }
+      testing::Report("motor_motion_error_" + std::to_string(n) + "_" + ToString(index), worst);
     }
   }
 }

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "central_differences.hpp"
 #include "springtune/core/dynamics.hpp"
 #include "springtune/core/robot_model.hpp"
 #include "test_arms.hpp"
@@ -22,6 +23,7 @@
 namespace springtune {
 namespace {
 
+using testing::FirstDerivative;
 using testing::Homogeneous;
 using testing::OwnChain;
 using testing::OwnForward;
@@ -33,16 +35,6 @@ using testing::TiltedThreeLink;
 using testing::Ur5Like;
 
 constexpr double kPi = 3.14159265358979323846;
-
-// Eighth-order central first derivative: Σ_k w_k (f(kh) − f(−kh)) / h + O(h⁸ f⁽⁹⁾/630).
-constexpr double kFirst[4] = {4.0 / 5.0, -1.0 / 5.0, 4.0 / 105.0, -1.0 / 280.0};
-
-template <typename R, typename F>
-R FirstDerivative(const F& f, double h) {
-  R d = kFirst[0] * (f(h) - f(-h));
-  for (int k = 2; k <= 4; ++k) d += kFirst[k - 1] * (f(k * h) - f(-k * h));
-  return d / h;
-}
 
 double MaxAbs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
 

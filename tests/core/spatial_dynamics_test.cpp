@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "central_differences.hpp"
 #include "springtune/core/actuation.hpp"
 #include "springtune/core/dual.hpp"
 #include "springtune/core/dynamics.hpp"
@@ -80,25 +81,8 @@ double Kinetic(const RobotModel& robot, const Eigen::VectorXd& q, const Eigen::V
   return 0.5 * dq.dot(CompositeMass(robot, q) * dq);
 }
 
-// Eighth-order central differences: f'(0) = Σ_k w_k (f(kh) − f(−kh)) / h + O(h⁸ f⁽⁹⁾/630),
-// f''(0) = (w0 f(0) + Σ_k v_k (f(kh) + f(−kh))) / h² + O(h⁸ f⁽¹⁰⁾/3150).
-constexpr double kFirst[4] = {4.0 / 5.0, -1.0 / 5.0, 4.0 / 105.0, -1.0 / 280.0};
-constexpr double kSecond0 = -205.0 / 72.0;
-constexpr double kSecond[4] = {8.0 / 5.0, -1.0 / 5.0, 8.0 / 315.0, -1.0 / 560.0};
-
-template <typename R, typename F>
-R FirstDerivative(const F& f, double h) {
-  R d = kFirst[0] * (f(h) - f(-h));
-  for (int k = 2; k <= 4; ++k) d += kFirst[k - 1] * (f(k * h) - f(-k * h));
-  return d / h;
-}
-
-template <typename R, typename F>
-R SecondDerivative(const F& f, double h) {
-  R d = kSecond0 * f(0.0);
-  for (int k = 1; k <= 4; ++k) d += kSecond[k - 1] * (f(k * h) + f(-k * h));
-  return d / (h * h);
-}
+using testing::FirstDerivative;
+using testing::SecondDerivative;
 
 // Euler–Lagrange: τ = M q̈ + Ṁ q̇ − ½ ∂(q̇ᵀ M q̇)/∂q + ∂V/∂q + B q̇. M(q) and V(q) are
 // trigonometric polynomials of degree ≤ 2 in each joint angle, so along q + s d (|d_i| ≤ 2 here)

@@ -1,7 +1,8 @@
 // The co-optimisation: the paper's Table III task, a Cartesian pick-and-place, a three-link
 // arm, a vertical PEA, JT with a high gear ratio; the infeasible cases with their messages;
-// progress and cancellation; Ipopt's derivative checker on the exact gradients; a spatial
-// chain (a robot from URDF) through Cartesian [x, y, z] waypoints.
+// progress and cancellation; a spatial chain (a robot from URDF) through Cartesian [x, y, z]
+// waypoints. The derivatives the optimiser is handed are tested directly, against central
+// differences: cooptimization_objective_test.cpp and waypoint_kinematics_test.cpp.
 #include "springtune/core/trajectory_optimizer.hpp"
 
 #include <gtest/gtest.h>
@@ -283,40 +284,6 @@ TEST(OptimizeTrajectory, MotorTorqueAndSpeedLimitsHold) {
   }
 }
 
-TEST(OptimizeTrajectory, IpoptDerivativeCheckerFindsNoError) {
-  for (CostIndex index : {CostIndex::kJ2, CostIndex::kJ1, CostIndex::kJT}) {
-    const ArmModel arm = testing::ThreeLinkArm(Plane::kVertical);
-    const Actuation act = testing::SeaActuation(3, 1.0, 200.0, 0.05);
-    const TrajectoryTask task = ThreeLinkTask();
-    OptimizeOptions options;
-    options.harmonics = 3;
-    options.max_iterations = 3;
-    options.check_derivatives = true;
-    const OptimizeResult r = OptimizeTrajectory(arm, act, index, task, options);
-    EXPECT_EQ(r.summary.derivative_errors, 0) << ToString(index) << " " << r.summary.BriefReport();
-  }
-  // The motor limits' Jacobians, through the springs' implicit dependence on the trajectory.
-  for (ActuatorType type : {ActuatorType::kSea, ActuatorType::kPea}) {
-    for (CostIndex index : {CostIndex::kJ2, CostIndex::kJ1, CostIndex::kJT}) {
-      if (type == ActuatorType::kPea && index == CostIndex::kJT) continue;
-      const ArmModel arm = testing::PaperArm(Plane::kVertical);
-      const Actuation act = type == ActuatorType::kSea
-                                ? testing::SeaActuation(2, 0.01, 5.0)
-                                : testing::PeaActuation(2, 0.0, 2.0, -3.2, 3.2);
-      TrajectoryTask task = TableIII();
-      task.torque_limit = {0.5, 0.5};
-      task.speed_limit = {20.0, 20.0};
-      OptimizeOptions options;
-      options.harmonics = 3;
-      options.max_iterations = 3;
-      options.check_derivatives = true;
-      const OptimizeResult r = OptimizeTrajectory(arm, act, index, task, options);
-      EXPECT_EQ(r.summary.derivative_errors, 0)
-          << ToString(type) << " " << ToString(index) << " " << r.summary.BriefReport();
-    }
-  }
-}
-
 // A spatial chain through two tip points [x, y, z] at rest: three equality constraints each,
 // with the exact Jacobian and Hessian of the tip (kinematics.hpp). The points are the tip at
 // two configurations, so they are reachable; the optimum meets them and is at rest there.
@@ -345,19 +312,6 @@ TEST(OptimizeTrajectory, SpatialChainThroughCartesianPoints) {
     const Eigen::MatrixXd at = EvaluateAt(r.trajectory, w.time);
     EXPECT_LE((TipPosition(robot, at.col(0)) - *w.point).norm(), 1e-6);
     EXPECT_LE(at.col(1).cwiseAbs().maxCoeff(), 1e-6);
-  }
-  // Ipopt's own derivative checker on the spatial objective and the Cartesian constraints. J1 is
-  // left to the planar test above: its inner minimum over K is the global one of a quartic,
-  // whose minimiser can jump between an interior root and a bound, and Ipopt's forward
-  // difference (step 1e-8) flags such points of this chain's start (seen: one entry of 15,
-  // 5e-4 relative) while the exact gradient is the envelope theorem's.
-  for (CostIndex index : {CostIndex::kJ2, CostIndex::kJT}) {
-    OptimizeOptions check;
-    check.harmonics = 2;
-    check.max_iterations = 3;
-    check.check_derivatives = true;
-    const OptimizeResult c = OptimizeTrajectory(robot, act, index, task, check);
-    EXPECT_EQ(c.summary.derivative_errors, 0) << ToString(index) << " " << c.summary.BriefReport();
   }
 }
 

@@ -83,8 +83,6 @@ struct OptimizeOptions {
   int samples = 0;
   // Called after every iteration; returning false stops the solve (status kStopped).
   std::function<bool(const IterationInfo&)> on_iteration;
-  // Solve with Ipopt and run its first-order derivative checker (tests; slow, prints nothing).
-  bool check_derivatives = false;
 
   std::string Validate() const;  // empty when valid
 };
@@ -112,7 +110,6 @@ struct OptimizeSummary {
   // Entry h − 1: the best objective met with at most h harmonics (the counts the schedule
   // skips carry the last one's; NaN before the first feasible one).
   std::vector<double> objective_by_harmonics;
-  int derivative_errors = -1;  // with check_derivatives: entries Ipopt's checker flagged
   // Every iteration over all harmonic counts, in order (at most kMaxHistory: a plot of
   // the solve after the fact; on_iteration gives them live).
   std::vector<IterationInfo> history;
