@@ -19,6 +19,8 @@ add_subdirectory(client)
 add_subdirectory(server)
 add_subdirectory(drivers)
 add_subdirectory(install)
+# The documents stand on their own: links resolve inside the repository (issue 19).
+add_subdirectory(docs)
 # libFuzzer targets of the untrusted-text readers, when clang is there (issue 18).
 add_subdirectory(fuzz)
 # The Python client (client/python), with pytest against the real daemon and sim arm.
