@@ -14,6 +14,11 @@ springtune_add_test(server_daemon_test SOURCES daemon_test.cpp
 target_compile_definitions(server_daemon_test PRIVATE
   SPRINGTUNED="$<TARGET_FILE:springtuned>" SPRINGTUNE_CLI="$<TARGET_FILE:springtune>")
 add_dependencies(server_daemon_test springtuned springtune-worker springtune)
+# Faults (issue 18): kill -9 at random points under a submit load, a full disk at submit and claim.
+springtune_add_test(server_daemon_fault_test SOURCES daemon_fault_test.cpp
+  LIBS springtune::client springtune::proto)
+target_compile_definitions(server_daemon_fault_test PRIVATE SPRINGTUNED="$<TARGET_FILE:springtuned>")
+add_dependencies(server_daemon_fault_test springtuned springtune-worker)
 springtune_add_test(server_http_limits_test SOURCES http_limits_test.cpp LIBS Boost::headers
   Threads::Threads ZLIB::ZLIB)
 target_compile_definitions(server_http_limits_test PRIVATE SPRINGTUNED="$<TARGET_FILE:springtuned>")

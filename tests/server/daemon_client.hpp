@@ -1,11 +1,12 @@
 // Test helpers shared by the tests that drive a real springtuned through the client library
 // (daemon_test.cpp, postgres_daemon_test.cpp): the examples, a solve that surely runs for a
-// while, a client, and waiting for a job to finish or to report an iteration.
+// while, a client, and waiting for a job to finish or to report an iteration, or for /healthz.
 #pragma once
 
 #include <chrono>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -52,6 +53,22 @@ inline client::JobResult WaitFinished(client::Client& c, const std::string& id,
     if (!r) throw std::runtime_error("result: " + r.error().message);
     if (r->finished() || std::chrono::steady_clock::now() > deadline) return std::move(r.value());
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+// Polls /healthz (up to `timeout`) until its status is `status` ("ok", "store_failing"); returns
+// the last report (none if the daemon never answered one).
+inline std::optional<client::HealthReport> WaitForHealth(
+    client::Client& c, const std::string& status,
+    std::chrono::seconds timeout = std::chrono::seconds(15)) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::optional<client::HealthReport> health;
+  while (true) {
+    if (auto h = c.Health(); h) health = std::move(h.value());
+    if ((health && health->status == status) || std::chrono::steady_clock::now() > deadline) {
+      return health;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
 }
 
