@@ -369,6 +369,9 @@ int main(int argc, char** argv) {
     options.conninfo = store_url;
     options.lease = std::chrono::milliseconds(static_cast<long>(lease * 1000));
     options.max_attempts = max_attempts;
+    // One connection for each thread that calls the store (the I/O threads, the worker slots),
+    // bounded so that a few daemons stay well inside the server's max_connections (100).
+    options.connections = std::clamp(io_threads + pool_options.workers, 2, 16);
     try {
       store = OpenPostgresJobStore(options);
     } catch (const std::exception& e) {

@@ -10,8 +10,16 @@
 // - Documents are text, not jsonb, so that what a worker wrote comes back byte for byte; the
 //   list casts them with a guard function that turns text that is not JSON into NULL.
 // - Every value travels as a parameter of PQexecParams; SQL text is constant.
-// - One connection behind a mutex serves the calls, a second one the lease thread, so that a
-//   long call never delays a renewal. A connection found broken is reset before the next call.
+// - A small pool of connections (ConnectionPool, up to PostgresStoreOptions::connections,
+//   opened as calls need them) serves the calls, one call per connection at a time, so that a
+//   read never queues behind another thread's write; the lease thread has one of its own, so
+//   that a long call never delays a renewal. A connection found broken is reset (reconnected)
+//   before its next statement: a restart of the server costs each connection one failure.
+// - A statement that broke with its connection is run again when that is safe: reads, the
+//   progress (the same value twice), a submit (its id is chosen before the first try, so a
+//   second INSERT finds the first) and a finish (its second form takes a row that already holds
+//   this very outcome as recorded). A claim, a cancel or a requeue is not resent: it throws,
+//   the caller tries again later (a claim that did commit runs out its lease and is taken anew).
 // - Executions carry their daemon's owner id and `daemons` holds each live instance's heartbeat
 //   (renewed with its leases): a daemon starting up, or the lease thread, aborts only the
 //   executions of daemons that stopped, never those whose driver is still connected elsewhere.
@@ -114,7 +122,7 @@ class Rows {
   PGresult* r_;
 };
 
-// One libpq connection; not thread-safe (the store guards it).
+// One libpq connection; not thread-safe (the pool hands it to one caller at a time).
 class Connection {
  public:
   explicit Connection(const std::string& conninfo) {
@@ -156,6 +164,8 @@ class Connection {
       }
     }
   }
+  // The connection broke (the server went away): the next Exec reconnects first.
+  bool broken() const { return PQstatus(conn_) == CONNECTION_BAD; }
   void Script(const char* sql) {
     PGresult* r = PQexec(conn_, sql);
     const bool ok = PQresultStatus(r) == PGRES_COMMAND_OK || PQresultStatus(r) == PGRES_TUPLES_OK;
@@ -168,6 +178,83 @@ class Connection {
  private:
   PGconn* conn_ = nullptr;
 };
+
+// Up to `size` connections, opened on demand, each handed to one caller at a time. libpq has
+// no pool of its own; a mutex, a condition variable and a free list are all this needs.
+class ConnectionPool {
+ public:
+  ConnectionPool(std::string conninfo, int size) : conninfo_(std::move(conninfo)), size_(size) {
+    free_.push_back(std::make_unique<Connection>(conninfo_));  // fails now if unreachable
+    opened_ = 1;
+  }
+
+  // A connection taken from the pool, given back on scope exit.
+  class PooledConnection {
+   public:
+    PooledConnection(ConnectionPool& pool, std::unique_ptr<Connection> c)
+        : pool_(pool), c_(std::move(c)) {}
+    ~PooledConnection() { pool_.GiveBack(std::move(c_)); }
+    PooledConnection(const PooledConnection&) = delete;
+    PooledConnection& operator=(const PooledConnection&) = delete;
+    PooledConnection(PooledConnection&&) = delete;
+    PooledConnection& operator=(PooledConnection&&) = delete;
+    Connection& operator*() const { return *c_; }
+    Connection* operator->() const { return c_.get(); }
+
+   private:
+    ConnectionPool& pool_;
+    std::unique_ptr<Connection> c_;
+  };
+
+  PooledConnection Acquire() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    given_back_.wait(lock, [this] { return !free_.empty() || opened_ < size_; });
+    if (!free_.empty()) {
+      std::unique_ptr<Connection> c = std::move(free_.back());
+      free_.pop_back();
+      return PooledConnection(*this, std::move(c));
+    }
+    ++opened_;
+    lock.unlock();
+    try {
+      return PooledConnection(*this, std::make_unique<Connection>(conninfo_));
+    } catch (...) {
+      lock.lock();
+      --opened_;
+      given_back_.notify_one();
+      throw;
+    }
+  }
+
+ private:
+  void GiveBack(std::unique_ptr<Connection> c) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      free_.push_back(std::move(c));
+    }
+    given_back_.notify_one();
+  }
+
+  const std::string conninfo_;
+  const int size_;
+  std::mutex mutex_;  // guards free_ and opened_
+  std::condition_variable given_back_;
+  std::vector<std::unique_ptr<Connection>> free_;
+  int opened_ = 0;
+};
+
+// Runs `call(connection)` on a pooled connection, and once more when the connection broke
+// under it: only for calls that are safe to run twice (see the file's comment).
+template <typename Call>
+auto Resending(ConnectionPool& pool, Call&& call) {
+  auto db = pool.Acquire();
+  try {
+    return call(*db, false);
+  } catch (const std::exception&) {
+    if (!db->broken()) throw;
+  }
+  return call(*db, true);  // Exec reconnects first
+}
 
 JobRecord ReadRecord(const Rows& s, int row) {
   JobRecord r;
@@ -213,10 +300,11 @@ class PostgresJobStore : public JobStore {
       : options_(o),
         owner_(o.owner.empty() ? NewId() : o.owner),
         lease_ms_(std::to_string(o.lease.count())),
-        db_(o.conninfo),
+        pool_(o.conninfo, std::max(o.connections, 1)),
         renewer_db_(o.conninfo) {
-    db_.Script(kSchema);
-    Heartbeat(db_);
+    auto db = pool_.Acquire();
+    db->Script(kSchema);
+    Heartbeat(*db);
     renewer_ = std::thread([this] { RenewLeases(); });
   }
 
@@ -230,8 +318,7 @@ class PostgresJobStore : public JobStore {
     // Gone cleanly: the other daemons may abort this one's executions at once. Its jobs keep
     // their leases until they expire (a clean daemon has requeued or finished them already).
     try {
-      std::lock_guard<std::mutex> lock(mutex_);
-      db_.Exec("DELETE FROM daemons WHERE owner = $1", {owner_});
+      pool_.Acquire()->Exec("DELETE FROM daemons WHERE owner = $1", {owner_});
     } catch (const std::exception&) {
     }
   }
@@ -239,45 +326,48 @@ class PostgresJobStore : public JobStore {
   PostgresJobStore& operator=(const PostgresJobStore&) = delete;
 
   SubmitOutcome Submit(const std::string& task, const std::string& key) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    SubmitOutcome out;
-    const Rows made = db_.Exec(
-        Sql("INSERT INTO jobs (id, state, task, idempotency_key, created_ms)"
-            " VALUES ($1, 'queued', $2, $3, " ST_NOW
-            ") ON CONFLICT (idempotency_key) WHERE idempotency_key <> '' DO NOTHING RETURNING",
-            kColumns)
-            .c_str(),
-        {NewId(), task, key});
-    if (made.size() == 1) {
-      out.job = ReadRecord(made, 0);
+    // The id is chosen once: an INSERT sent again finds the row of the first when it committed.
+    const std::string id = NewId();
+    return Resending(pool_, [&](Connection& db, bool) {
+      SubmitOutcome out;
+      const Rows made =
+          db.Exec(Sql("INSERT INTO jobs (id, state, task, idempotency_key, created_ms)"
+                      " VALUES ($1, 'queued', $2, $3, " ST_NOW ") ON CONFLICT DO NOTHING RETURNING",
+                      kColumns)
+                      .c_str(),
+                  {id, task, key});
+      if (made.size() == 1) {
+        out.job = ReadRecord(made, 0);
+        return out;
+      }
+      const Rows old = db.Exec(Sql("SELECT", kColumns,
+                                   "FROM jobs WHERE id = $1 OR (idempotency_key <> ''"
+                                   " AND idempotency_key = $2) ORDER BY id = $1 DESC LIMIT 1")
+                                   .c_str(),
+                               {id, key});
+      if (old.size() != 1) throw std::runtime_error("job store: idempotency key lost: " + key);
+      out.job = ReadRecord(old, 0);
+      out.existed = out.job.id != id;
       return out;
-    }
-    const Rows old =
-        db_.Exec(Sql("SELECT", kColumns, "FROM jobs WHERE idempotency_key = $1").c_str(), {key});
-    if (old.size() != 1) throw std::runtime_error("job store: idempotency key lost: " + key);
-    out.job = ReadRecord(old, 0);
-    out.existed = true;
-    return out;
+    });
   }
 
   std::optional<JobRecord> FindByIdempotencyKey(const std::string& key) override {
     if (key.empty()) return std::nullopt;
-    std::lock_guard<std::mutex> lock(mutex_);
-    const Rows s = db_.Exec(Sql("SELECT", kColumns, "FROM jobs WHERE idempotency_key = $1").c_str(),
-                            {key}, true);
+    const Rows s = pool_.Acquire()->Exec(
+        Sql("SELECT", kColumns, "FROM jobs WHERE idempotency_key = $1").c_str(), {key}, true);
     if (s.size() == 0) return std::nullopt;
     return ReadRecord(s, 0);
   }
 
   std::optional<JobRecord> Get(const std::string& id) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const Rows s = db_.Exec(Sql("SELECT", kColumns, "FROM jobs WHERE id = $1").c_str(), {id}, true);
+    const Rows s = pool_.Acquire()->Exec(Sql("SELECT", kColumns, "FROM jobs WHERE id = $1").c_str(),
+                                         {id}, true);
     if (s.size() == 0) return std::nullopt;
     return ReadRecord(s, 0);
   }
 
   std::vector<JobSummary> List(int limit, const std::string& before) override {
-    std::lock_guard<std::mutex> lock(mutex_);
     // Only the page's rows are cast (the inner query); `t` and `r` are NULL when not JSON.
     const char* sql =
         "SELECT id, state, attempts, created_ms, started_ms, finished_ms, t ->> 'name',"
@@ -292,7 +382,7 @@ class PostgresJobStore : public JobStore {
         "   springtune_try_jsonb(NULLIF(result, '')) AS r FROM jobs"
         "   WHERE $2 = '' OR seq < (SELECT seq FROM jobs WHERE id = $2)"
         "   ORDER BY seq DESC LIMIT $1) page ORDER BY seq DESC";
-    const Rows s = db_.Exec(sql, {std::to_string(limit), before}, true);
+    const Rows s = pool_.Acquire()->Exec(sql, {std::to_string(limit), before}, true);
     std::vector<JobSummary> out;
     out.reserve(static_cast<std::size_t>(s.size()));
     for (int i = 0; i < s.size(); ++i) {
@@ -316,9 +406,9 @@ class PostgresJobStore : public JobStore {
 
   std::optional<JobRecord> ClaimNext() override {
     const std::string max = std::to_string(options_.max_attempts);
-    std::lock_guard<std::mutex> lock(mutex_);
-    FailWornOut(max);
-    const Rows s = db_.Exec(
+    auto db = pool_.Acquire();
+    FailWornOut(*db, max);
+    const Rows s = db->Exec(
         Sql("UPDATE jobs SET state = 'running', attempts = attempts + 1, started_ms = " ST_NOW
             ", lease_owner = $1, lease_expires_ms = " ST_NOW " + $2::bigint"
             " WHERE seq = (SELECT seq FROM jobs WHERE state = 'queued' OR (state = 'running'"
@@ -335,12 +425,13 @@ class PostgresJobStore : public JobStore {
   }
 
   bool UpdateProgress(const std::string& id, const std::string& progress) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return db_.Exec(
-                  "UPDATE jobs SET progress = $2 WHERE id = $1 AND state = 'running'"
-                  " AND lease_owner = $3",
-                  {id, progress, owner_})
-               .changed() > 0;
+    return Resending(pool_, [&](Connection& db, bool) {
+      return db.Exec(
+                   "UPDATE jobs SET progress = $2 WHERE id = $1 AND state = 'running'"
+                   " AND lease_owner = $3",
+                   {id, progress, owner_})
+                 .changed() > 0;
+    });
   }
 
   bool Finish(const std::string& id, JobState state, const std::string& result,
@@ -349,36 +440,42 @@ class PostgresJobStore : public JobStore {
       throw std::invalid_argument("job store: Finish takes succeeded or failed");
     }
     Release(id);
-    std::lock_guard<std::mutex> lock(mutex_);
-    return db_.Exec("UPDATE jobs SET state = $2, result = $3, error = $4, finished_ms = " ST_NOW
-                    " WHERE id = $1 AND state = 'running' AND lease_owner = $5",
-                    {id, ToString(state), result, error, owner_})
-               .changed() > 0;
+    // Sent again ($6), a row that holds this outcome already is the first try's, committed.
+    return Resending(pool_, [&](Connection& db, bool again) {
+      return db.Exec(
+                   "UPDATE jobs SET state = $2, result = $3, error = $4, finished_ms ="
+                   " CASE WHEN state = 'running' THEN " ST_NOW
+                   " ELSE finished_ms END WHERE id = $1 AND lease_owner = $5"
+                   " AND (state = 'running' OR ($6::boolean AND state = $2 AND result = $3"
+                   " AND error = $4))",
+                   {id, ToString(state), result, error, owner_, again ? "true" : "false"})
+                 .changed() > 0;
+    });
   }
 
   bool Cancel(const std::string& id) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return db_.Exec("UPDATE jobs SET state = 'cancelled', finished_ms = " ST_NOW
-                    " WHERE id = $1 AND state IN ('queued', 'running')",
-                    {id})
+    return pool_.Acquire()
+               ->Exec("UPDATE jobs SET state = 'cancelled', finished_ms = " ST_NOW
+                      " WHERE id = $1 AND state IN ('queued', 'running')",
+                      {id})
                .changed() > 0;
   }
 
   bool Requeue(const std::string& id) override {
     Release(id);
-    std::lock_guard<std::mutex> lock(mutex_);
-    return db_.Exec(
-                  "UPDATE jobs SET state = 'queued', started_ms = 0, progress = '{}',"
-                  " attempts = GREATEST(attempts - 1, 0), lease_expires_ms = 0"
-                  " WHERE id = $1 AND state = 'running' AND lease_owner = $2",
-                  {id, owner_})
+    return pool_.Acquire()
+               ->Exec(
+                   "UPDATE jobs SET state = 'queued', started_ms = 0, progress = '{}',"
+                   " attempts = GREATEST(attempts - 1, 0), lease_expires_ms = 0"
+                   " WHERE id = $1 AND state = 'running' AND lease_owner = $2",
+                   {id, owner_})
                .changed() > 0;
   }
 
   int RecoverInterrupted(int max_attempts) override {
     const std::string max = std::to_string(max_attempts);
-    std::lock_guard<std::mutex> lock(mutex_);
-    FailWornOut(max);
+    auto db = pool_.Acquire();
+    FailWornOut(*db, max);
     // Expired, or this instance's own and not handed out: never a live daemon's job.
     std::vector<std::string> held;
     {
@@ -386,8 +483,8 @@ class PostgresJobStore : public JobStore {
       held.reserve(held_.size());
       for (const auto& [id, claim] : held_) held.push_back(id);
     }
-    return db_
-        .Exec(
+    return db
+        ->Exec(
             "UPDATE jobs SET state = 'queued', started_ms = 0, lease_expires_ms = 0"
             " WHERE state = 'running' AND attempts < $2::int AND (lease_expires_ms < " ST_NOW
             " OR (lease_owner = $1 AND NOT id = ANY($3::text[])))",
@@ -396,34 +493,32 @@ class PostgresJobStore : public JobStore {
   }
 
   int Count(JobState state) override {
-    std::lock_guard<std::mutex> lock(mutex_);
     return static_cast<int>(
-        db_.Exec("SELECT COUNT(*) FROM jobs WHERE state = $1", {ToString(state)}, true).Int(0, 0));
+        pool_.Acquire()
+            ->Exec("SELECT COUNT(*) FROM jobs WHERE state = $1", {ToString(state)}, true)
+            .Int(0, 0));
   }
 
   ExecutionRecord CreateExecution(const std::string& job, const std::string& driver,
                                   int cycles) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const Rows s =
-        db_.Exec(Sql("INSERT INTO executions (id, job, driver, state, cycles, created_ms,"
-                     " owner) VALUES ($1, $2, $3, 'dispatched', $4, " ST_NOW ", $5) RETURNING",
-                     kExecutionColumns)
-                     .c_str(),
-                 {NewId(), job, driver, std::to_string(cycles), owner_});
+    const Rows s = pool_.Acquire()->Exec(
+        Sql("INSERT INTO executions (id, job, driver, state, cycles, created_ms,"
+            " owner) VALUES ($1, $2, $3, 'dispatched', $4, " ST_NOW ", $5) RETURNING",
+            kExecutionColumns)
+            .c_str(),
+        {NewId(), job, driver, std::to_string(cycles), owner_});
     return ReadExecution(s, 0);
   }
 
   std::optional<ExecutionRecord> GetExecution(const std::string& id) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const Rows s = db_.Exec(
+    const Rows s = pool_.Acquire()->Exec(
         Sql("SELECT", kExecutionColumns, "FROM executions WHERE id = $1").c_str(), {id}, true);
     if (s.size() == 0) return std::nullopt;
     return ReadExecution(s, 0);
   }
 
   std::vector<ExecutionRecord> ExecutionsOf(const std::string& job) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const Rows s = db_.Exec(
+    const Rows s = pool_.Acquire()->Exec(
         Sql("SELECT", kExecutionColumns, "FROM executions WHERE job = $1 ORDER BY seq").c_str(),
         {job}, true);
     std::vector<ExecutionRecord> out;
@@ -434,32 +529,31 @@ class PostgresJobStore : public JobStore {
 
   bool UpdateExecution(const std::string& id, ExecutionState state, const std::string& reason,
                        const std::string& report) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return db_.Exec(
-                  "UPDATE executions SET state = $2, reason = $3, report = $4, finished_ms ="
-                  " CASE WHEN $5::boolean THEN " ST_NOW
-                  " ELSE 0 END WHERE id = $1 AND state IN ('dispatched', 'running')",
-                  {id, ToString(state), reason, report, IsFinal(state) ? "true" : "false"})
+    return pool_.Acquire()
+               ->Exec(
+                   "UPDATE executions SET state = $2, reason = $3, report = $4, finished_ms ="
+                   " CASE WHEN $5::boolean THEN " ST_NOW
+                   " ELSE 0 END WHERE id = $1 AND state IN ('dispatched', 'running')",
+                   {id, ToString(state), reason, report, IsFinal(state) ? "true" : "false"})
                .changed() > 0;
   }
 
   bool AppendTelemetry(const std::string& id, const std::string& batch, std::int64_t samples,
                        std::int64_t max_samples) override {
-    std::lock_guard<std::mutex> lock(mutex_);
     // One statement: the count grows and the batch is stored together, or neither.
-    return db_.Exec(
-                  "WITH grown AS (UPDATE executions SET telemetry_samples = telemetry_samples +"
-                  " $2::bigint WHERE id = $1 AND telemetry_samples + $2::bigint <= $3::bigint"
-                  " RETURNING id) INSERT INTO telemetry (execution, batch)"
-                  " SELECT id, $4 FROM grown",
-                  {id, std::to_string(samples), std::to_string(max_samples), batch})
+    return pool_.Acquire()
+               ->Exec(
+                   "WITH grown AS (UPDATE executions SET telemetry_samples = telemetry_samples +"
+                   " $2::bigint WHERE id = $1 AND telemetry_samples + $2::bigint <= $3::bigint"
+                   " RETURNING id) INSERT INTO telemetry (execution, batch)"
+                   " SELECT id, $4 FROM grown",
+                   {id, std::to_string(samples), std::to_string(max_samples), batch})
                .changed() > 0;
   }
 
   std::vector<std::string> Telemetry(const std::string& id) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const Rows s =
-        db_.Exec("SELECT batch FROM telemetry WHERE execution = $1 ORDER BY seq", {id}, true);
+    const Rows s = pool_.Acquire()->Exec(
+        "SELECT batch FROM telemetry WHERE execution = $1 ORDER BY seq", {id}, true);
     std::vector<std::string> out;
     out.reserve(static_cast<std::size_t>(s.size()));
     for (int i = 0; i < s.size(); ++i) out.push_back(s.Text(i, 0));
@@ -467,8 +561,7 @@ class PostgresJobStore : public JobStore {
   }
 
   int AbortUnfinishedExecutions(const std::string& reason) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return AbortOrphans(db_, reason, true);
+    return AbortOrphans(*pool_.Acquire(), reason, true);
   }
 
  private:
@@ -478,11 +571,11 @@ class PostgresJobStore : public JobStore {
     return out + "}";
   }
 
-  void FailWornOut(const std::string& max) {
-    db_.Exec("UPDATE jobs SET state = 'failed', finished_ms = " ST_NOW
-             ", error = $2 WHERE state = 'running' AND attempts >= $1::int"
-             " AND lease_expires_ms < " ST_NOW,
-             {max, kInterrupted});
+  static void FailWornOut(Connection& db, const std::string& max) {
+    db.Exec("UPDATE jobs SET state = 'failed', finished_ms = " ST_NOW
+            ", error = $2 WHERE state = 'running' AND attempts >= $1::int"
+            " AND lease_expires_ms < " ST_NOW,
+            {max, kInterrupted});
   }
 
   // The unfinished executions of dead daemons, and (`own`) this instance's too.
@@ -542,8 +635,7 @@ class PostgresJobStore : public JobStore {
   const PostgresStoreOptions options_;
   const std::string owner_;
   const std::string lease_ms_;
-  std::mutex mutex_;  // guards db_
-  Connection db_;
+  ConnectionPool pool_;
   Connection renewer_db_;
 
   std::mutex renew_mutex_;  // guards held_ and stop_

@@ -2,10 +2,14 @@
 // the rest), with two or more store instances on one database as several daemons would be:
 // each job claimed once by concurrent claimers, leases that a live store renews and a dead
 // one's lapse into another's claim (attempts + 1, then "interrupted"), an old owner that can no
-// longer finish, recovery and executions that leave a live daemon's work alone, and errors.
+// longer finish, recovery and executions that leave a live daemon's work alone, reads that do
+// not wait on writes, calls resent when their connection was cut, and errors.
 #include <gtest/gtest.h>
 
+#include <libpq-fe.h>
+
 #include <chrono>
+#include <future>
 #include <set>
 #include <string>
 #include <thread>
@@ -200,6 +204,69 @@ TEST_F(PostgresJobStoreTest, ConcurrentSubmitsWithOneIdempotencyKeyMakeOneJob) {
   for (auto& th : threads) th.join();
   EXPECT_EQ(std::set<std::string>(ids.begin(), ids.end()).size(), 1u);
   EXPECT_EQ(a->Count(JobState::kQueued), 1);
+}
+
+// Runs `sql` on the test's own connection `conn`; false (with the reason printed) on an error.
+bool RunSql(PGconn* conn, const std::string& sql) {
+  PGresult* r = PQexec(conn, sql.c_str());
+  const bool ok = PQresultStatus(r) == PGRES_COMMAND_OK || PQresultStatus(r) == PGRES_TUPLES_OK;
+  if (!ok) ADD_FAILURE() << sql << ": " << PQerrorMessage(conn);
+  PQclear(r);
+  return ok;
+}
+
+// Issue 18: one connection behind one mutex made every read wait for any write in flight, here
+// a finish waiting on a row lock that another client holds.
+TEST_F(PostgresJobStoreTest, AReadDoesNotQueueBehindAWriteThatWaitsOnALock) {
+  auto store = Open();
+  const std::string id = store->Submit("{}", "").job.id;
+  ASSERT_TRUE(store->ClaimNext());
+  PGconn* locker = PQconnectdb(url_.c_str());
+  ASSERT_TRUE(RunSql(locker, "BEGIN"));
+  ASSERT_TRUE(RunSql(locker, "SELECT 1 FROM jobs WHERE id = '" + id + "' FOR UPDATE"));
+  auto finish = std::async(std::launch::async,
+                           [&] { return store->Finish(id, JobState::kSucceeded, "{}", ""); });
+  std::this_thread::sleep_for(200ms);  // the finish now waits for the row lock
+  auto read = std::async(std::launch::async, [&] { return store->Get(id); });
+  const bool answered = read.wait_for(3s) == std::future_status::ready;
+  EXPECT_TRUE(answered) << "the read waited behind the write";
+  RunSql(locker, "COMMIT");
+  PQfinish(locker);
+  EXPECT_TRUE(finish.get());
+  const auto job = read.get();
+  ASSERT_TRUE(job);
+  if (answered) {
+    EXPECT_EQ(job->state, JobState::kRunning);  // read before the finish committed
+  }
+}
+
+// Issue 18: a restart of the server breaks every connection of the store. The next call on
+// each reconnects, and the calls that are safe to send twice are sent again instead of failing:
+// progress, finish and submit here, each after every connection of the store was cut.
+TEST_F(PostgresJobStoreTest, CallsCutOffWithTheirConnectionAreSentAgainOnANewOne) {
+  auto store = Open();
+  PGconn* admin = PQconnectdb(url_.c_str());
+  const auto cut = [&] {
+    RunSql(admin,
+           "SELECT pg_terminate_backend(pid) FROM pg_stat_activity WHERE application_name ="
+           " 'springtuned' AND datname = current_database()");
+  };
+  const std::string id = store->Submit("{}", "").job.id;
+  ASSERT_TRUE(store->ClaimNext());
+  cut();
+  EXPECT_TRUE(store->UpdateProgress(id, R"({"iteration": 1})"));
+  cut();
+  EXPECT_TRUE(store->Finish(id, JobState::kSucceeded, R"({"ok": true})", ""));
+  EXPECT_EQ(store->Get(id)->state, JobState::kSucceeded);
+  cut();
+  const SubmitOutcome first = store->Submit("{}", "cut-1");
+  EXPECT_FALSE(first.existed);
+  cut();
+  const SubmitOutcome again = store->Submit("{}", "cut-1");
+  EXPECT_TRUE(again.existed);
+  EXPECT_EQ(again.job.id, first.job.id);
+  EXPECT_EQ(store->Count(JobState::kQueued), 1);
+  PQfinish(admin);
 }
 
 TEST(PostgresJobStore, AnUnreachableServerAndBadOptionsAreClearErrors) {

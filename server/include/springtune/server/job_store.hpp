@@ -144,6 +144,9 @@ struct PostgresStoreOptions {
   // This instance's identity in the leases; empty (the default): 128 random bits. Two live
   // instances must never share one, so set it only to play a dead instance in tests.
   std::string owner;
+  // At most this many connections serve the calls (opened as concurrent calls need them), plus
+  // one of the lease thread's. The daemon gives one per thread that calls the store.
+  int connections = 4;
 };
 
 // Opens (and creates, under an advisory lock, when missing) the schema. Throws
@@ -158,8 +161,9 @@ struct PostgresStoreOptions {
 //   never the running jobs of a live daemon; AbortUnfinishedExecutions likewise aborts only
 //   this instance's executions and those of daemons whose heartbeat stopped (the lease thread
 //   also aborts the latter as it notices them).
-// - Reads (Get, List, Count, ...) are retried once on a fresh connection when it broke; a write
-//   whose fate is unknown is not resent: it throws, and the next call reconnects.
+// - Reads (Get, List, Count, ...) are retried once on a fresh connection when it broke, and so
+//   are Submit, UpdateProgress and Finish, made safe to send twice; any other write whose fate
+//   is unknown is not resent: it throws, and the next call on that connection reconnects.
 std::unique_ptr<JobStore> OpenPostgresJobStore(const PostgresStoreOptions& options);
 
 // The connection string with any password replaced by "***", for logs and error messages.
