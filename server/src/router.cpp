@@ -2,6 +2,7 @@
 #include "springtune/server/router.hpp"
 
 #include <cctype>
+#include <chrono>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -616,8 +617,21 @@ HttpResponse Router::ServeAsset(const HttpRequest& request, const std::string& p
 HttpResponse Router::Health() {
   if (draining_) return Json(503, {{"status", "draining"}});
   // A store that refuses writes takes no work (its reads may still succeed).
-  const StoreHealth::State store =
+  StoreHealth::State store =
       config_.hooks.store_health ? config_.hooks.store_health() : StoreHealth::State{};
+  int queued = 0;
+  if (store.ok) {
+    // A store that cannot even be read (its database is down) is failing too, not a 500.
+    try {
+      queued = store_.Count(JobState::kQueued);
+    } catch (const std::exception& e) {
+      store.ok = false;
+      store.error = e.what();
+      store.since_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
+                           std::chrono::system_clock::now().time_since_epoch())
+                           .count();
+    }
+  }
   if (!store.ok) {
     return Json(
         503,
@@ -626,7 +640,7 @@ HttpResponse Router::Health() {
   }
   return Json(200, {{"status", "ok"},
                     {"workers", config_.hooks.workers ? config_.hooks.workers() : 0},
-                    {"queued", store_.Count(JobState::kQueued)},
+                    {"queued", queued},
                     {"store", {{"state", "ok"}}}});
 }
 
