@@ -1,7 +1,8 @@
 // Test helper: a throwaway PostgreSQL server (issue 7) for the tests of the shared job store.
 // A cluster made with Debian's initdb under a temp folder owned by the `postgres` user (the
 // server refuses to run as root), started by pg_ctl on 127.0.0.1 at a free port with fsync off,
-// stopped and deleted by the destructor, which also runs when a test fails. The programs come
+// stopped and deleted by the destructor, which also runs when a test fails; Stop and Start in
+// between play a database that goes away and comes back. The programs come
 // from `pg_config --bindir` (Debian keeps them out of PATH). No silent skip: without them the
 // tests fail, saying that scripts/setup.sh installs postgresql. CreateDatabase gives every test
 // a database of its own, so the tests of one process share one server without sharing data.
@@ -47,19 +48,36 @@ class PostgresCluster {
       throw std::runtime_error("initdb failed:\n" + log);
     }
     port_ = FreePort();
-    const std::string options = "-c listen_addresses=127.0.0.1 -p " + std::to_string(port_) +
-                                " -k " + dir_ + " -c fsync=off -c max_connections=200";
-    if (Run({bin_ + "/pg_ctl", "-D", dir_ + "/data", "-l", dir_ + "/server.log", "-w", "-t", "60",
-             "-o", options, "start"}) != 0) {
-      const std::string log = Log();
+    try {
+      Start();
+    } catch (const std::exception&) {
       Remove();
-      throw std::runtime_error("pg_ctl start failed:\n" + log);
+      throw;
     }
-    started_ = true;
   }
   ~PostgresCluster() { Remove(); }
   PostgresCluster(const PostgresCluster&) = delete;
   PostgresCluster& operator=(const PostgresCluster&) = delete;
+
+  // The server goes down as on a crash (its clients' connections break) and comes back on the
+  // same port with the same data: the database connection dropped mid-run (issue 18).
+  void Stop() {
+    if (!started_) return;
+    if (Run({bin_ + "/pg_ctl", "-D", dir_ + "/data", "-m", "immediate", "-w", "stop"}) != 0) {
+      throw std::runtime_error("pg_ctl stop failed:\n" + Log());
+    }
+    started_ = false;
+  }
+  void Start() {
+    if (started_) return;
+    const std::string options = "-c listen_addresses=127.0.0.1 -p " + std::to_string(port_) +
+                                " -k " + dir_ + " -c fsync=off -c max_connections=200";
+    if (Run({bin_ + "/pg_ctl", "-D", dir_ + "/data", "-l", dir_ + "/server.log", "-w", "-t", "60",
+             "-o", options, "start"}) != 0) {
+      throw std::runtime_error("pg_ctl start failed:\n" + Log());
+    }
+    started_ = true;
+  }
 
   int port() const { return port_; }
   std::string Url(const std::string& database = "postgres") const {

@@ -2,11 +2,13 @@
 // the client library over loopback: 100 jobs submitted to both are each solved exactly once and
 // visible from both; a daemon killed with SIGKILL mid-solve has its job finished by the other
 // once its lease runs out; a cancel through one daemon stops the solve running on the other;
-// and --store refuses what is not PostgreSQL and never prints a password.
+// a restart of the database mid-run loses no job; and --store refuses what is not PostgreSQL and
+// never prints a password.
 #include <gtest/gtest.h>
 #include <signal.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -30,6 +32,7 @@ using springtune::testing::Example;
 using springtune::testing::MakeTempDir;
 using springtune::testing::SlowTask;
 using springtune::testing::WaitFinished;
+using springtune::testing::WaitForHealth;
 using springtune::testing::WaitForProgress;
 using Clock = std::chrono::steady_clock;
 
@@ -161,6 +164,63 @@ TEST_F(PostgresDaemonTest, AJobSolvedByTheOtherDaemonIsFollowedToItsEndThroughTh
   EXPECT_GE(progress, 1);  // b stores its progress every 250 ms: a 3 s solve shows some
   EXPECT_EQ(std::set<std::string>(states.begin(), states.end()).size(), states.size())
       << "a state came twice";
+}
+
+// Issue 18 "Fault tests": the database goes down (as on a crash: every connection breaks) and
+// comes back while two daemons solve and a third serves. All say store_failing meanwhile,
+// reconnect, and every job ends succeeded, solved once. The lease (10 s) outlasts the outage: no
+// job changes hands.
+TEST_F(PostgresDaemonTest, ADatabaseRestartMidRunLosesNoJobAndEveryDaemonReconnects) {
+  const std::size_t a = Start("1", "10"), b = Start("1", "10");
+  const std::size_t serving = Start("0", "10");  // writes nothing: only its reads fail
+  auto ca = Connect(daemon(a).url());
+  auto cb = Connect(daemon(b).url());
+  auto cs = Connect(daemon(serving).url());
+  std::vector<std::string> ids;
+  for (int i = 0; i < 2; ++i) ids.push_back((i == 0 ? ca : cb).Submit(SlowTask(5))->id);
+  for (int i = 0; i < 18; ++i) {
+    const auto s = (i % 2 == 0 ? ca : cb).Submit(Example("table2_sea_j2.json"));
+    ASSERT_TRUE(s) << s.error().message;
+    ids.push_back(s->id);
+  }
+  ASSERT_TRUE(WaitForProgress(ca, ids[0]));
+  auto& cluster = springtune::testing::SharedPostgresCluster();
+  const auto t0 = Clock::now();
+  cluster.Stop();
+  for (client::Client* c : {&ca, &cb, &cs}) {
+    const auto failing = WaitForHealth(*c, "store_failing");
+    EXPECT_TRUE(failing && failing->http_status == 503)
+        << (failing ? failing->document.dump() : "");
+  }
+  cluster.Start();
+  const double outage = std::chrono::duration<double>(Clock::now() - t0).count();
+  for (const std::string& id : ids) {
+    const auto done = WaitFinished(ca, id, std::chrono::seconds(60));
+    EXPECT_EQ(done.status, "succeeded") << done.document.dump();
+  }
+  for (client::Client* c : {&ca, &cb, &cs}) {
+    const auto back = WaitForHealth(*c, "ok");
+    EXPECT_TRUE(back && back->ok()) << (back ? back->document.dump() : "");
+  }
+  const std::string log_a = daemon(a).Log(), log_b = daemon(b).Log();
+  int twice = 0, lost = 0;
+  for (const std::string& id : ids) {
+    const auto job = cb.GetJob(id);
+    if (!job) {
+      ++lost;
+      continue;
+    }
+    EXPECT_EQ(job->at("attempts"), 1) << id;
+    const int starts = Starts(log_a, id) + Starts(log_b, id);
+    EXPECT_EQ(starts, 1) << id;
+    twice += starts > 1 ? 1 : 0;
+  }
+  EXPECT_EQ(static_cast<std::size_t>(cb.List(200)->jobs.size()), ids.size());
+  EXPECT_EQ(lost, 0);
+  std::printf(
+      "fault figure: database down %.1f s under 3 daemons, %zu jobs, %d lost, %d run "
+      "twice\n",
+      outage, ids.size(), lost, twice);
 }
 
 // No server needed: neither URL gets as far as a working connection.
