@@ -15,6 +15,7 @@
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -221,6 +222,40 @@ TEST_F(HttpLimitsTest, TheCapFitsTheDescriptorLimitSoAProbeIsAnsweredAtOnce) {
   const double waited =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(answer.rfind("HTTP/1.1 503", 0), 0u) << answer;
+  EXPECT_LT(waited, 3.0);
+}
+
+// Issue 18 item 1, the attack run's own reproducer, for the figure of the note: at an fd limit of
+// 64, 100 idle connections made the daemon burn 7.7 CPU-s in 6 s and log 466,497 lines, and a
+// probe timed out. Here: the CPU and the log over the same 6 s, and the probe's answer.
+TEST_F(HttpLimitsTest, AHundredIdleConnectionsAtAnFdLimitOf64CostLittleCpuAndFewLogLines) {
+  Start({"--workers", "0"}, 64);
+  const std::size_t log0 = daemon_->Log().size();
+  const double cpu0 = CpuSeconds();
+  std::vector<tcp::socket> idle;
+  for (int i = 0; i < 100; ++i) idle.push_back(Open());
+  std::this_thread::sleep_for(std::chrono::seconds(6));
+  const double cpu = CpuSeconds() - cpu0;
+  const std::string log = daemon_->Log().substr(log0);
+  const int lines = CountOccurrences(log, "\n");
+  auto probe = Open();
+  net::write(probe, net::buffer(std::string("GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n")));
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string answer = ReadAll(probe, std::chrono::seconds(5));
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf(
+      "fault figure: fd limit 64, 100 idle connections: %.2f CPU-s in 6 s, %d log lines "
+      "(%d of accept, %zu bytes), probe answered \"%s\" in %.2f s\n",
+      cpu, lines, CountOccurrences(log, "accept: "), log.size(),
+      answer.substr(0, answer.find('\r')).c_str(), waited);
+  EXPECT_LT(cpu, 0.5) << "the accept loop spins";
+  // A few rate-limited accept lines, and at most one access line per connection refused.
+  EXPECT_LE(CountOccurrences(log, "accept: "), 10) << log.substr(0, 2000);
+  EXPECT_LE(lines, 120) << log.substr(0, 2000);
+  // Answered, not timed out: 503 over the lowered cap, 200 if idle ones were let go meanwhile.
+  EXPECT_TRUE(answer.rfind("HTTP/1.1 503", 0) == 0 || answer.rfind("HTTP/1.1 200", 0) == 0)
+      << answer;
   EXPECT_LT(waited, 3.0);
 }
 
