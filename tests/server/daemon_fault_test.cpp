@@ -3,16 +3,13 @@
 // disk) when a job is submitted and when a worker claims one. What must hold: every job the
 // daemon accepted exists exactly once and runs to completion once; a refused write is a clear
 // error naming the store; nothing is lost and the daemon works again once space comes back.
-// The full disk is a file-size limit of 1 byte on the daemon, as in daemon_test.cpp's test of
-// the outcome: every store write then fails as it does on a full disk (SIGXFSZ is ignored).
+// The full disk is FillDisk of daemon_fixture.hpp, as in daemon_test.cpp's test of the outcome.
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sys/resource.h>
 
 #include <atomic>
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -21,6 +18,7 @@
 #include <thread>
 
 #include "daemon_client.hpp"
+#include "daemon_fixture.hpp"
 #include "daemon_process.hpp"
 #include "springtune/client/client.hpp"
 
@@ -29,40 +27,15 @@ namespace {
 
 using springtune::testing::Connect;
 using springtune::testing::CountOccurrences;
-using springtune::testing::DaemonProcess;
 using springtune::testing::Example;
-using springtune::testing::MakeTempDir;
 using springtune::testing::SlowTask;
 using springtune::testing::WaitFinished;
 using springtune::testing::WaitForHealth;
 using springtune::testing::WaitForProgress;
 using Clock = std::chrono::steady_clock;
 
-class DaemonFaultTest : public ::testing::Test {
- protected:
-  void SetUp() override { data_ = MakeTempDir("fault"); }
-  void TearDown() override {
-    if (HasFailure() && daemon_) std::cerr << "--- springtuned log ---\n" << daemon_->Log();
-    daemon_.reset();
-    std::filesystem::remove_all(data_);
-  }
-  std::string Start(const std::vector<std::string>& args = {}) {
-    if (!daemon_) daemon_ = std::make_unique<DaemonProcess>(data_);
-    return daemon_->Start(args);
-  }
-  // Every store write of the running daemon fails from now on, as on a full disk.
-  void FillDisk() {
-    const rlimit full{1, RLIM_INFINITY};
-    ASSERT_EQ(prlimit(daemon_->pid(), RLIMIT_FSIZE, &full, nullptr), 0);
-  }
-  void FreeDisk() {
-    const rlimit space{RLIM_INFINITY, RLIM_INFINITY};
-    ASSERT_EQ(prlimit(daemon_->pid(), RLIMIT_FSIZE, &space, nullptr), 0);
-  }
-
-  std::string data_;
-  std::unique_ptr<DaemonProcess> daemon_;
-};
+// The fixture (daemon_fixture.hpp) under this file's name for its tests.
+class DaemonFaultTest : public springtune::testing::DaemonFixture {};
 
 // The submitting client of the kill test: it submits one task after the other, each with a key
 // of its own, and retries a key until a 202 answers it, across restarts (the daemon's URL

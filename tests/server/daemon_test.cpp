@@ -5,12 +5,10 @@
 // and 50 jobs at once on 2 workers.
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sys/resource.h>
 #include <sys/wait.h>
 
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -20,6 +18,7 @@
 #include <thread>
 
 #include "daemon_client.hpp"
+#include "daemon_fixture.hpp"
 #include "daemon_process.hpp"
 #include "springtune/client/client.hpp"
 #include "springtune/proto/solve.hpp"
@@ -30,9 +29,7 @@ namespace {
 
 using nlohmann::json;
 using springtune::testing::Connect;
-using springtune::testing::DaemonProcess;
 using springtune::testing::Example;
-using springtune::testing::MakeTempDir;
 using springtune::testing::SlowTask;
 using springtune::testing::WaitFinished;
 using springtune::testing::WaitForProgress;
@@ -66,22 +63,8 @@ json SolveWithCli(const std::string& example) {
   return WithoutTimes(json::parse(out));
 }
 
-class DaemonTest : public ::testing::Test {
- protected:
-  void SetUp() override { data_ = MakeTempDir("daemon"); }
-  void TearDown() override {
-    if (HasFailure() && daemon_) std::cerr << "--- springtuned log ---\n" << daemon_->Log();
-    daemon_.reset();
-    std::filesystem::remove_all(data_);
-  }
-  std::string Start(const std::vector<std::string>& args = {}) {
-    if (!daemon_) daemon_ = std::make_unique<DaemonProcess>(data_);
-    return daemon_->Start(args);
-  }
-
-  std::string data_;
-  std::unique_ptr<DaemonProcess> daemon_;
-};
+// The fixture (daemon_fixture.hpp) under this file's name for its tests.
+class DaemonTest : public springtune::testing::DaemonFixture {};
 
 TEST_F(DaemonTest, EachTrajectoryKindGivesTheResultOfSpringtuneSolve) {
   auto c = Connect(Start({"--workers", "2"}));
@@ -386,14 +369,13 @@ TEST_F(DaemonTest, AJobPastItsTimeLimitFailsAndItsWorkerIsReplaced) {
 }
 
 // Issue 18 item 5: the store failed to record the outcome ("database or disk is full"), the
-// job stayed `running` for ever and /healthz kept saying ok. A file-size limit of 1 byte on the
-// daemon makes every store write fail as a full disk does (SIGXFSZ is ignored by the daemon).
+// job stayed `running` for ever and /healthz kept saying ok. The full disk: FillDisk
+// (daemon_fixture.hpp).
 TEST_F(DaemonTest, AStoreThatRefusesTheOutcomeFailsTheJobOnceItTakesWritesAgain) {
   auto c = Connect(Start({"--workers", "1"}));
   const std::string id = c.Submit(SlowTask(1.5))->id;
   ASSERT_TRUE(WaitForProgress(c, id));
-  rlimit full{1, RLIM_INFINITY};
-  ASSERT_EQ(prlimit(daemon_->pid(), RLIMIT_FSIZE, &full, nullptr), 0);
+  FillDisk();
   // The solve ends at its time limit; its outcome cannot be stored.
   std::optional<client::HealthReport> health;
   for (int i = 0; i < 100; ++i) {
@@ -411,8 +393,7 @@ TEST_F(DaemonTest, AStoreThatRefusesTheOutcomeFailsTheJobOnceItTakesWritesAgain)
   std::this_thread::sleep_for(std::chrono::milliseconds(3500));
   EXPECT_EQ(c.Result(id)->status, "running");
   // Space comes back: the job ends, failed with the reason, and the store is healthy again.
-  rlimit space{RLIM_INFINITY, RLIM_INFINITY};
-  ASSERT_EQ(prlimit(daemon_->pid(), RLIMIT_FSIZE, &space, nullptr), 0);
+  FreeDisk();
   const auto done = WaitFinished(c, id, std::chrono::seconds(10));
   EXPECT_EQ(done.status, "failed");
   EXPECT_EQ(done.error["code"], "store_failed");

@@ -21,6 +21,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "daemon_process.hpp"
 
@@ -70,6 +71,16 @@ class HttpLimitsTest : public ::testing::Test {
       out.append(buffer, n);
     }
     return out;
+  }
+  // A GET /healthz on a new connection: what came back until the daemon closed it (or 5 s),
+  // and how many seconds that took.
+  std::pair<std::string, double> Probe() {
+    auto probe = Open();
+    net::write(probe, net::buffer(std::string("GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n")));
+    const auto t0 = std::chrono::steady_clock::now();
+    std::string answer = ReadAll(probe, std::chrono::seconds(5));
+    return {std::move(answer),
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
   }
   // CPU seconds (user + system) the daemon has used so far.
   double CpuSeconds() const {
@@ -215,12 +226,7 @@ TEST_F(HttpLimitsTest, TheCapFitsTheDescriptorLimitSoAProbeIsAnsweredAtOnce) {
   std::vector<tcp::socket> idle;
   for (int i = 0; i < 50; ++i) idle.push_back(Open());
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  auto probe = Open();
-  net::write(probe, net::buffer(std::string("GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n")));
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::string answer = ReadAll(probe, std::chrono::seconds(5));
-  const double waited =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto [answer, waited] = Probe();
   EXPECT_EQ(answer.rfind("HTTP/1.1 503", 0), 0u) << answer;
   EXPECT_LT(waited, 3.0);
 }
@@ -238,12 +244,7 @@ TEST_F(HttpLimitsTest, AHundredIdleConnectionsAtAnFdLimitOf64CostLittleCpuAndFew
   const double cpu = CpuSeconds() - cpu0;
   const std::string log = daemon_->Log().substr(log0);
   const int lines = CountOccurrences(log, "\n");
-  auto probe = Open();
-  net::write(probe, net::buffer(std::string("GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n")));
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::string answer = ReadAll(probe, std::chrono::seconds(5));
-  const double waited =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto [answer, waited] = Probe();
   std::printf(
       "fault figure: fd limit 64, 100 idle connections: %.2f CPU-s in 6 s, %d log lines "
       "(%d of accept, %zu bytes), probe answered \"%s\" in %.2f s\n",
