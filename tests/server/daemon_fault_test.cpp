@@ -175,6 +175,7 @@ TEST_F(DaemonFaultTest, AFullDiskAtSubmitIsAClearErrorAndLosesNothingAccepted) {
   auto c = Connect(Start({"--workers", "0"}));
   const std::string task = Example("table2_sea_j2.json");
   std::vector<std::string> ids;
+  ids.reserve(4);
   for (int i = 0; i < 3; ++i) ids.push_back(c.Submit(task)->id);
   FillDisk();
   const auto refused = c.Submit(task);

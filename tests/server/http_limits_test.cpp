@@ -195,6 +195,7 @@ TEST_F(HttpLimitsTest, DescriptorExhaustionPausesTheAcceptLoopAndItRecovers) {
   const rlimit limit{static_cast<rlim_t>(used + 4), static_cast<rlim_t>(used + 4)};
   ASSERT_EQ(prlimit(daemon_->pid(), RLIMIT_NOFILE, &limit, nullptr), 0) << std::strerror(errno);
   std::vector<tcp::socket> idle;
+  idle.reserve(12);
   for (int i = 0; i < 12; ++i)
     idle.push_back(Open());  // beyond the limit: they wait in the backlog
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -224,6 +225,7 @@ TEST_F(HttpLimitsTest, TheCapFitsTheDescriptorLimitSoAProbeIsAnsweredAtOnce) {
   Start({"--workers", "0"}, 64);
   EXPECT_NE(daemon_->Log().find("--max-connections 1024 lowered to"), std::string::npos);
   std::vector<tcp::socket> idle;
+  idle.reserve(50);
   for (int i = 0; i < 50; ++i) idle.push_back(Open());
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const auto [answer, waited] = Probe();
@@ -239,6 +241,7 @@ TEST_F(HttpLimitsTest, AHundredIdleConnectionsAtAnFdLimitOf64CostLittleCpuAndFew
   const std::size_t log0 = daemon_->Log().size();
   const double cpu0 = CpuSeconds();
   std::vector<tcp::socket> idle;
+  idle.reserve(100);
   for (int i = 0; i < 100; ++i) idle.push_back(Open());
   std::this_thread::sleep_for(std::chrono::seconds(6));
   const double cpu = CpuSeconds() - cpu0;

@@ -177,6 +177,7 @@ TEST_F(PostgresDaemonTest, ADatabaseRestartMidRunLosesNoJobAndEveryDaemonReconne
   auto cb = Connect(daemon(b).url());
   auto cs = Connect(daemon(serving).url());
   std::vector<std::string> ids;
+  ids.reserve(20);
   for (int i = 0; i < 2; ++i) ids.push_back((i == 0 ? ca : cb).Submit(SlowTask(5))->id);
   for (int i = 0; i < 18; ++i) {
     const auto s = (i % 2 == 0 ? ca : cb).Submit(Example("table2_sea_j2.json"));

@@ -64,6 +64,7 @@ TEST_F(PostgresJobStoreTest, FourClaimersOnTwoStoresTakeEachOfTwoHundredJobsOnce
   }
   std::vector<std::vector<std::string>> claimed(4);
   std::vector<std::thread> threads;
+  threads.reserve(4);
   for (int t = 0; t < 4; ++t) {
     threads.emplace_back([&, t] {
       JobStore& store = t % 2 == 0 ? *a : *b;
@@ -198,6 +199,7 @@ TEST_F(PostgresJobStoreTest, ConcurrentSubmitsWithOneIdempotencyKeyMakeOneJob) {
   auto b = Open();
   std::vector<std::string> ids(8);
   std::vector<std::thread> threads;
+  threads.reserve(8);
   for (int t = 0; t < 8; ++t) {
     threads.emplace_back([&, t] { ids[t] = (t % 2 ? *a : *b).Submit("{}", "same-key").job.id; });
   }
