@@ -9,7 +9,6 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
-#include <cctype>
 #include <deque>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -18,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "beast_request.hpp"
 #include "driver_session.hpp"
 #include "log_budget.hpp"
 #include "log_text.hpp"
@@ -107,20 +107,6 @@ class ConnectionSlot {
   std::atomic<std::size_t>& count_;
 };
 
-// What keeps Beast's websocket accept from taking the upgrade (RFC 6455 §4.2.1); empty when
-// nothing does. Checked first so that the answer is this daemon's JSON 426, not Beast's own
-// plain-text 400 or an empty 200.
-std::string HandshakeProblem(const http::request<http::string_body>& req) {
-  if (req.version() != 11) return "a WebSocket upgrade needs HTTP/1.1";
-  if (!beast::websocket::is_upgrade(req)) {
-    return "a WebSocket upgrade needs `Connection: Upgrade` and `Upgrade: websocket`";
-  }
-  const auto key = req[http::field::sec_websocket_key];
-  if (key.empty() || key.size() > 24) return "Sec-WebSocket-Key is missing or malformed";
-  if (req[http::field::sec_websocket_version] != "13") return "Sec-WebSocket-Version must be 13";
-  return "";
-}
-
 class Session : public std::enable_shared_from_this<Session> {
  public:
   Session(tcp::socket&& socket, HttpServer::Impl* server, bool over_capacity)
@@ -207,20 +193,6 @@ class Session : public std::enable_shared_from_this<Session> {
                                        " bytes (springtuned --max-body)");
     const auto& req = parser_->get();
     Send(std::move(r), std::string(req.method_string()), std::string(req.target()), false);
-  }
-
-  static HttpRequest RequestOf(http::request<http::string_body>& req, bool with_body) {
-    HttpRequest request;
-    request.method = std::string(req.method_string());
-    request.target = std::string(req.target());
-    for (const auto& field : req) {
-      std::string name(field.name_string());
-      std::transform(name.begin(), name.end(), name.begin(),
-                     [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-      request.headers[name] = std::string(field.value());
-    }
-    if (with_body) request.body = std::move(req.body());
-    return request;
   }
 
   // Beyond --max-connections the answer goes out at once, before any request is read, and the
