@@ -64,9 +64,10 @@ World& TheWorld() {
     if (!parsed.ok()) std::abort();
     const auto solved = springtune::proto::SolveTask(*parsed.task);
     if (!solved.result) std::abort();
-    w->job = w->store->Submit(task.str(), "").job.id;
+    w->job = w->store->Submit(task.str(), "", {}).job.id;
     w->store->ClaimNext();
-    w->store->Finish(w->job, server::JobState::kSucceeded, solved.result->dump(), "");
+    w->store->Finish(w->job, server::JobState::kSucceeded, solved.result->dump(), "",
+                     springtune::proto::ListFieldsOf(*solved.result));
     return w;
   }();
   return *world;

@@ -72,9 +72,10 @@ World& TheWorld() {
     if (!parsed.ok()) std::abort();
     const auto solved = springtune::proto::SolveTask(*parsed.task);
     if (!solved.result) std::abort();
-    w->job = w->store->Submit(task, "").job.id;
+    w->job = w->store->Submit(task, "", {}).job.id;
     w->store->ClaimNext();
-    w->store->Finish(w->job, server::JobState::kSucceeded, solved.result->dump(), "");
+    w->store->Finish(w->job, server::JobState::kSucceeded, solved.result->dump(), "",
+                     springtune::proto::ListFieldsOf(*solved.result));
     std::filesystem::create_directories(dir + "/dashboard/assets");
     std::ofstream(dir + "/dashboard/index.html") << "<!doctype html><title>springtune</title>";
     std::ofstream(dir + "/dashboard/assets/app.js") << "export {};";
