@@ -279,11 +279,15 @@ double RunBatch(client::Client& c, const std::string& task, int count,
 
 // --- (a) wrk -------------------------------------------------------------------------------
 
-void PartA(const Options& options, std::vector<Figure>* figures) {
+void RequireWrk() {
   if (access(SPRINGTUNE_WRK, X_OK) != 0) {
     throw BenchError(std::string(SPRINGTUNE_WRK) +
                      " is missing: apt-get install -y wrk (scripts/setup.sh installs it)");
   }
+}
+
+void PartA(const Options& options, std::vector<Figure>* figures) {
+  RequireWrk();
   const int seconds = options.quick ? 3 : 10;
   std::printf(
       "\n(a) GET /v1/jobs/{id} throughput: wrk -t2 -c64 -d%ds --latency, springtuned "
@@ -499,8 +503,8 @@ bool SawEveryChange(const std::vector<std::string>& states, const std::string& i
 }
 
 void PartE(const Options& options, std::vector<Figure>* figures) {
-  const int count = options.quick ? 1000 : 1000;
-  const int seconds = options.quick ? 25 : 60;
+  const int count = options.quick ? 200 : 1000;
+  const int seconds = options.quick ? 10 : 60;
   std::printf(
       "\n(e) %d watchers of GET /v1/events held for %d s while a stiffness-only job is submitted "
       "every second; springtuned --max-connections 1200 --log-level warn\n",
@@ -604,8 +608,7 @@ std::string SoakScript(const std::string& a, const std::string& b, const std::st
 }
 
 void PartF(const Options& options, std::vector<Figure>* figures) {
-  if (access(SPRINGTUNE_WRK, X_OK) != 0)
-    throw BenchError(std::string(SPRINGTUNE_WRK) + " is missing");
+  RequireWrk();
   const int seconds = options.quick ? 30 : 600;
   const int every = options.quick ? 5 : 30;
   std::printf(
