@@ -163,6 +163,13 @@ if [ "$profile" = test ]; then
 elif [ ! -f build/CMakeCache.txt ]; then
   options+=(-DSPRINGTUNE_BUILD_TESTS=OFF -DSPRINGTUNE_BUILD_BENCH=OFF)
 fi
+# ccache keeps the compiler's output: a second build of the same sources, in this folder or in
+# another clone (CCACHE_BASEDIR makes its paths relative), only links. A launcher given in the
+# environment (CMAKE_CXX_COMPILER_LAUNCHER, which CMake reads itself) is kept.
+if [ -z "${CMAKE_CXX_COMPILER_LAUNCHER:-}" ] && command -v ccache >/dev/null; then
+  options+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+fi
+export CCACHE_BASEDIR="$PWD"
 step "configure build/" cmake -S . -B build "${options[@]}"
 step "build ($(nproc) jobs)" cmake --build build -j "$(nproc)"
 echo "setup: the $profile profile is set up and built ($SECONDS s in all)"
