@@ -19,7 +19,12 @@ git ls-files 'server/dashboard/src/*.js' 'tests/dashboard/*.mjs' | xargs -r -n1 
 echo "dashboard: clean"
 start=$SECONDS
 echo "clang-tidy: core, proto, client, server, drivers"
-run-clang-tidy -p build -quiet -j "$(nproc)" 'core/src/.*\.cpp$' 'proto/src/.*\.cpp$' \
+# The static analyzer runs in its shallow mode (small callees inlined, 75,000 nodes a function):
+# the deep mode's inlining into Beast's and Asio's templates was two thirds of this step, 42 of
+# http_server.cpp's 59 CPU-seconds, against 1.7 s shallow.
+analyzer_mode=(-extra-arg=-Xclang -extra-arg=-analyzer-config -extra-arg=-Xclang
+               -extra-arg=mode=shallow)
+run-clang-tidy -p build -quiet -j "$(nproc)" "${analyzer_mode[@]}" 'core/src/.*\.cpp$' 'proto/src/.*\.cpp$' \
   'client/src/.*\.cpp$' 'server/src/.*\.cpp$' 'drivers/.*/.*\.cpp$' > build/clang-tidy.log 2>&1 || {
   grep -E "error:|warning:" build/clang-tidy.log | sort -u | head -50
   echo "clang-tidy found problems (build/clang-tidy.log)"
