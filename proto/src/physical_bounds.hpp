@@ -24,6 +24,11 @@ inline constexpr double kMaxPeriod = 1e5;          // s
 inline constexpr double kMaxGearRatio = 1e5;       //
 inline constexpr double kMaxResistance = 1e6;      // Ω
 inline constexpr double kMaxTorqueConstant = 1e3;  // N·m/A
+// Ω, the least resistance: a winding without it leaves JT without its copper term γe/N² ∫τ², the
+// only term strictly convex in the spring, and the JT-optimal spring undetermined (with every
+// η = 1, ∫τω and so JT do not depend on K at all). Issue 18's solve fuzzer: with a resistance
+// of 0 the optimum jumped between grids and the integration doubled to its largest grid.
+inline constexpr double kMinResistance = 1e-6;
 
 // Fails with "invalid_value": "<path>: expected <what> of at most <bound> <unit> in magnitude
 // (the physical bounds of proto/README.md), got <value>".

@@ -46,6 +46,7 @@ using detail::kMaxResistance;
 using detail::kMaxStiffness;
 using detail::kMaxTorqueConstant;
 using detail::kMinPeriod;
+using detail::kMinResistance;
 using detail::ObjectReader;
 using detail::ReadArray;
 using detail::ReadChoice;
@@ -124,7 +125,10 @@ MotorModel ParseMotor(const json& value, const std::string& path) {
   const ObjectReader r(value, path, {"resistance", "torque_constant", "gear_ratio", "recovery"});
   MotorModel m;
   m.resistance = r.RequireNumber("resistance", "Ω");
-  Expect(m.resistance >= 0.0, r.PathOf("resistance"), "a resistance >= 0 Ω",
+  Expect(m.resistance >= kMinResistance, r.PathOf("resistance"),
+         "a resistance of at least " + FormatNumber(kMinResistance) +
+             " Ω (the physical bounds of proto/README.md: without it the JT-optimal spring is "
+             "undetermined)",
          FormatNumber(m.resistance));
   ExpectWithin(m.resistance, kMaxResistance, r.PathOf("resistance"), "a resistance", "Ω");
   m.torque_constant = r.RequireNumber("torque_constant", "N·m/A");

@@ -491,6 +491,13 @@ const std::vector<InvalidCase>& Cases() {
        "invalid_value", "/actuator/joints/1/stiffness/max"},
       {"GearRatioAbsurd", EditContract([](json& t) { Joint(t, 0)["motor"]["gear_ratio"] = 1e9; }),
        "invalid_value", "/actuator/joints/0/motor/gear_ratio"},
+      // Issue 18's solve fuzzer: jt_high_gear_optimize.json with joint 2's resistance 0 left the
+      // JT-optimal spring undetermined (no copper term), and its grid doubled to the largest.
+      {"ResistanceZero", EditContract([](json& t) { Joint(t, 1)["motor"]["resistance"] = 0; }),
+       "invalid_value", "/actuator/joints/1/motor/resistance"},
+      {"ResistanceBelowItsLeast",
+       EditContract([](json& t) { Joint(t, 0)["motor"]["resistance"] = 3.69e-12; }),
+       "invalid_value", "/actuator/joints/0/motor/resistance"},
       {"PeriodTooShort", EditContract([](json& t) { t["trajectory"]["fourier"]["period"] = 1e-9; }),
        "invalid_value", "/trajectory/fourier/period"},
       {"WaypointQAbsurd", EditOptimize([](json& t) { Waypoint(t, 1)["q"][0] = 1.6e6; }),
