@@ -4,8 +4,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "springtune/core/indices.hpp"
 #include "springtune/core/optimal_spring.hpp"
@@ -51,10 +54,9 @@ ComparisonEntry Unavailable(const std::string& label, std::size_t joints) {
   return e;
 }
 
-StiffnessSweep Sweep(const JointSignals& s, ActuatorType type, const JointActuator& a,
-                     CostIndex index, const SpringSetting& optimum, int points) {
-  StiffnessSweep sweep;
-  if (points <= 0) return sweep;
+// The J(K) sweep's log grid runs over [lower, upper]: the stiffness bounds, an unbounded K_max
+// replaced by a decade above the optimum, and the optimum always inside.
+std::pair<double, double> SweepRange(const JointActuator& a, const SpringSetting& optimum) {
   double upper = a.k_max;
   if (!std::isfinite(upper)) {
     const double anchor = std::isfinite(optimum.stiffness) && optimum.stiffness > 0.0
@@ -66,6 +68,14 @@ StiffnessSweep Sweep(const JointSignals& s, ActuatorType type, const JointActuat
   if (std::isfinite(optimum.stiffness) && optimum.stiffness > 0.0) {
     lower = std::min(lower, optimum.stiffness);
   }
+  return {lower, upper};
+}
+
+StiffnessSweep Sweep(const JointSignals& s, ActuatorType type, const JointActuator& a,
+                     CostIndex index, const SpringSetting& optimum, int points) {
+  StiffnessSweep sweep;
+  if (points <= 0) return sweep;
+  const auto [lower, upper] = SweepRange(a, optimum);
   for (int i = 0; i < points; ++i) {
     const double x = points == 1 ? 0.0 : static_cast<double>(i) / (points - 1);
     const double K = (upper > lower) ? lower * std::pow(upper / lower, x) : lower;
@@ -77,7 +87,18 @@ StiffnessSweep Sweep(const JointSignals& s, ActuatorType type, const JointActuat
   return sweep;
 }
 
-double RelativeChange(const StiffnessSolution& a, const StiffnessSolution& b, CostIndex index) {
+// An index that the spring cancels down to a small part of the rigid arm's (a resonant spring,
+// J2 exactly 0 without damping) is computed from terms as large as the rigid arm's, so its
+// rounding is a few ulps of that: a change below this share of the rigid index is rounding, not
+// an unresolved grid. Judged against the rigid index alone, such a change could
+// never fall below the tolerance, and the grid doubled to its largest size (issue 18's fuzzer:
+// fig3_single_joint without damping, 65,536 samples for indices of 1e-16).
+constexpr double kRoundingOfRigid = 64.0 * std::numeric_limits<double>::epsilon();
+
+// The change of every index of every configuration between two grids, relative to the index
+// (or, for a near-zero one, to the rigid arm's scale); changes within the rounding of the rigid
+// index count as none.
+double RelativeChange(const StiffnessSolution& a, const StiffnessSolution& b) {
   double worst = 0.0;
   for (std::size_t e = 0; e < a.comparison.size(); ++e) {
     const IndexSet& x = a.comparison[e].total;
@@ -87,38 +108,39 @@ double RelativeChange(const StiffnessSolution& a, const StiffnessSolution& b, Co
       const double u = x.Get(i);
       const double v = y.Get(i);
       if (!std::isfinite(u) || !std::isfinite(v)) continue;
+      const double r = std::fabs(rigid.Get(i));
+      if (std::fabs(u - v) <= kRoundingOfRigid * r) continue;
       // Indices near zero (a resonant spring) are judged against the rigid arm's scale.
-      const double scale = std::max(std::fabs(v), 1e-12 * std::fabs(rigid.Get(i)));
+      const double scale = std::max(std::fabs(v), 1e-12 * r);
       if (scale > 0.0) worst = std::max(worst, std::fabs(u - v) / scale);
     }
   }
-  (void)index;
   return worst;
 }
 
-}  // namespace
+// Below this relative change a doubling that changes the indices no less than the one before
+// has reached the indices' rounding: an optimum that the spring cancels to a millionth of the
+// rigid torque (a damping of 5,000 on a 50 g link, issue 18) moves by rounding amplified by
+// that cancellation, some 1e-9, whatever the grid. Resolving integrals shrink by orders of
+// magnitude a doubling (the trapezoidal rule on periodic integrands converges exponentially).
+constexpr double kStagnationLevel = 1e-6;
 
-std::string StiffnessOptions::Validate() const {
-  if (integration_samples != 0 && (integration_samples < 16 || integration_samples > (1 << 20))) {
-    return "integration_samples must be 0 (automatic) or in [16, 1048576]";
-  }
-  if (min_integration_samples < 16 || min_integration_samples > max_integration_samples) {
-    return "min_integration_samples must be >= 16 and <= max_integration_samples";
-  }
-  if (max_integration_samples > (1 << 20)) return "max_integration_samples must be <= 1048576";
-  if (!(convergence_tolerance >= 1e-14 && convergence_tolerance <= 1e-3)) {
-    return "convergence_tolerance must be in [1e-14, 1e-3]";
-  }
-  if (!(time_limit_s >= 0.0 && time_limit_s <= 86400.0)) {
-    return "time_limit_s must be 0 (none) or in (0, 86400]";
-  }
-  if (sweep_points < 0 || sweep_points > 10000) return "sweep_points must be in [0, 10000]";
-  return "";
+// One grid's solution without the sweep, with what it needs to add the sweep and what it cost.
+struct Grid {
+  std::vector<JointSignals> signals;
+  StiffnessSolution solution;
+  double seconds = 0.0;            // the whole evaluation
+  double seconds_per_point = 0.0;  // of one configuration: each sweep point is one
+};
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-StiffnessSolution SolveStiffnessAt(const RobotModel& arm, const Actuation& act, CostIndex index,
-                                   const FourierTrajectory& trajectory, int samples,
-                                   int sweep_points) {
+Grid EvaluateGrid(const RobotModel& arm, const Actuation& act, CostIndex index,
+                  const FourierTrajectory& trajectory, int samples) {
   arm.Validate();
   act.Validate(arm.dof());
   trajectory.Validate();
@@ -132,9 +154,12 @@ StiffnessSolution SolveStiffnessAt(const RobotModel& arm, const Actuation& act, 
   if (act.type == ActuatorType::kRigid) {
     throw std::invalid_argument("the actuator must be sea or pea to choose springs");
   }
-  const std::vector<JointSignals> signals = ComputeJointSignals(arm, act, trajectory, samples);
+  const auto start = Clock::now();
+  Grid grid;
+  grid.signals = ComputeJointSignals(arm, act, trajectory, samples);
+  const std::vector<JointSignals>& signals = grid.signals;
   const std::size_t n = signals.size();
-  StiffnessSolution sol;
+  StiffnessSolution& sol = grid.solution;
   sol.integration_samples = samples;
   for (std::size_t j = 0; j < n; ++j) {
     sol.springs.push_back(OptimalSpring(signals[j], act.type, act.joints[j], index).spring);
@@ -182,11 +207,55 @@ StiffnessSolution SolveStiffnessAt(const RobotModel& arm, const Actuation& act, 
   sol.indices = sol.comparison[0].total;
   const double rigid = sol.comparison[1].total.Get(index);
   sol.savings_vs_rigid = rigid > 0.0 ? 1.0 - sol.indices.Get(index) / rigid : 0.0;
+  grid.seconds = SecondsSince(start);
+  // What one point of the sweep costs on this grid, timed on its middle point: the sweep is
+  // most of a grid's work (64 points against 5 configurations), and its points cost more than
+  // the bounds' where the power crosses zero more often.
+  const auto point_start = Clock::now();
   for (std::size_t j = 0; j < n; ++j) {
+    const auto [lower, upper] = SweepRange(act.joints[j], sol.springs[j]);
+    const double K = std::sqrt(lower * upper);
+    JointIndices(signals[j], act.type, act.joints[j],
+                 AtStiffness(signals[j], act.type, act.joints[j], index, K));
+  }
+  grid.seconds_per_point = SecondsSince(point_start);
+  return grid;
+}
+
+// The grid's solution with its J(K) sweeps, on the grid's own signals.
+StiffnessSolution WithSweeps(Grid grid, const Actuation& act, CostIndex index, int points) {
+  StiffnessSolution sol = std::move(grid.solution);
+  for (std::size_t j = 0; j < grid.signals.size(); ++j) {
     sol.sweeps.push_back(
-        Sweep(signals[j], act.type, act.joints[j], index, sol.springs[j], sweep_points));
+        Sweep(grid.signals[j], act.type, act.joints[j], index, sol.springs[j], points));
   }
   return sol;
+}
+
+}  // namespace
+
+std::string StiffnessOptions::Validate() const {
+  if (integration_samples != 0 && (integration_samples < 16 || integration_samples > (1 << 20))) {
+    return "integration_samples must be 0 (automatic) or in [16, 1048576]";
+  }
+  if (min_integration_samples < 16 || min_integration_samples > max_integration_samples) {
+    return "min_integration_samples must be >= 16 and <= max_integration_samples";
+  }
+  if (max_integration_samples > (1 << 20)) return "max_integration_samples must be <= 1048576";
+  if (!(convergence_tolerance >= 1e-14 && convergence_tolerance <= 1e-3)) {
+    return "convergence_tolerance must be in [1e-14, 1e-3]";
+  }
+  if (!(time_limit_s >= 0.0 && time_limit_s <= 86400.0)) {
+    return "time_limit_s must be 0 (none) or in (0, 86400]";
+  }
+  if (sweep_points < 0 || sweep_points > 10000) return "sweep_points must be in [0, 10000]";
+  return "";
+}
+
+StiffnessSolution SolveStiffnessAt(const RobotModel& arm, const Actuation& act, CostIndex index,
+                                   const FourierTrajectory& trajectory, int samples,
+                                   int sweep_points) {
+  return WithSweeps(EvaluateGrid(arm, act, index, trajectory, samples), act, index, sweep_points);
 }
 
 StiffnessSolution SolveStiffness(const RobotModel& arm, const Actuation& act, CostIndex index,
@@ -201,40 +270,50 @@ StiffnessSolution SolveStiffness(const RobotModel& arm, const Actuation& act, Co
   // Start where the trajectory's own harmonics are resolved several times over, then double:
   // the trapezoidal rule on periodic integrands converges exponentially, so the change between
   // M and 2M bounds the error of M.
-  using Clock = std::chrono::steady_clock;
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                            std::chrono::duration<double>(options.time_limit_s));
   const bool limited = options.time_limit_s > 0.0;
   int M = options.min_integration_samples;
   while (M < 8 * (trajectory.harmonics() + 1) && M < options.max_integration_samples) M *= 2;
-  StiffnessSolution coarse = SolveStiffnessAt(arm, act, index, trajectory, M, 0);
+  Grid coarse = EvaluateGrid(arm, act, index, trajectory, M);
+  double last_change = 0.0;  // of the doubling that gave `coarse` (none yet: 0)
+  bool doubled = false;
+  auto answer = [&](Grid grid, double change, bool converged, bool timed_out) {
+    StiffnessSolution out = WithSweeps(std::move(grid), act, index, options.sweep_points);
+    out.relative_change = change;
+    out.converged = converged;
+    out.timed_out = timed_out;
+    return out;
+  };
   while (true) {
     const int next = 2 * M;
-    if (limited && Clock::now() > deadline) {
-      StiffnessSolution out =
-          SolveStiffnessAt(arm, act, index, trajectory, M, options.sweep_points);
-      out.relative_change = coarse.relative_change;
-      out.converged = false;
-      out.timed_out = true;
-      return out;
-    }
     if (next > options.max_integration_samples) {
-      StiffnessSolution out =
-          SolveStiffnessAt(arm, act, index, trajectory, M, options.sweep_points);
-      out.relative_change = coarse.relative_change;
-      out.converged = false;
-      return out;
+      return answer(std::move(coarse), last_change, false, false);
     }
-    StiffnessSolution fine = SolveStiffnessAt(arm, act, index, trajectory, next, 0);
-    const double change = RelativeChange(coarse, fine, index);
-    if (change <= options.convergence_tolerance) {
-      StiffnessSolution out =
-          SolveStiffnessAt(arm, act, index, trajectory, next, options.sweep_points);
-      out.relative_change = change;
-      out.converged = true;
-      return out;
+    // The limit is honoured by not starting what cannot end within it: the next grid and its
+    // sweep. They cost up to four times this grid's: JT's positive part searches the roots of
+    // its interpolant at every crossing over every harmonic, both ∝ M (up to the cap of
+    // PositiveSetIntegral; measured at 900 rad: 4.7x from 256 to 512 samples, then 2x). The
+    // middle point of the sweep costs about half of an average one (0.45 against 0.86 ms at 256
+    // samples). Checking only before each grid overran a limit by the last grid and a second
+    // evaluation of it with its sweep (a limit of 0.2 s took 0.64 s; under load, past the
+    // fuzzer's 20 s).
+    const double next_cost =
+        4.4 * (coarse.seconds + 2.0 * options.sweep_points * coarse.seconds_per_point);
+    if (limited && Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>(next_cost)) >
+                       deadline) {
+      return answer(std::move(coarse), last_change, false, true);
     }
-    fine.relative_change = change;
+    Grid fine = EvaluateGrid(arm, act, index, trajectory, next);
+    const double change = RelativeChange(coarse.solution, fine.solution);
+    if (change <= options.convergence_tolerance)
+      return answer(std::move(fine), change, true, false);
+    if (doubled && change <= kStagnationLevel && change >= last_change) {
+      return answer(std::move(fine), change, false, false);
+    }
+    last_change = change;
+    doubled = true;
     coarse = std::move(fine);
     M = next;
   }

@@ -122,6 +122,53 @@ TEST(SolveStiffness, TheDoublingStopsAtItsTimeLimitWithTheLastGrid) {
   EXPECT_EQ(full.integration_samples, StiffnessOptions().max_integration_samples);
 }
 
+// Issue 18's solve fuzzer: fig3_single_joint.json without damping. The optimal spring resonates
+// with the load and J2 is exactly 0 (physics.md §4), so the optimum's indices are rounding of
+// the rigid arm's; judged against 1e-12 of the rigid index they never stopped changing and the
+// grid doubled to 65,536 samples (1.5 s; 20 s under the fuzzer's load). They are converged on
+// the first grids.
+TEST(SolveStiffness, AResonantSpringConvergesAtTheRoundingOfTheRigidIndex) {
+  ArmModel arm;
+  arm.links = {Link{0.1, 0.0, 0.0, 0.1, 0.0}};
+  Actuation act = testing::SeaActuation(1, 0.01, kInfinity);
+  act.joints[0].motor = MotorModel{3.69, 0.9655, 1.0, 0.0};
+  FourierTrajectory t;
+  t.period = 2.0 * M_PI / 4.0;
+  t.offset = Eigen::VectorXd::Zero(1);
+  t.cos_coeff = Eigen::MatrixXd::Zero(1, 1);
+  t.sin_coeff = Eigen::MatrixXd::Constant(1, 1, M_PI / 3.0);
+  const StiffnessSolution s = SolveStiffness(arm, act, CostIndex::kJT, t);
+  EXPECT_TRUE(s.converged);
+  EXPECT_LE(s.integration_samples, 1024);
+  const IndexSet& rigid = Entry(s, "rigid").total;
+  EXPECT_LE(s.indices.J2, 1e-12 * rigid.J2);
+  EXPECT_LE(s.indices.JT, 1e-12 * rigid.JT);
+  // K̂ = Jm ω² (resonance with M = 0.1 at ω = 4, without damping).
+  EXPECT_NEAR(s.springs[0].stiffness, 0.01 * 16.0 * 0.1 / (0.01 + 0.1), 1e-9);
+}
+
+// A time limit is honoured by not starting a grid that cannot end within it: the doubling used
+// to check the clock only before each grid and then evaluate the last grid again with its sweep
+// (a limit of 0.2 s took 0.64 s).
+TEST(SolveStiffness, TheDoublingEndsWithinItsTimeLimit) {
+  const ArmModel arm = testing::PaperArm();
+  const Actuation act = testing::SeaActuation(2, 0.05, 0.82);
+  FourierTrajectory t = testing::TableIITrajectory();
+  t.cos_coeff << 900.0, -900.0;
+  StiffnessOptions options;
+  options.time_limit_s = 0.3;
+  const auto t0 = std::chrono::steady_clock::now();
+  const StiffnessSolution cut = SolveStiffness(arm, act, CostIndex::kJT, t, options);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_TRUE(cut.timed_out);
+  EXPECT_GT(cut.integration_samples, options.min_integration_samples);
+  EXPECT_EQ(cut.sweeps.size(), 2u);
+  EXPECT_EQ(cut.sweeps[0].values.size(), static_cast<std::size_t>(options.sweep_points));
+  // The prediction (twice the last grid) errs by the load's changes, not by whole grids.
+  EXPECT_LT(seconds, 1.25 * options.time_limit_s) << cut.integration_samples << " samples";
+}
+
 TEST(SampleSolution, MotorAngleAndTorqueFollowTheSpring) {
   const ArmModel arm = testing::PaperArm();
   const Actuation act = testing::SeaActuation(2, 0.05, 0.82);

@@ -5,6 +5,7 @@
 // --job-timeout; integration.time_limit is its own.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -76,6 +77,31 @@ TEST(SolveTimeLimitTest, AGivenTrajectoryHasATimeLimitOfItsOwn) {
   const json full = Solve(testing::ContractTask());
   EXPECT_EQ(full["integration"]["timed_out"], false);
   EXPECT_EQ(full["integration"]["converged"], true);
+}
+
+// Issue 18's solve fuzzer: jt_high_gear_optimize.json with link 2's damping 5000 (was 0.005). The
+// JT-optimal springs cancel the link torque to a millionth of the rigid arm's, so the optimum's
+// J1 and J2 move by rounding amplified by that cancellation (~1e-9) on every grid: the doubling
+// could never reach its tolerance of 1e-10 and went on to 65,536 samples (1.9 s, here; past the
+// fuzzer's 20 s under load). Once the changes stop decreasing it stops, and the figures are
+// those of the largest grid to the changes' size.
+TEST(SolveTimeLimitTest, AnOptimumAtTheRoundingOfItsCancellationStopsTheDoubling) {
+  json task = Example("jt_high_gear_optimize.json");
+  task["robot"]["links"][1]["damping"] = 5000.0;
+  task["output"]["sweep_points"] = 0;
+  const json stopped = Solve(task);
+  ASSERT_TRUE(stopped.is_object());
+  EXPECT_LT(stopped["integration"]["samples"].get<int>(), 65536);
+  EXPECT_EQ(stopped["integration"]["timed_out"], false);
+  EXPECT_LT(stopped["integration"]["relative_change"].get<double>(), 1e-6);
+  task["integration"] = {{"samples", 65536}};
+  const json largest = Solve(task);
+  ASSERT_TRUE(largest.is_object());
+  for (const char* index : {"J1", "J2", "JT"}) {
+    const double a = stopped["indices"][index].get<double>();
+    const double b = largest["indices"][index].get<double>();
+    EXPECT_NEAR(a, b, 1e-6 * std::fabs(b)) << index;
+  }
 }
 
 }  // namespace

@@ -21,8 +21,9 @@ struct StiffnessOptions {
   int max_integration_samples = 1 << 16;
   double convergence_tolerance = 1e-10;  // relative change of every index between M and 2M
   int sweep_points = 64;                 // points of the J(K) log grid per joint (0: none)
-  // Wall time of the automatic doubling, s; 0: none. When it runs out the last grid solved is
-  // the answer (converged false, timed_out true): a trajectory whose integrals do not converge
+  // Wall time of the automatic doubling, s; 0: none. A grid that would not end within it (with
+  // its sweep, predicted from the last grid's cost) is not started: the last grid solved is the
+  // answer (converged false, timed_out true). A trajectory whose integrals do not converge
   // (angles of hundreds of rad) must not hold a caller for minutes.
   double time_limit_s = 0.0;
 
