@@ -9,6 +9,7 @@ add_library(springtune_driver_sdk
   src/driver_client.cpp
   src/driver_event.cpp
   src/driver_options.cpp
+  src/driver_protocol_state.cpp
   src/driver_session.cpp
   src/event_log.cpp
   src/message_check.cpp

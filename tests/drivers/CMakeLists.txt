@@ -7,11 +7,13 @@ springtune_add_test(drivers_sim_arm_test
   LIBS springtune::sim_arm)
 
 # drivers/sdk: the driver SDK against a fake daemon over loopback (sdk_fake_daemon.hpp, a Beast
-# WebSocket server on 127.0.0.1:0), and its checks, options, back-off and batching without one.
+# WebSocket server on 127.0.0.1:0), and its checks, options, back-off and batching without one;
+# its protocol state machine (a private header of the SDK) with messages alone.
 springtune_add_test(drivers_sdk_test
   SOURCES sdk_client_test.cpp sdk_fake_daemon.cpp sdk_dispatch_check_test.cpp
-          sdk_options_test.cpp
+          sdk_options_test.cpp driver_protocol_state_test.cpp
   LIBS springtune::driver_sdk Boost::headers Threads::Threads)
+target_include_directories(drivers_sdk_test PRIVATE ${PROJECT_SOURCE_DIR}/drivers/sdk/src)
 
 # The loop end to end: the real springtuned, springtune-sim-arm and the client over loopback.
 springtune_add_test(drivers_e2e_test SOURCES driver_e2e_test.cpp LIBS springtune::client springtune::proto)

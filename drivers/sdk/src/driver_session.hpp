@@ -1,13 +1,15 @@
 // One WebSocket connection of a driver to springtuned, from the TCP connect to the close
 // (driver_client.hpp lists the steps; DriverClient loops over sessions with the back-off).
-// The Beast implementation lives in driver_session.cpp only, so that neither the public
-// headers nor driver_client.cpp compile Beast. Private to the SDK.
+// The session moves bytes, runs the timers and the execution thread; what to send and when is
+// DriverProtocolState's (driver_protocol_state.hpp). The Beast implementation lives in
+// driver_session.cpp only, so that neither the public headers nor driver_client.cpp compile
+// Beast. Private to the SDK.
 #pragma once
 
 #include <memory>
-#include <optional>
 #include <string>
 
+#include "driver_protocol_state.hpp"
 #include "event_log.hpp"
 #include "server_url.hpp"
 #include "springtune/drivers/arm.hpp"
@@ -15,12 +17,6 @@
 #include "springtune/drivers/driver_options.hpp"
 
 namespace springtune::drivers::detail {
-
-struct SessionEnd {
-  bool welcomed = false;           // got as far as the welcome: the back-off starts over
-  std::optional<RunResult> fatal;  // an end that retrying would not fix (rejected, 401, 403)
-  std::string why;                 // for the log: "the daemon closed the connection", ...
-};
 
 class DriverSession {
  public:
