@@ -22,6 +22,7 @@ target_link_libraries(springtune_server_router PUBLIC springtune::server_store s
 
 # Everything with threads, sockets and processes: sessions, worker pool, events, metrics.
 add_library(springtune_server
+  src/driver_connection_state.cpp
   src/driver_session.cpp
   src/http_server.cpp
   src/job_events.cpp

@@ -3,6 +3,12 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <variant>
+
 #include "log_budget.hpp"
 #include "log_text.hpp"
 
@@ -42,51 +48,36 @@ void DriverSession::Read() {
     if (ec) return self->Ended(ec == websocket::error::closed ? "closed" : ec.message());
     const std::string text = beast::buffers_to_string(self->buffer_.data());
     self->buffer_.consume(self->buffer_.size());
-    self->OnFrame(text, !self->ws_.got_text());
+    self->Apply(self->ws_.got_text() ? self->protocol_.OnText(text)
+                                     : self->protocol_.OnBinary(text.size()));
     if (!self->closing_) self->Read();
   });
 }
 
-void DriverSession::OnFrame(const std::string& text, bool binary) {
-  auto parsed = binary ? driver::Parsed<driver::DriverMessage>{} : driver::ParseDriverMessage(text);
-  if (binary) {  // proto/DRIVERS.md: text frames only
-    parsed.error = proto::Error{"invalid_value", "a binary frame: messages are text frames", ""};
+void DriverSession::Apply(DriverConnectionActions actions) {
+  for (DriverConnectionAction& action : actions) {
+    if (auto* send = std::get_if<SendToDriver>(&action)) {
+      Send(std::move(send->text));
+    } else if (auto* hello = std::get_if<RegisterDriver>(&action)) {
+      const std::optional<driver::Rejected> rejected =
+          hub_.Register(hello->hello, shared_from_this());
+      Apply(protocol_.OnRegistered(rejected, hub_.Welcome()));
+    } else if (const auto* deliver = std::get_if<DeliverToHub>(&action)) {
+      hub_.OnMessage(deliver->name, deliver->message);
+    } else if (const auto* leave = std::get_if<UnregisterDriver>(&action)) {
+      hub_.Unregister(leave->name, this, leave->why);
+    } else if (const auto* close = std::get_if<CloseDriverConnection>(&action)) {
+      Close(close->reason);
+    } else if (const auto* malformed = std::get_if<LogMalformedFrame>(&action)) {
+      std::uint64_t suppressed = 0;
+      if (malformed_log.Allow(&suppressed)) {
+        spdlog::warn("driver {} ({}): malformed message: {} at {}; connection closed{}",
+                     malformed->driver.empty() ? "?" : LogText(malformed->driver), peer_,
+                     LogText(malformed->error.message), LogText(malformed->error.path),
+                     suppressed ? " (" + std::to_string(suppressed) + " more not logged)" : "");
+      }
+    }
   }
-  if (!parsed.ok()) {
-    std::uint64_t suppressed = 0;
-    if (malformed_log.Allow(&suppressed)) {
-      spdlog::warn("driver {} ({}): malformed message: {} at {}; connection closed{}",
-                   name_.empty() ? "?" : LogText(name_), peer_, LogText(parsed.error->message),
-                   LogText(parsed.error->path),
-                   suppressed ? " (" + std::to_string(suppressed) + " more not logged)" : "");
-    }
-    if (name_.empty()) {  // not even a valid hello: say why, then close
-      Send(driver::Serialize(driver::DaemonMessage(driver::Rejected{
-          parsed.error->code == "protocol_version" ? "protocol_version" : "invalid_hello",
-          parsed.error->message})));
-      return Close("invalid hello");
-    }
-    // A driver that broke the protocol is not dispatched to again: out of the hub now, not
-    // when its heartbeats are missed.
-    hub_.Unregister(name_, this, "it broke the protocol: " + parsed.error->message);
-    return Close("protocol error");
-  }
-  if (name_.empty()) {
-    const auto* hello = std::get_if<driver::Hello>(&*parsed.message);
-    if (hello == nullptr) {
-      Send(driver::Serialize(driver::DaemonMessage(
-          driver::Rejected{"invalid_hello", "the first message must be a hello"})));
-      return Close("no hello");
-    }
-    if (const auto rejected = hub_.Register(*hello, shared_from_this())) {
-      Send(driver::Serialize(driver::DaemonMessage(*rejected)));
-      return Close(rejected->reason);
-    }
-    name_ = hello->name;
-    Send(driver::Serialize(driver::DaemonMessage(hub_.Welcome())));
-    return;
-  }
-  hub_.OnMessage(name_, *parsed.message);
 }
 
 void DriverSession::Send(std::string text) {
@@ -134,7 +125,7 @@ void DriverSession::Ended(const std::string& why) {
   // its completion pops it (dropping it here freed it under the write, and popped an empty
   // queue: a double free when a driver broke the protocol mid-write).
   while (outbox_.size() > (writing_ ? 1U : 0U)) outbox_.pop_back();
-  if (!name_.empty()) hub_.Unregister(name_, this, why);
+  Apply(protocol_.OnEnded(why));
   beast::error_code ignored;
   beast::get_lowest_layer(ws_).socket().close(ignored);
 }

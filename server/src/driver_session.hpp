@@ -1,10 +1,8 @@
 // Private to the server: one arm driver's WebSocket connection (GET /v1/drivers/connect,
-// proto/DRIVERS.md). It accepts the upgrade, expects a hello first, registers the driver with
-// the DriverHub and hands it every later message; it is the hub's DriverLink for sending. Every
-// frame is parsed with proto's driver parser: a malformed hello is answered `rejected`; a
-// malformed message (or a binary frame) after it breaks the protocol, and the driver is dropped
-// from the hub at once and its connection closed. Messages go out in order from a queue on the
-// connection's strand.
+// proto/DRIVERS.md). It accepts the upgrade, reads frames into DriverConnectionState (which
+// decides: hello first, registration with the DriverHub, what a malformed frame gets) and carries
+// out what that answers; it is the hub's DriverLink for sending. Messages go out in order from a
+// queue on the connection's strand.
 #pragma once
 
 #include <boost/beast/core.hpp>
@@ -14,6 +12,7 @@
 #include <memory>
 #include <string>
 
+#include "driver_connection_state.hpp"
 #include "springtune/server/driver_hub.hpp"
 
 namespace springtune::server {
@@ -30,18 +29,18 @@ class DriverSession : public DriverLink, public std::enable_shared_from_this<Dri
 
  private:
   void Read();
-  void OnFrame(const std::string& text, bool binary);
+  void Apply(DriverConnectionActions actions);
   void WriteNext();
   void Ended(const std::string& why);
 
   boost::beast::websocket::stream<boost::beast::tcp_stream> ws_;
   boost::beast::flat_buffer buffer_;
   DriverHub& hub_;
+  DriverConnectionState protocol_;
   std::deque<std::string> outbox_;
   bool writing_ = false;
   bool closing_ = false;
   bool ended_ = false;
-  std::string name_;  // set once registered
   std::string peer_;
   std::shared_ptr<void> slot_;
 };

@@ -29,7 +29,10 @@ springtune_add_test(server_daemon_cli_test SOURCES daemon_cli_test.cpp LIBS nloh
 target_compile_definitions(server_daemon_cli_test PRIVATE
   SPRINGTUNED="$<TARGET_FILE:springtuned>" SPRINGTUNE_CLI="$<TARGET_FILE:springtune>")
 add_dependencies(server_daemon_cli_test springtuned springtune-worker springtune)
-springtune_add_test(server_driver_hub_test SOURCES driver_hub_test.cpp LIBS springtune::server)
+# The hub, and the daemon's side of a driver connection as a state machine, without sockets.
+springtune_add_test(server_driver_hub_test SOURCES driver_hub_test.cpp
+  driver_connection_state_test.cpp LIBS springtune::server)
+target_include_directories(server_driver_hub_test PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
 # What the dashboard asks of the router and the event fan-out (issue 6), without sockets.
 springtune_add_test(server_router_dashboard_test SOURCES router_dashboard_test.cpp
   LIBS springtune::server)
