@@ -100,6 +100,7 @@ springtune_add_fuzzer(fuzz_http_request
   CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/http)
 springtune_add_fuzzer(fuzz_driver_session
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/driver_session_fuzzer.cpp ${_server}/driver_hub.cpp
+          ${_server}/driver_connection_state.cpp
           ${_proto}/error.cpp ${_proto}/json_reader.cpp ${_proto}/json_text.cpp
           ${_proto}/driver_protocol.cpp
   LIBS springtune_server_store

@@ -1,13 +1,12 @@
 // libFuzzer target: what the daemon does with the text messages of an arm driver's WebSocket
-// session. DriverSession::OnFrame is a member of the socket's session (it sends and closes on
-// the stream), so this target runs the same steps on the parts below it, which hold no socket:
-// every frame through proto's driver parser, the first one as the hello the hub registers, a
-// dispatch of a stored succeeded job to the registered driver (the result of
-// examples/table2_sea_j1.json, solved once), then every later frame into DriverHub::OnMessage,
-// which writes the execution, its telemetry and its report to a real SQLite store; a frame that
-// does not parse ends the session, as OnFrame unregisters the driver and closes. The input is
-// one frame a line; EXEC in a frame stands for the dispatched execution's id (random, so the
-// fuzzer could not guess it). Seeded from tests/fuzz/corpus/session.
+// session, without the socket. Every frame goes into DriverConnectionState, the session's own
+// decisions (driver_connection_state.hpp), and its actions are carried out as DriverSession
+// carries them out: the hello registered with a real DriverHub, later messages into
+// DriverHub::OnMessage, which writes the execution, its telemetry and its report to a real
+// SQLite store, a protocol break unregistering the driver and closing. Once the driver is
+// registered, a stored succeeded job (examples/table2_sea_j1.json, solved once) is dispatched to
+// it. The input is one frame a line; EXEC in a frame stands for the dispatched execution's id
+// (random, so the fuzzer could not guess it). Seeded from tests/fuzz/corpus/session.
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -17,10 +16,14 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <variant>
 #include <vector>
 
+#include "driver_connection_state.hpp"
 #include "springtune/proto/driver_protocol.hpp"
 #include "springtune/proto/solve.hpp"
 #include "springtune/proto/task.hpp"
@@ -81,6 +84,33 @@ void Substitute(std::string* text, const std::string& what, const std::string& w
   }
 }
 
+// The session's side of one connection: DriverSession::Apply without the socket.
+struct Session {
+  server::DriverHub& hub;
+  std::shared_ptr<RecordingLink> link;
+  server::DriverConnectionState connection;
+  bool closed = false;
+
+  void Apply(server::DriverConnectionActions actions) {
+    for (server::DriverConnectionAction& action : actions) {
+      if (auto* send = std::get_if<server::SendToDriver>(&action)) {
+        link->Send(std::move(send->text));
+      } else if (const auto* hello = std::get_if<server::RegisterDriver>(&action)) {
+        const auto rejected = hub.Register(hello->hello, link);
+        Apply(connection.OnRegistered(rejected, hub.Welcome()));
+      } else if (const auto* deliver = std::get_if<server::DeliverToHub>(&action)) {
+        hub.OnMessage(deliver->name, deliver->message);
+      } else if (const auto* leave = std::get_if<server::UnregisterDriver>(&action)) {
+        hub.Unregister(leave->name, link.get(), leave->why);
+      } else if (std::holds_alternative<server::CloseDriverConnection>(action)) {
+        closed = true;
+      } else if (const auto* malformed = std::get_if<server::LogMalformedFrame>(&action)) {
+        if (malformed->error.code.empty()) std::abort();  // every refusal names its code
+      }
+    }
+  }
+};
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -90,31 +120,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (std::string line; std::getline(lines, line) && frames.size() < 64;) frames.push_back(line);
   if (frames.empty()) return 0;
 
-  const auto first = driver::ParseDriverMessage(frames[0]);
-  if (!first.ok()) {
-    if (!first.error || first.error->code.empty()) std::abort();
-    return 0;  // the session answers `rejected` and closes
-  }
-  const auto* hello = std::get_if<driver::Hello>(&*first.message);
-  if (hello == nullptr) return 0;
   server::DriverHub hub(*world.store, {});
-  auto link = std::make_shared<RecordingLink>();
-  if (hub.Register(*hello, link)) return 0;
-  const auto job = world.store->Get(world.job);
-  if (!job) std::abort();
-  const server::DispatchOutcome dispatched = hub.Dispatch(*job, hello->name, 1);
-  if (dispatched.status != 202 && dispatched.code.empty()) std::abort();
-  for (std::size_t i = 1; i < frames.size(); ++i) {
-    std::string text = frames[i];
-    Substitute(&text, "EXEC", dispatched.execution);
-    const auto parsed = driver::ParseDriverMessage(text);
-    if (!parsed.ok()) {
-      if (!parsed.error || parsed.error->code.empty()) std::abort();
-      hub.Unregister(hello->name, link.get(), "it broke the protocol");
-      break;
+  Session session{hub, std::make_shared<RecordingLink>(), {}};
+  std::optional<server::DispatchOutcome> dispatched;
+  for (const std::string& frame : frames) {
+    if (session.closed) break;
+    std::string text = frame;
+    if (dispatched) Substitute(&text, "EXEC", dispatched->execution);
+    session.Apply(session.connection.OnText(text));
+    if (!dispatched && !session.connection.name().empty()) {
+      const auto job = world.store->Get(world.job);
+      if (!job) std::abort();
+      dispatched = hub.Dispatch(*job, session.connection.name(), 1);
+      if (dispatched->status != 202 && dispatched->code.empty()) std::abort();
     }
-    hub.OnMessage(hello->name, *parsed.message);
   }
+  session.Apply(session.connection.OnEnded("the input ended"));
   hub.List();
   return 0;
 }
