@@ -109,6 +109,8 @@ TEST_F(DriverConnectionStateTest, FirstMessageThatIsNotAHelloIsRejected) {
   EXPECT_EQ(rejected->code, "invalid_hello");
   EXPECT_EQ(rejected->reason, "the first message must be a hello");
   EXPECT_TRUE(All<LogMalformedFrame>(actions).empty());  // it parsed: not malformed
+  // The rejection is on its way: a hello right behind it is not registered.
+  EXPECT_TRUE(connection.OnText(Text(TestHello())).empty());
 }
 
 TEST_F(DriverConnectionStateTest, MalformedHelloIsRejectedWithTheParsersReasonAndLogged) {
