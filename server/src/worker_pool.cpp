@@ -310,17 +310,18 @@ void WorkerPool::RunJob(Slot& slot, std::unique_ptr<WorkerProcess>& worker, cons
       events_.Publish(id, "state", StateEvent(id, JobState::kSucceeded));
     }
   };
+  const JobLineReader lines_of_job(id);
   std::vector<std::string> lines;
   while (!done) {
     lines.clear();
     const auto status = worker->Read(50, &lines);
     for (const std::string& line : lines) {
-      if (const auto outcome = ReadSucceededLine(line, id)) {
+      if (const auto outcome = lines_of_job.Succeeded(line)) {
         succeed(*outcome);
         done = true;
         break;
       }
-      if (auto progress = ReadProgressLine(line, id)) {
+      if (auto progress = lines_of_job.Progress(line)) {
         latest_progress = std::move(*progress);
         events_.Publish(id, "progress", latest_progress);
         // Every iteration reaches the streams; the store (a durable write) gets it 4 times a

@@ -35,16 +35,20 @@ std::string SucceededLine(const std::string& job, const json& result) {
          ",\"result\":" + Dump(result) + "}";
 }
 
-std::optional<std::string> ReadProgressLine(const std::string& line, const std::string& job) {
-  const auto progress = Between(line, Prefix("progress", job, "progress"));
+JobLineReader::JobLineReader(const std::string& job)
+    : progress_prefix_(Prefix("progress", job, "progress")),
+      succeeded_prefix_(Prefix("succeeded", job, "list")) {}
+
+std::optional<std::string> JobLineReader::Progress(const std::string& line) const {
+  const auto progress = Between(line, progress_prefix_);
   if (!progress) return std::nullopt;
   return std::string(*progress);
 }
 
-std::optional<SucceededText> ReadSucceededLine(const std::string& line, const std::string& job) {
-  const auto members = Between(line, Prefix("succeeded", job, "list"));  // LIST,"result":RESULT
+std::optional<SucceededText> JobLineReader::Succeeded(const std::string& line) const {
+  const auto members = Between(line, succeeded_prefix_);  // LIST,"result":RESULT
   if (!members) return std::nullopt;
-  const std::string separator = ",\"result\":";
+  constexpr std::string_view separator = ",\"result\":";
   const std::size_t end = members->find(separator);
   if (end == std::string::npos) return std::nullopt;
   SucceededText out;

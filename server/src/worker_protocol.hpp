@@ -24,14 +24,24 @@ std::string ProgressLine(const std::string& job, const nlohmann::json& progress)
 // document, not text.
 std::string SucceededLine(const std::string& job, const nlohmann::json& result);
 
-// The progress object's text, when `line` is job `job`'s progress line.
-std::optional<std::string> ReadProgressLine(const std::string& line, const std::string& job);
-
 struct SucceededText {
   std::string result;  // the result document, as the text the worker printed
   proto::ResultListFields list;
 };
-// When `line` is job `job`'s succeeded line.
-std::optional<SucceededText> ReadSucceededLine(const std::string& line, const std::string& job);
+
+// Reads the lines of one job: both line prefixes are made once, when the job starts, not for
+// every line the worker prints (a progress line per optimiser iteration).
+class JobLineReader {
+ public:
+  explicit JobLineReader(const std::string& job);
+  // The progress object's text, when `line` is this job's progress line.
+  std::optional<std::string> Progress(const std::string& line) const;
+  // When `line` is this job's succeeded line.
+  std::optional<SucceededText> Succeeded(const std::string& line) const;
+
+ private:
+  std::string progress_prefix_;
+  std::string succeeded_prefix_;
+};
 
 }  // namespace springtune::server

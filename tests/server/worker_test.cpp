@@ -120,14 +120,14 @@ TEST(Worker, ResultsEqualTheInProcessSolve) {
     ASSERT_TRUE(local.result);
     EXPECT_EQ(Stable(reply["result"]), Stable(*local.result)) << name;
     // As the daemon reads it: the result's text, and its list fields beside it.
-    const auto text = springtune::server::ReadSucceededLine(worker.last_line(), name);
+    const auto text = springtune::server::JobLineReader(name).Succeeded(worker.last_line());
     ASSERT_TRUE(text) << name;
     EXPECT_EQ(json::parse(text->result), reply["result"]) << name;
     const auto list = springtune::proto::ListFieldsOf(*local.result);
     EXPECT_EQ(text->list.savings_vs_rigid, list.savings_vs_rigid) << name;
     EXPECT_EQ(text->list.stiffness, list.stiffness) << name;
     EXPECT_FALSE(text->list.stiffness.empty()) << name;
-    EXPECT_FALSE(springtune::server::ReadSucceededLine(worker.last_line(), "another job"));
+    EXPECT_FALSE(springtune::server::JobLineReader("another job").Succeeded(worker.last_line()));
   }
   EXPECT_EQ(worker.ExitStatus(), 0);
 }
@@ -165,7 +165,7 @@ TEST(Worker, AnOptimisationReportsProgressAndStopsOnCancel) {
   const json first = worker.Receive();
   ASSERT_EQ(first.value("event", ""), "progress") << first.dump();
   // As the daemon reads it: the object its event streams send.
-  const auto text = springtune::server::ReadProgressLine(worker.last_line(), "long");
+  const auto text = springtune::server::JobLineReader("long").Progress(worker.last_line());
   ASSERT_TRUE(text) << worker.last_line();
   const json reported = json::parse(*text);
   for (const char* member : {"harmonics", "iteration", "objective", "infeasibility"}) {
