@@ -165,9 +165,14 @@ TEST_F(DriverE2eTest, TheDriverRefusesAJointCountMismatchAndSpringsOutOfToleranc
   EXPECT_EQ(springs["reason"].get<std::string>().rfind("springs", 0), 0u) << springs.dump();
   // The daemon's own refusals: an unknown driver, a job that has not succeeded.
   EXPECT_EQ(c.Dispatch(job, "nobody", 1).error().http_status, 404);
+  // A job cancelled while queued behind a long solve on the only worker: a short job cancelled
+  // at once could already have been solved (the worker takes ~2 ms), and then dispatched.
+  const std::string busy =
+      c.Submit(ReadFile(ExamplePath("jt_pick_and_place_optimize.json"))).value().id;
   const std::string queued = c.Submit(ReadFile(ExamplePath("table2_sea_j1.json"))).value().id;
-  c.Cancel(queued);
+  ASSERT_TRUE(c.Cancel(queued));
   EXPECT_EQ(c.Dispatch(queued, "fixed", 1).error().http_status, 409);
+  c.Cancel(busy);
 }
 
 TEST_F(DriverE2eTest, AnUnauthorisedDriverAndADuplicateNameAreRefused) {
