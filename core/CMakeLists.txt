@@ -15,6 +15,9 @@ add_library(springtune_core
   src/ipopt_adapter.cpp
   src/newton_solver.cpp
   src/trajectory_optimizer.cpp
+  src/waypoint_resolution.cpp
+  src/trajectory_nlp.cpp
+  src/harmonic_continuation.cpp
   src/waypoint_kinematics.cpp
 )
 add_library(springtune::core ALIAS springtune_core)
