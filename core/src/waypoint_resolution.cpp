@@ -23,11 +23,49 @@ std::string Num(double v) {
 
 }  // namespace
 
+bool SameWaypointTime(double a, double b, double period) {
+  return std::fabs(a - b) <= kSameWaypointTime * period;
+}
+
+WaypointConflict FindWaypointConflict(const RobotModel& arm, double period, const Waypoint& a,
+                                      const Waypoint& b) {
+  if (!SameWaypointTime(a.time, b.time, period)) return WaypointConflict::kNone;
+  const int dims = arm.point_dimension();
+  const bool two_link = arm.is_planar() && arm.dof() == 2;
+  if (a.q && b.q) {
+    return (*a.q - *b.q).cwiseAbs().maxCoeff() <= kSameWaypointPosition
+               ? WaypointConflict::kNone
+               : WaypointConflict::kJointAngles;
+  }
+  if (a.point && b.point) {
+    if ((*a.point - *b.point).head(dims).norm() > kSameWaypointPosition) {
+      return WaypointConflict::kPoints;
+    }
+    return two_link && a.elbow != b.elbow ? WaypointConflict::kElbow : WaypointConflict::kNone;
+  }
+  const Waypoint& joint = a.q ? a : b;
+  const Waypoint& cartesian = a.q ? b : a;
+  if ((TipPosition(arm, *joint.q) - *cartesian.point).head(dims).norm() > kSameWaypointPosition) {
+    return WaypointConflict::kJointsAndPoint;
+  }
+  if (two_link) {
+    // The branch of q: InverseKinematics2 puts "up" on sin q2 < 0 for points with x >= 0 and
+    // on sin q2 > 0 for the others. Stretched or folded (sin q2 ~ 0), the branches meet.
+    const double s2 = std::sin((*joint.q)(1));
+    const bool up = (s2 < 0.0) == ((*cartesian.point)(0) >= 0.0);
+    if (std::fabs(s2) > kSameWaypointPosition && up != (cartesian.elbow == Elbow::kUp)) {
+      return WaypointConflict::kJointsOnOtherBranch;
+    }
+  }
+  return WaypointConflict::kNone;
+}
+
 std::string ResolveWaypoints(const RobotModel& arm, const TrajectoryTask& task,
                              std::vector<Waypoint>* out) {
   const int n = arm.dof();
   const int dims = arm.point_dimension();
   out->clear();
+  std::vector<std::size_t> source;  // the task's index of each waypoint in *out
   const double reach = arm.reach();
   // The tip's distance is measured from joint 1's origin, which does not move.
   const Eigen::Vector3d base = ForwardPoses(arm, Eigen::VectorXd::Zero(n)).origin[0];
@@ -95,21 +133,27 @@ std::string ResolveWaypoints(const RobotModel& arm, const TrajectoryTask& task,
         }
       }
     }
-    for (std::size_t k = 0; k < out->size(); ++k) {
-      const Waypoint& o = (*out)[k];
-      if (std::fabs(o.time - w.time) > 1e-12 * task.period) continue;
-      auto position = [&](const Waypoint& p) -> Eigen::Vector3d {
-        if (p.point) return *p.point;
-        return TipPosition(arm, *p.q);
-      };
-      const bool same = (o.q && w.q) ? (*o.q - *w.q).cwiseAbs().maxCoeff() <= 1e-12
-                                     : (position(o) - position(w)).head(dims).norm() <= 1e-9;
-      if (!same) {
-        return at + "contradicts waypoint " + std::to_string(k + 1) + ": the same time " +
+    // The check on the waypoints as written, as the parser does; a waypoint that asks for the
+    // same configuration as an earlier one is merged into it (its rest kept, a joint waypoint
+    // preferred): its equalities, rounded differently, would contradict each other's.
+    bool merged = false;
+    for (std::size_t k = 0; k < out->size() && !merged; ++k) {
+      const Waypoint& earlier = task.waypoints[source[k]];
+      if (FindWaypointConflict(arm, task.period, earlier, task.waypoints[i]) !=
+          WaypointConflict::kNone) {
+        return at + "contradicts waypoint " + std::to_string(source[k] + 1) + ": the same time " +
                Num(w.time) + " s with a different position";
       }
+      if (!SameWaypointTime(earlier.time, w.time, task.period)) continue;
+      Waypoint& o = (*out)[k];
+      const bool rest = o.rest || w.rest;
+      if (w.q && !o.q) o = w;
+      o.rest = rest;
+      merged = true;
     }
+    if (merged) continue;
     out->push_back(w);
+    source.push_back(i);
   }
   return "";
 }

@@ -515,36 +515,45 @@ Waypoint ParseWaypoint(const json& value, const std::string& path, const RobotMo
            " s but ask for " + why);
 }
 
-// Two waypoints at the same time must ask for the same configuration. Joint angles are compared
-// exactly, points exactly (and their elbow branch), a point with joint angles through the
-// forward kinematics (to 1 nm). What needs inverse kinematics or the joint limits to see is
-// left to the core's ResolveWaypoints (error "infeasible").
+// Two waypoints at the same time must ask for the same configuration: core's
+// FindWaypointConflict, with its tolerances, on the waypoints as written (ResolveWaypoints
+// applies the same check). What needs inverse kinematics or the joint limits to see is left to
+// the core's ResolveWaypoints (error "infeasible").
 void CheckContradictions(const std::vector<Waypoint>& waypoints, const std::string& path,
-                         const RobotModel& robot) {
+                         const RobotModel& robot, double period) {
   const int dims = robot.point_dimension();
-  constexpr double kPointTolerance = 1e-9;  // m
   for (std::size_t i = 1; i < waypoints.size(); ++i) {
     const Waypoint& b = waypoints[i];
     for (std::size_t k = 0; k < i; ++k) {
       const Waypoint& a = waypoints[k];
-      if (a.time != b.time) continue;
       std::string why;
-      if (a.q && b.q) {
-        if (*a.q != *b.q) why = "q " + Values(*a.q) + " and q " + Values(*b.q);
-      } else if (a.point && b.point) {
-        if (*a.point != *b.point) {
+      switch (FindWaypointConflict(robot, period, a, b)) {
+        case WaypointConflict::kNone:
+          break;
+        case WaypointConflict::kJointAngles:
+          why = "q " + Values(*a.q) + " and q " + Values(*b.q);
+          break;
+        case WaypointConflict::kPoints:
           why = "point " + Values(*a.point, dims) + " and point " + Values(*b.point, dims);
-        } else if (robot.is_planar() && robot.dof() == 2 && a.elbow != b.elbow) {
+          break;
+        case WaypointConflict::kElbow:
           why = "the same point with elbow \"up\" and elbow \"down\"";
-        }
-      } else {
-        const Waypoint& joint = a.q ? a : b;
-        const Waypoint& cartesian = a.q ? b : a;
-        const Eigen::Vector3d p = TipPosition(robot, *joint.q);
-        const Eigen::Vector3d& target = *cartesian.point;
-        if ((p - target).head(dims).norm() > kPointTolerance) {
+          break;
+        case WaypointConflict::kJointsAndPoint: {
+          const Waypoint& joint = a.q ? a : b;
+          const Waypoint& cartesian = a.q ? b : a;
+          const Eigen::Vector3d p = TipPosition(robot, *joint.q);
           why = "q " + Values(*joint.q) + " (end effector at " + Values(p, dims) + ") and point " +
-                Values(target, dims);
+                Values(*cartesian.point, dims);
+          break;
+        }
+        case WaypointConflict::kJointsOnOtherBranch: {
+          const Waypoint& joint = a.q ? a : b;
+          const Waypoint& cartesian = a.q ? b : a;
+          why = "q " + Values(*joint.q) + " and point " + Values(*cartesian.point, dims) +
+                " with elbow \"" + (cartesian.elbow == Elbow::kUp ? "up" : "down") +
+                "\", whose q is on the other elbow branch";
+          break;
         }
       }
       if (!why.empty()) FailContradiction(path, k, i, b.time, why);
@@ -652,7 +661,7 @@ void ParseOptimize(const json& value, const std::string& path, const RobotModel&
   for (std::size_t i = 0; i < waypoints.size(); ++i) {
     t.waypoints.push_back(ParseWaypoint(waypoints[i], Child(wpath, i), arm, t.period));
   }
-  CheckContradictions(t.waypoints, wpath, arm);
+  CheckContradictions(t.waypoints, wpath, arm, t.period);
 
   if (const json* limits = r.Find("joint_limits")) {
     t.joint_limits = ParseJointLimits(*limits, r.PathOf("joint_limits"), dof);

@@ -209,6 +209,38 @@ TEST(OptimizeTrajectory, InfeasibleTasksSaySo) {
       << r.summary.message;
 }
 
+// Waypoints at one time are compared once (FindWaypointConflict, the parser's check too) with
+// one tolerance: a second q(0) off by twice kSameWaypointPosition contradicts the first, one off
+// by half of it is the same waypoint (merged: the task solves); a q with its tip at a point on
+// the other elbow branch contradicts it, on the point's own branch it is the same waypoint.
+TEST(OptimizeTrajectory, WaypointsAtOneTimeAgreeToTheStatedTolerance) {
+  const ArmModel arm = testing::PaperArm();
+  const Actuation act = testing::SeaActuation(2, 0.05, 0.82);
+  const Eigen::Vector2d q0(1.4, -1.7);
+  auto solve_with = [&](const Waypoint& second) {
+    TrajectoryTask t = TableIII();
+    t.waypoints.push_back(second);
+    return OptimizeTrajectory(arm, act, CostIndex::kJ2, t).summary;
+  };
+  const Eigen::Vector2d nudge(0.0, 1.0);
+  const OptimizeSummary past =
+      solve_with(JointWaypoint(0.0, q0 + 2.0 * kSameWaypointPosition * nudge));
+  EXPECT_EQ(past.status, OptimizeStatus::kInfeasible);
+  EXPECT_NE(past.message.find("waypoint 3: contradicts waypoint 1"), std::string::npos)
+      << past.message;
+  const OptimizeSummary within =
+      solve_with(JointWaypoint(0.0, q0 + 0.5 * kSameWaypointPosition * nudge));
+  EXPECT_TRUE(within.usable()) << within.BriefReport();
+
+  const Eigen::Vector3d tip = TipPosition(arm, Eigen::VectorXd(q0));
+  // q2 = −1.7 < 0 with the tip at x > 0: InverseKinematics2's "up" branch.
+  const OptimizeSummary other = solve_with(PointWaypoint(0.0, tip.x(), tip.y(), Elbow::kDown));
+  EXPECT_EQ(other.status, OptimizeStatus::kInfeasible);
+  EXPECT_NE(other.message.find("contradicts waypoint 1"), std::string::npos) << other.message;
+  const OptimizeSummary same = solve_with(PointWaypoint(0.0, tip.x(), tip.y(), Elbow::kUp));
+  EXPECT_TRUE(same.usable()) << same.BriefReport();
+}
+
 TEST(OptimizeTrajectory, ProgressIsReportedAndAStopReturnsPromptly) {
   const ArmModel arm = testing::PaperArm();
   const Actuation act = testing::SeaActuation(2, 0.05, 0.82);

@@ -584,6 +584,39 @@ TEST(InvalidTaskMessageTest, ContradictoryWaypointsNameBoth) {
   EXPECT_NE(message.find("[1.4, -1.7]"), std::string::npos) << message;
 }
 
+// Waypoints at one time agree to core's kSameWaypointPosition (FindWaypointConflict, which
+// ResolveWaypoints applies too): a second q(0) off by twice it is refused at parse, one off by
+// half of it is the same waypoint; a q whose tip is at a point on the other elbow branch is
+// refused, on the point's own branch it is accepted.
+TEST(InvalidTaskMessageTest, WaypointsAtOneTimeAgreeToTheCoresTolerance) {
+  auto with_second_at_zero = [](const json& waypoint) {
+    json task = OptimizeTask();
+    task["trajectory"]["optimize"]["waypoints"].push_back(waypoint);
+    return ParseTask(task.dump());
+  };
+  auto joints = [](double q2) { return json{{"time", 0}, {"q", {1.4, q2}}, {"rest", true}}; };
+  const ParsedTask past = with_second_at_zero(joints(-1.7 + 2.0 * kSameWaypointPosition));
+  ASSERT_TRUE(past.error);
+  EXPECT_EQ(past.error->path, "/trajectory/optimize/waypoints/2/time");
+  EXPECT_NE(past.error->message.find("waypoints 1 and 3"), std::string::npos)
+      << past.error->message;
+  const ParsedTask within = with_second_at_zero(joints(-1.7 + 0.5 * kSameWaypointPosition));
+  EXPECT_FALSE(within.error) << within.error->message;
+
+  // The tip of the contract's 0.1 m links at q = (1.4, −1.7): x > 0, q2 < 0, elbow "up".
+  const double x = 0.1 * std::cos(1.4) + 0.1 * std::cos(1.4 - 1.7);
+  const double y = 0.1 * std::sin(1.4) + 0.1 * std::sin(1.4 - 1.7);
+  auto point = [&](const char* elbow) {
+    return json{{"time", 0}, {"point", {x, y}}, {"elbow", elbow}, {"rest", true}};
+  };
+  const ParsedTask other = with_second_at_zero(point("down"));
+  ASSERT_TRUE(other.error);
+  EXPECT_NE(other.error->message.find("other elbow branch"), std::string::npos)
+      << other.error->message;
+  const ParsedTask same = with_second_at_zero(point("up"));
+  EXPECT_FALSE(same.error) << same.error->message;
+}
+
 TEST(InvalidTaskMessageTest, PointOnOneLinkSaysGiveQ) {
   json task = OneLinkTask();
   Waypoint(task, 1).erase("q");

@@ -126,10 +126,41 @@ struct OptimizeResult {
   bool has_sinusoid = false;     // false when no sinusoid meets the waypoints
 };
 
+// Two waypoints ask for one configuration when their times agree to kSameWaypointTime of the
+// period and their joint angles (rad), or their tip positions (m) where one of them is a
+// point, to kSameWaypointPosition. 1e-9 lies far above the rounding the values go through (a
+// time in a period, the forward kinematics of a metre-scale arm: ~1e-15), so a point written
+// from the joint angles by another tool is still the same waypoint, and far below what an arm
+// can tell apart (an encoder's step, a robot's repeatability: ~1e-5 rad, ~1e-5 m), so two
+// waypoints this close cannot ask for different motions. Closer than that, they are one
+// waypoint; farther apart at the same time, no trajectory meets both.
+inline constexpr double kSameWaypointTime = 1e-12;     // of the period
+inline constexpr double kSameWaypointPosition = 1e-9;  // rad, m
+
+// How two waypoints contradict each other, if they do.
+enum class WaypointConflict {
+  kNone,            // different times, or one configuration
+  kJointAngles,     // both give q, and the q differ
+  kPoints,          // both give a point, and the points differ
+  kElbow,           // the same point of a planar two-link arm on different elbow branches
+  kJointsAndPoint,  // q's tip is not at the other's point
+  // A planar two-link arm's q with its tip at the point, on the other elbow branch.
+  kJointsOnOtherBranch,
+};
+
+// Whether two waypoint times are one (to kSameWaypointTime of the period).
+bool SameWaypointTime(double a, double b, double period);
+
+// The contradiction check of the parser (proto) and of ResolveWaypoints, on the waypoints as
+// written.
+WaypointConflict FindWaypointConflict(const RobotModel& arm, double period, const Waypoint& a,
+                                      const Waypoint& b);
+
 // Joint-space waypoints of the task (inverse kinematics for the planar two-link Cartesian
 // ones; the others stay Cartesian and become equality constraints).
 // Returns an empty string on success, else a message naming the waypoint that cannot be met
 // (unreachable point, contradictory waypoints, a waypoint outside the joint limits).
+// Waypoints at one time that ask for one configuration (FindWaypointConflict) become one.
 std::string ResolveWaypoints(const RobotModel& arm, const TrajectoryTask& task,
                              std::vector<Waypoint>* joint_waypoints);
 
