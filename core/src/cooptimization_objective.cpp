@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "harmonic_derivatives.hpp"
 #include "scalar_minimize.hpp"
 #include "springtune/core/dual.hpp"
 #include "springtune/core/optimal_spring.hpp"
@@ -30,21 +31,22 @@ double SmoothLossCurvature(double x, double eta, double eps) {
 }
 
 // Row r (r = 0..4) of `rows`: d^r/dt^r [1, cos kΩt.., sin kΩt..] at t, the sine and cosine
-// of each harmonic computed once for the five orders (they cycle through (c, −s, −c, s) and
-// (s, c, −s, −c), times (kΩ)^r).
+// of each harmonic computed once for the five orders (harmonic_derivatives.hpp).
 void BasisOrders(double t, int H, double w, Eigen::MatrixXd* rows) {
   rows->setZero();
   (*rows)(0, 0) = 1.0;
   for (int k = 1; k <= H; ++k) {
     const double kw = k * w;
+    const HarmonicRates rates(kw);
     const double c = std::cos(kw * t);
     const double sn = std::sin(kw * t);
-    const double cyc_cos[4] = {c, -sn, -c, sn};
-    const double cyc_sin[4] = {sn, c, -sn, -c};
-    double scale = 1.0;
-    for (int r = 0; r < 5; ++r, scale *= kw) {
-      (*rows)(r, k) = scale * cyc_cos[r % 4];
-      (*rows)(r, H + k) = scale * cyc_sin[r % 4];
+    double of_cos[5];
+    double of_sin[5];
+    HarmonicDerivatives(c, -sn, rates, of_cos);
+    HarmonicDerivatives(sn, c, rates, of_sin);
+    for (int r = 0; r < 5; ++r) {
+      (*rows)(r, k) = of_cos[r];
+      (*rows)(r, H + k) = of_sin[r];
     }
   }
 }

@@ -14,6 +14,8 @@
 #include <unsupported/Eigen/FFT>
 #include <vector>
 
+#include "harmonic_derivatives.hpp"
+
 namespace springtune {
 namespace {
 
@@ -117,20 +119,20 @@ Kinematics SampleKinematics(const FourierTrajectory& trajectory, int samples) {
       d1[m] = d2[m] = d3[m] = d4[m] = 0.0;
     }
     for (int k = 1; k <= H; ++k) {
-      const double kw = k * w;
-      const double kw2 = kw * kw;
-      const double kw3 = kw2 * kw;
-      const double kw4 = kw2 * kw2;
+      internal::HarmonicRates rates(k * w);
+      // The grid has always squared (kΩ)² here; (kΩ)³ kΩ differs in the last bit for about
+      // two harmonics in five, and the examples' indices with it: kept for identical results.
+      rates.w4 = rates.w2 * rates.w2;
       const double a = trajectory.cos_coeff(j, k - 1);
       const double b = trajectory.sin_coeff(j, k - 1);
       const auto add = [&](int m, double c, double s) {
-        const double x = a * c + b * s;  // harmonic value
-        const double y = b * c - a * s;  // its derivative / (kΩ)
-        d0[m] += x;
-        d1[m] += kw * y;
-        d2[m] -= kw2 * x;
-        d3[m] -= kw3 * y;
-        d4[m] += kw4 * x;
+        double d[5];
+        internal::HarmonicDerivatives(a * c + b * s, b * c - a * s, rates, d);
+        d0[m] += d[0];
+        d1[m] += d[1];
+        d2[m] += d[2];
+        d3[m] += d[3];
+        d4[m] += d[4];
       };
       const int step = k % M;
       if (step == 1) {
@@ -155,18 +157,15 @@ Eigen::MatrixXd EvaluateAt(const FourierTrajectory& trajectory, double t) {
   out.col(0) = trajectory.offset;
   for (int k = 1; k <= trajectory.harmonics(); ++k) {
     const double kw = k * w;
+    const internal::HarmonicRates rates(kw);
     const double c = std::cos(kw * t);
     const double s = std::sin(kw * t);
     for (int j = 0; j < n; ++j) {
       const double a = trajectory.cos_coeff(j, k - 1);
       const double b = trajectory.sin_coeff(j, k - 1);
-      const double x = a * c + b * s;
-      const double y = b * c - a * s;
-      out(j, 0) += x;
-      out(j, 1) += kw * y;
-      out(j, 2) -= kw * kw * x;
-      out(j, 3) -= kw * kw * kw * y;
-      out(j, 4) += kw * kw * kw * kw * x;
+      double d[5];
+      internal::HarmonicDerivatives(a * c + b * s, b * c - a * s, rates, d);
+      for (int r = 0; r < 5; ++r) out(j, r) += d[r];
     }
   }
   return out;
