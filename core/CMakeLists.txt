@@ -18,6 +18,7 @@ add_library(springtune_core
   src/waypoint_resolution.cpp
   src/trajectory_nlp.cpp
   src/harmonic_continuation.cpp
+  src/trajectory_stage.cpp
   src/waypoint_kinematics.cpp
 )
 add_library(springtune::core ALIAS springtune_core)

@@ -1,8 +1,7 @@
 // The harmonic continuation of the trajectory optimiser (trajectory_optimizer.hpp): the best
 // sinusoid through the waypoints first, then stages of more harmonics (3, 7, 15, …), each from
 // the last one's optimum, until the next count cannot pay; then the best stage polished on the
-// converged grid. Each stage solves the reduced NLP (trajectory_nlp.hpp) with the Newton method
-// inside the limits and Ipopt where a limit binds.
+// converged grid. A stage is trajectory_stage.hpp's.
 #pragma once
 
 #include <chrono>
