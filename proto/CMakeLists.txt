@@ -46,6 +46,7 @@ add_library(springtune_proto
   src/model_check.cpp
   src/plausibility.cpp
   src/spring_choice.cpp
+  src/dispatch_request.cpp
   src/result.cpp
   src/list_fields.cpp
   src/solve.cpp

@@ -19,7 +19,7 @@ target_compile_definitions(cli_solve_test PRIVATE SPRINGTUNE_CLI="$<TARGET_FILE:
 add_dependencies(cli_solve_test springtune)
 
 springtune_add_test(proto_driver_protocol_test
-  SOURCES driver_protocol_test.cpp safe_dispatch_test.cpp
+  SOURCES driver_protocol_test.cpp safe_dispatch_test.cpp dispatch_request_test.cpp
   LIBS springtune::proto)
 
 springtune_add_test(proto_urdf_test

@@ -106,7 +106,7 @@ struct Waypoint {
 struct Dispatch {
   std::string execution;
   std::string job;
-  int cycles = 1;                          // 1..100000
+  int cycles = 1;                          // 1..kMaxCycles
   double period = 0.0;                     // s
   double rate_hz = 0.0;                    // samples per second of the reference (N / period)
   std::string actuator;                    // "sea" | "pea"
@@ -218,6 +218,19 @@ struct SpringChoice {
 // (a SEA: K > 0 N·m/rad, null for a rigid joint) or `[{"stiffness", "preload"}, ...]` (a PEA).
 // Errors point at /springs. Never throws.
 Parsed<SpringChoice> ReadSpringChoice(const nlohmann::json& value);
+
+// The body of POST /v1/jobs/{id}/dispatch: {"driver": NAME, "cycles": N, "springs": S}.
+struct DispatchRequest {
+  std::string driver;    // a connected driver's name (the hub says whether it is)
+  int cycles = 1;        // 1..kMaxCycles
+  SpringChoice springs;  // "optimal" when absent
+};
+
+// Not JSON, or not an object: "parse_error" (no path). An unknown member: "unknown_field".
+// `driver` absent: "missing_field"; not a non-empty string: "type_error". `cycles` not an
+// integer: "type_error"; outside [1, kMaxCycles]: "invalid_value". `springs` as ReadSpringChoice.
+// Every error's path is the member's pointer. Never throws.
+Parsed<DispatchRequest> ReadDispatchRequest(const std::string& text);
 
 // The dispatch of a job for the chosen springs. For "optimal" this is DispatchFromJob above;
 // otherwise the springs are the result's comparison entry of that label (or the custom ones,
