@@ -11,11 +11,12 @@ target_include_directories(springtune_server_store PUBLIC
 target_link_libraries(springtune_server_store PUBLIC SQLite::SQLite3 springtune::proto
   PRIVATE PkgConfig::LIBPQ Threads::Threads)
 
-# The pure router: HTTP request -> response over the store, no sockets (router.hpp), and the
+# The pure router: HTTP request -> response over the store, no sockets (router.hpp), with the
+# one table of error codes and their statuses (error_status.hpp), and the
 # driver registry it dispatches through (driver_hub.hpp: no sockets either), and the cache of
 # encoded job documents it serves from (gzip by zlib, Debian zlib1g-dev: issue 17).
-add_library(springtune_server_router src/router.cpp src/driver_hub.cpp src/static_assets.cpp
-  src/encoded_document.cpp src/job_document_cache.cpp)
+add_library(springtune_server_router src/router.cpp src/error_status.cpp src/driver_hub.cpp
+  src/static_assets.cpp src/encoded_document.cpp src/job_document_cache.cpp)
 add_library(springtune::server_router ALIAS springtune_server_router)
 target_link_libraries(springtune_server_router PUBLIC springtune::server_store springtune::proto
   PRIVATE spdlog::spdlog Threads::Threads ZLIB::ZLIB)

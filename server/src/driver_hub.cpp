@@ -178,15 +178,17 @@ DispatchOutcome DriverHub::Dispatch(const JobRecord& job, const std::string& nam
   auto built = driver::DispatchFromJob(task, result, "", job.id, cycles, springs);
   if (!built.ok()) {
     if (built.error->path.rfind("/springs", 0) == 0) {
-      return {400, "", built.error->code, built.error->message, built.error->path};
+      return {DispatchResult::kInvalidSprings, "", built.error->message, *built.error};
     }
-    return {409, "", "not_dispatchable",
-            "job " + job.id + " cannot be dispatched: " + built.error->message, ""};
+    return {DispatchResult::kNotDispatchable, "",
+            "job " + job.id + " cannot be dispatched: " + built.error->message, std::nullopt};
   }
   std::lock_guard<std::mutex> lock(mutex_);
   const auto it = drivers_.find(name);
-  if (it == drivers_.end())
-    return {404, "", "not_found", "no driver \"" + name + "\" connected", ""};
+  if (it == drivers_.end()) {
+    return {DispatchResult::kUnknownDriver, "", "no driver \"" + name + "\" connected",
+            std::nullopt};
+  }
   Driver& d = it->second;
   // Safe dispatch: a reference computed for one robot must not move another. Another joint
   // count is the driver's to refuse ("joint_count"), as it always was.
@@ -198,14 +200,15 @@ DispatchOutcome DriverHub::Dispatch(const JobRecord& job, const std::string& nam
     if (!differences.empty()) {
       spdlog::warn("job {} not dispatched to {}: {} model difference(s)", job.id, name,
                    differences.size());
-      return {409, "", "model",
+      return {DispatchResult::kModelDiffers, "",
               "job " + job.id + " cannot run on driver \"" + name +
                   "\": " + proto::DescribeModelDifferences(differences, d.hello.model_tolerance),
-              ""};
+              std::nullopt};
     }
   }
   if (!d.execution.empty()) {
-    return {409, "", "busy", "driver \"" + name + "\" is running execution " + d.execution, ""};
+    return {DispatchResult::kBusy, "",
+            "driver \"" + name + "\" is running execution " + d.execution, std::nullopt};
   }
   const ExecutionRecord e = store_.CreateExecution(job.id, name, cycles);
   built.message->execution = e.id;
@@ -224,7 +227,7 @@ DispatchOutcome DriverHub::Dispatch(const JobRecord& job, const std::string& nam
   d.executions += 1;
   d.link->Send(driver::Serialize(driver::DaemonMessage(*built.message)));
   spdlog::info("execution {}: job {} dispatched to {} for {} cycle(s)", e.id, job.id, name, cycles);
-  return {202, e.id, "", "", ""};
+  return {DispatchResult::kDispatched, e.id, "", std::nullopt};
 }
 
 bool DriverHub::Abort(const std::string& execution, const std::string& reason) {

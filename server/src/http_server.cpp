@@ -178,8 +178,9 @@ class Session : public std::enable_shared_from_this<Session> {
     if (ec.category() == http::make_error_code(http::error::bad_target).category() ||
         ec == http::error::header_limit) {
       started_ = Clock::now();
-      HttpResponse r = ErrorResponse(ec == http::error::header_limit ? 431 : 400, "bad_request",
-                                     "malformed HTTP request: " + ec.message());
+      HttpResponse r = ErrorResponse(
+          ec == http::error::header_limit ? ErrorCode::kHeadersTooLarge : ErrorCode::kBadRequest,
+          "malformed HTTP request: " + ec.message());
       return Send(std::move(r), "-", "-", false);
     }
     Close();
@@ -187,10 +188,10 @@ class Session : public std::enable_shared_from_this<Session> {
 
   void RejectTooLarge() {
     started_ = Clock::now();
-    HttpResponse r = ErrorResponse(413, "payload_too_large",
-                                   "the request body is larger than the limit of " +
-                                       std::to_string(server_->options.max_body) +
-                                       " bytes (springtuned --max-body)");
+    HttpResponse r =
+        ErrorResponse(ErrorCode::kPayloadTooLarge, "the request body is larger than the limit of " +
+                                                       std::to_string(server_->options.max_body) +
+                                                       " bytes (springtuned --max-body)");
     const auto& req = parser_->get();
     Send(std::move(r), std::string(req.method_string()), std::string(req.target()), false);
   }
@@ -199,7 +200,7 @@ class Session : public std::enable_shared_from_this<Session> {
   // socket is closed soon after: a refused connection must not hold a descriptor for the read
   // timeout.
   void RefuseOverCapacity() {
-    HttpResponse response = ErrorResponse(503, "unavailable",
+    HttpResponse response = ErrorResponse(ErrorCode::kUnavailable,
                                           "the daemon has its maximum of " +
                                               std::to_string(server_->options.max_connections) +
                                               " connections open; retry later");
@@ -217,7 +218,7 @@ class Session : public std::enable_shared_from_this<Session> {
     } catch (const std::exception& e) {
       spdlog::error("request {} {}: {}", LogText(request.method), LogText(request.target),
                     e.what());
-      response = ErrorResponse(500, "internal", std::string("the daemon failed: ") + e.what());
+      response = ErrorResponse(ErrorCode::kInternal, std::string("the daemon failed: ") + e.what());
     }
     if (!response.stream_job.empty()) return StartStream(request, response.stream_job);
     if (response.stream_all) return StartStream(request, JobEvents::kAllJobs);
@@ -229,7 +230,7 @@ class Session : public std::enable_shared_from_this<Session> {
             ->Start(req);
         return;
       }
-      response = ErrorResponse(426, "upgrade_required",
+      response = ErrorResponse(ErrorCode::kUpgradeRequired,
                                problem +
                                    " (arm drivers connect here over WebSocket, "
                                    "proto/DRIVERS.md)");
@@ -344,7 +345,7 @@ class Session : public std::enable_shared_from_this<Session> {
     Log(id, request.method, request.target, snapshot ? 200 : 404);
     if (!snapshot) {
       subscription_.reset();
-      HttpResponse gone = ErrorResponse(404, "not_found", "no job " + job);
+      HttpResponse gone = ErrorResponse(ErrorCode::kNotFound, "no job " + job);
       return Send(std::move(gone), request.method, request.target, false);
     }
     sse_response_.emplace(http::status::ok, 11);

@@ -296,9 +296,19 @@ std::set<Role> TokenTable::RolesOf(const std::string& token) const {
   return roles;
 }
 
-HttpResponse ErrorResponse(int status, const std::string& code, const std::string& message,
-                           const std::string& path) {
-  return Json(status, proto::ErrorDocument({code, message, path}));
+HttpResponse ErrorResponse(ErrorCode code, const std::string& message, const std::string& path) {
+  return Json(HttpStatusOf(code), proto::ErrorDocument({std::string(NameOf(code)), message, path}));
+}
+
+HttpResponse ErrorResponse(const proto::Error& error) {
+  const std::optional<ErrorCode> code = ErrorCodeNamed(error.code);
+  if (!code) {
+    return ErrorResponse(
+        ErrorCode::kInternal,
+        "an error of code \"" + error.code + "\", which has no HTTP status: " + error.message,
+        error.path);
+  }
+  return Json(HttpStatusOf(*code), proto::ErrorDocument(error));
 }
 
 Router::Router(JobStore& store, RouterConfig config) : store_(store), config_(std::move(config)) {}
@@ -308,20 +318,21 @@ std::optional<HttpResponse> Router::Authorize(const HttpRequest& request, const 
   if (!config_.tokens) return std::nullopt;
   const std::optional<std::string> token = BearerToken(request);
   if (!token) {
-    HttpResponse r = ErrorResponse(401, "unauthorized", "a bearer token is required");
+    HttpResponse r = ErrorResponse(ErrorCode::kUnauthorized, "a bearer token is required");
     r.headers.emplace_back("WWW-Authenticate", "Bearer");
     return r;
   }
   const std::set<Role> roles = config_.tokens->RolesOf(*token);
   if (roles.empty()) {
-    HttpResponse r = ErrorResponse(401, "unauthorized", "unknown token");
+    HttpResponse r = ErrorResponse(ErrorCode::kUnauthorized, "unknown token");
     r.headers.emplace_back("WWW-Authenticate", "Bearer error=\"invalid_token\"");
     return r;
   }
   const bool allowed = roles.count(Role::kAdmin) || roles.count(needed) ||
                        (needed == Role::kRead && roles.count(Role::kSubmit));
   if (!allowed) {
-    return ErrorResponse(403, "forbidden", "this token may not " + request.method + " " + path);
+    return ErrorResponse(ErrorCode::kForbidden,
+                         "this token may not " + request.method + " " + path);
   }
   return std::nullopt;
 }
@@ -357,7 +368,8 @@ HttpResponse Router::RouteAs(const HttpRequest& request, const std::string& verb
   const std::string& path = split.first;
   const std::map<std::string, std::string>& query = split.second;
   auto not_allowed = [&](const char* allow) {
-    HttpResponse r = ErrorResponse(405, "method_not_allowed", verb + " is not allowed on " + path);
+    HttpResponse r =
+        ErrorResponse(ErrorCode::kMethodNotAllowed, verb + " is not allowed on " + path);
     r.headers.emplace_back("Allow", allow);
     return r;
   };
@@ -401,14 +413,15 @@ HttpResponse Router::RouteAs(const HttpRequest& request, const std::string& verb
       return *denied;
     }
     if (config_.drivers == nullptr) {
-      return ErrorResponse(503, "unavailable", "this daemon takes no arm drivers");
+      return ErrorResponse(ErrorCode::kUnavailable, "this daemon takes no arm drivers");
     }
     if (connect) {
       const auto upgrade = request.headers.find("upgrade");
       if (upgrade == request.headers.end() ||
           upgrade->second.find("ebsocket") == std::string::npos) {
-        HttpResponse r = ErrorResponse(
-            426, "upgrade_required", "arm drivers connect here over WebSocket (proto/DRIVERS.md)");
+        HttpResponse r =
+            ErrorResponse(ErrorCode::kUpgradeRequired,
+                          "arm drivers connect here over WebSocket (proto/DRIVERS.md)");
         r.headers.emplace_back("Upgrade", "websocket");
         return r;
       }
@@ -423,7 +436,7 @@ HttpResponse Router::RouteAs(const HttpRequest& request, const std::string& verb
     if (cut != std::string::npos && rest.substr(cut) == "/telemetry") {
       return GetExecution(rest.substr(0, cut), true);
     }
-    return ErrorResponse(404, "not_found", "no such resource: " + path);
+    return ErrorResponse(ErrorCode::kNotFound, "no such resource: " + path);
   }
 
   const std::string prefix = "/v1/jobs/";
@@ -437,7 +450,7 @@ HttpResponse Router::RouteAs(const HttpRequest& request, const std::string& verb
   const bool task = tail == "/task";
   const bool executions = tail == "/executions";
   if (!jobs && !job && !events && !dispatch && !task && !executions) {
-    return ErrorResponse(404, "not_found", "no such resource: " + path);
+    return ErrorResponse(ErrorCode::kNotFound, "no such resource: " + path);
   }
 
   if (auto denied = Authorize(request, path, RequiredRole(request.method))) return *denied;
@@ -456,7 +469,7 @@ HttpResponse Router::RouteAs(const HttpRequest& request, const std::string& verb
   }
   if (events) {
     if (request.method != "GET") return not_allowed("GET, HEAD");
-    if (!store_.Get(id)) return ErrorResponse(404, "not_found", "no job " + id);
+    if (!store_.Get(id)) return ErrorResponse(ErrorCode::kNotFound, "no job " + id);
     HttpResponse r;
     r.stream_job = id;
     return r;
@@ -468,51 +481,33 @@ HttpResponse Router::RouteAs(const HttpRequest& request, const std::string& verb
 
 HttpResponse Router::DispatchJob(const std::string& id, const HttpRequest& request) {
   if (config_.drivers == nullptr) {
-    return ErrorResponse(503, "unavailable", "this daemon takes no arm drivers");
+    return ErrorResponse(ErrorCode::kUnavailable, "this daemon takes no arm drivers");
   }
-  const json body = json::parse(request.body, nullptr, false);
-  if (body.is_discarded() || !body.is_object()) {
-    return ErrorResponse(
-        400, "parse_error",
-        "the body must be a JSON object {\"driver\": NAME, \"cycles\": N, \"springs\": S}");
-  }
-  for (const auto& [key, value] : body.items()) {
-    if (key != "driver" && key != "cycles" && key != "springs") {
-      return ErrorResponse(400, "unknown_field",
-                           "/" + key + ": unknown field (allowed: driver, cycles, springs)",
-                           "/" + key);
-    }
-  }
-  if (!body.contains("driver")) {
-    return ErrorResponse(400, "missing_field", "/driver: the driver's name is required", "/driver");
-  }
-  if (!body["driver"].is_string() || body["driver"].get<std::string>().empty()) {
-    return ErrorResponse(400, "type_error", "/driver: expected a driver name", "/driver");
-  }
-  int cycles = 1;
-  if (body.contains("cycles")) {
-    const json& c = body["cycles"];
-    if (!c.is_number_integer() || c.get<std::int64_t>() < 1 || c.get<std::int64_t>() > 100000) {
-      return ErrorResponse(400, "invalid_value", "/cycles: expected an integer in [1, 100000]",
-                           "/cycles");
-    }
-    cycles = c.get<int>();
-  }
-  proto::driver::SpringChoice springs;
-  if (body.contains("springs")) {
-    const auto choice = proto::driver::ReadSpringChoice(body["springs"]);
-    if (!choice.ok()) return Json(400, proto::ErrorDocument(*choice.error));
-    springs = *choice.message;
-  }
+  const auto body = proto::driver::ReadDispatchRequest(request.body);
+  if (!body.ok()) return ErrorResponse(*body.error);
   const auto job = store_.Get(id);
-  if (!job) return ErrorResponse(404, "not_found", "no job " + id);
+  if (!job) return ErrorResponse(ErrorCode::kNotFound, "no job " + id);
   if (job->state != JobState::kSucceeded) {
-    return ErrorResponse(409, "conflict",
+    return ErrorResponse(ErrorCode::kConflict,
                          "job " + id + " is " + ToString(job->state) +
                              ": only a succeeded job has a motor reference to run");
   }
-  const DispatchOutcome out = config_.drivers->Dispatch(*job, body["driver"], cycles, springs);
-  if (out.status != 202) return ErrorResponse(out.status, out.code, out.message, out.path);
+  const DispatchOutcome out = config_.drivers->Dispatch(
+      *job, body.message->driver, body.message->cycles, body.message->springs);
+  switch (out.result) {
+    case DispatchResult::kDispatched:
+      break;
+    case DispatchResult::kInvalidSprings:
+      return ErrorResponse(*out.springs_error);
+    case DispatchResult::kNotDispatchable:
+      return ErrorResponse(ErrorCode::kNotDispatchable, out.message);
+    case DispatchResult::kUnknownDriver:
+      return ErrorResponse(ErrorCode::kNotFound, out.message);
+    case DispatchResult::kModelDiffers:
+      return ErrorResponse(ErrorCode::kModel, out.message);
+    case DispatchResult::kBusy:
+      return ErrorResponse(ErrorCode::kBusy, out.message);
+  }
   HttpResponse r = Json(202, {{"execution", out.execution}, {"status", "dispatched"}});
   r.headers.emplace_back("Location", "/v1/executions/" + out.execution);
   return r;
@@ -520,7 +515,7 @@ HttpResponse Router::DispatchJob(const std::string& id, const HttpRequest& reque
 
 HttpResponse Router::GetExecution(const std::string& id, bool telemetry) {
   const auto e = store_.GetExecution(id);
-  if (!e) return ErrorResponse(404, "not_found", "no execution " + id);
+  if (!e) return ErrorResponse(ErrorCode::kNotFound, "no execution " + id);
   if (telemetry) {
     // The stored batches joined into one series per signal.
     constexpr const char* kSeries[] = {"q", "theta", "current", "q_d", "theta_d", "tau_d", "tau"};
@@ -546,14 +541,14 @@ HttpResponse Router::GetExecution(const std::string& id, bool telemetry) {
 
 HttpResponse Router::GetTask(const std::string& id) {
   const auto job = store_.Get(id);
-  if (!job) return ErrorResponse(404, "not_found", "no job " + id);
+  if (!job) return ErrorResponse(ErrorCode::kNotFound, "no job " + id);
   HttpResponse r;
   r.body = job->task;  // byte for byte as submitted
   return r;
 }
 
 HttpResponse Router::ListExecutions(const std::string& id) {
-  if (!store_.Get(id)) return ErrorResponse(404, "not_found", "no job " + id);
+  if (!store_.Get(id)) return ErrorResponse(ErrorCode::kNotFound, "no job " + id);
   std::vector<ExecutionRecord> list = store_.ExecutionsOf(id);
   json executions = json::array();
   for (auto it = list.rbegin(); it != list.rend(); ++it) {
@@ -592,12 +587,12 @@ HttpResponse Router::WhoAmI(const HttpRequest& request) const {
 
 HttpResponse Router::ServeAsset(const HttpRequest& request, const std::string& path) const {
   if (config_.dashboard == nullptr) {
-    return ErrorResponse(404, "not_found",
+    return ErrorResponse(ErrorCode::kNotFound,
                          "this daemon serves no dashboard: build it (scripts/setup.sh installs "
                          "its npm packages) or pass --dashboard DIR");
   }
   const StaticAsset* asset = config_.dashboard->Find(path == "/" ? "/index.html" : path);
-  if (asset == nullptr) return ErrorResponse(404, "not_found", "no such file: " + path);
+  if (asset == nullptr) return ErrorResponse(ErrorCode::kNotFound, "no such file: " + path);
   HttpResponse r;
   // Revalidated on every load (the names carry no hash), answered 304 when unchanged.
   r.headers.emplace_back("ETag", asset->etag);
@@ -655,12 +650,12 @@ HttpResponse Router::SubmitJob(const HttpRequest& request) {
   // invalid task is answered 400 and nothing is stored.
   if (draining_) {
     HttpResponse r =
-        ErrorResponse(503, "unavailable", "the daemon is shutting down and takes no new jobs");
+        ErrorResponse(ErrorCode::kUnavailable, "the daemon is shutting down and takes no new jobs");
     r.headers.emplace_back("Retry-After", std::to_string(config_.retry_after_s));
     return r;
   }
   const proto::ParsedTask parsed = proto::ParseTask(request.body);
-  if (!parsed.ok()) return Json(400, proto::ErrorDocument(*parsed.error));
+  if (!parsed.ok()) return ErrorResponse(*parsed.error);
   const auto key = request.headers.find("idempotency-key");
   const std::string idempotency = key == request.headers.end() ? "" : key->second;
   // A retry finds its job even when the queue is full meanwhile; a fresh key is a new job and
@@ -669,7 +664,7 @@ HttpResponse Router::SubmitJob(const HttpRequest& request) {
   if (!earlier) {
     if (static_cast<std::size_t>(store_.Count(JobState::kQueued)) >= config_.max_queued) {
       HttpResponse r = ErrorResponse(
-          429, "queue_full",
+          ErrorCode::kQueueFull,
           "the queue holds " + std::to_string(config_.max_queued) + " jobs; retry later");
       r.headers.emplace_back("Retry-After", std::to_string(config_.retry_after_s));
       return r;
@@ -685,7 +680,7 @@ HttpResponse Router::SubmitJob(const HttpRequest& request) {
   // Same key, other body: a client bug that must not get someone else's job back silently.
   if (earlier->task != request.body) {
     return ErrorResponse(
-        422, "idempotency_key_reused",
+        ErrorCode::kIdempotencyKeyReused,
         "the Idempotency-Key was used before with a different task (job " + earlier->id + ")");
   }
   return Accepted(*earlier);
@@ -701,7 +696,7 @@ HttpResponse Router::GetJob(const std::string& id, const HttpRequest& request) {
   bool changed = false;
   if (!doc) {
     const auto job = store_.Get(id);
-    if (!job) return ErrorResponse(404, "not_found", "no job " + id);
+    if (!job) return ErrorResponse(ErrorCode::kNotFound, "no job " + id);
     std::string body = JobDocumentText(*job);
     if (job->state == JobState::kSucceeded) {
       json executions = json::array();
@@ -730,14 +725,14 @@ HttpResponse Router::GetJob(const std::string& id, const HttpRequest& request) {
 
 HttpResponse Router::CancelJob(const std::string& id) {
   const auto job = store_.Get(id);
-  if (!job) return ErrorResponse(404, "not_found", "no job " + id);
+  if (!job) return ErrorResponse(ErrorCode::kNotFound, "no job " + id);
   if (IsFinal(job->state)) {
-    return ErrorResponse(409, "conflict",
+    return ErrorResponse(ErrorCode::kConflict,
                          "job " + id + " is already " + std::string(ToString(job->state)));
   }
   if (!store_.Cancel(id)) {  // it finished a moment ago
     const auto now = store_.Get(id);
-    return ErrorResponse(409, "conflict",
+    return ErrorResponse(ErrorCode::kConflict,
                          "job " + id + " is already " +
                              std::string(ToString(now ? now->state : JobState::kCancelled)));
   }
@@ -756,7 +751,8 @@ HttpResponse Router::ListJobs(const std::map<std::string, std::string>& query) {
       limit = std::stoi(it->second, &used);
       if (used != it->second.size() || limit < 1 || limit > 1000) throw std::out_of_range("");
     } catch (const std::exception&) {
-      return ErrorResponse(400, "invalid_value", "limit must be an integer in [1, 1000]", "limit");
+      return ErrorResponse(ErrorCode::kInvalidValue, "limit must be an integer in [1, 1000]",
+                           "limit");
     }
   }
   const auto before = query.find("before");

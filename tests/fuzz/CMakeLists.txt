@@ -94,7 +94,7 @@ springtune_add_fuzzer(fuzz_result_reader
 set(_server ${PROJECT_SOURCE_DIR}/server/src)
 springtune_add_fuzzer(fuzz_http_request
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/http_request_fuzzer.cpp ${_server}/router.cpp
-          ${_server}/driver_hub.cpp ${_server}/static_assets.cpp ${_server}/encoded_document.cpp
+          ${_server}/error_status.cpp ${_server}/driver_hub.cpp ${_server}/static_assets.cpp ${_server}/encoded_document.cpp
           ${_server}/job_document_cache.cpp
   LIBS springtune_server_store
   CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/http)

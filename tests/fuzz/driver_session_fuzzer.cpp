@@ -103,7 +103,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto job = world.store->Get(world.job);
   if (!job) std::abort();
   const server::DispatchOutcome dispatched = hub.Dispatch(*job, hello->name, 1);
-  if (dispatched.status != 202 && dispatched.code.empty()) std::abort();
+  if (dispatched.result != server::DispatchResult::kDispatched && dispatched.message.empty()) {
+    std::abort();
+  }
   for (std::size_t i = 1; i < frames.size(); ++i) {
     std::string text = frames[i];
     Substitute(&text, "EXEC", dispatched.execution);

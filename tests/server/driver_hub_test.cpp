@@ -91,10 +91,10 @@ TEST_F(DriverHubTest, ADispatchRunsToACompletedExecutionWithMeasuredAndPredicted
   DriverHub hub(*store_, {});
   auto link = std::make_shared<FakeLink>();
   hub.Register(TwoJointHello("arm-1"), link);
-  EXPECT_EQ(hub.Dispatch(Job(), "nobody", 3).status, 404);
+  EXPECT_EQ(hub.Dispatch(Job(), "nobody", 3).result, DispatchResult::kUnknownDriver);
   const DispatchOutcome out = hub.Dispatch(Job(), "arm-1", 3);
-  ASSERT_EQ(out.status, 202) << out.message;
-  EXPECT_EQ(hub.Dispatch(Job(), "arm-1", 3).status, 409);  // busy
+  ASSERT_EQ(out.result, DispatchResult::kDispatched) << out.message;
+  EXPECT_EQ(hub.Dispatch(Job(), "arm-1", 3).result, DispatchResult::kBusy);
   ASSERT_EQ(link->sent.size(), 1u);
   const auto sent = driver::ParseDaemonMessage(link->sent[0]);
   ASSERT_TRUE(sent.ok());
@@ -128,7 +128,7 @@ TEST_F(DriverHubTest, ADispatchRunsToACompletedExecutionWithMeasuredAndPredicted
   EXPECT_EQ(report["predicted"], predicted_);
   EXPECT_EQ(report["i_rms"][1], 0.25);
   EXPECT_EQ(hub.List()[0]["state"], "idle");
-  EXPECT_EQ(hub.Dispatch(Job(), "arm-1", 1).status, 202);  // free again
+  EXPECT_EQ(hub.Dispatch(Job(), "arm-1", 1).result, DispatchResult::kDispatched);  // free again
 }
 
 TEST_F(DriverHubTest, RefusedAndFailedRunsAreStoredWithTheirReasons) {

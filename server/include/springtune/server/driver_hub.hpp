@@ -42,12 +42,23 @@ struct DriverHubOptions {
   std::function<void(const std::string& job)> executions_changed;
 };
 
-// The answer to a dispatch request: 202 with the execution, or an error status and code.
+// What became of a dispatch: the domain's answer; the router gives it its HTTP status
+// (error_status.hpp).
+enum class DispatchResult {
+  kDispatched,       // sent to the driver
+  kInvalidSprings,   // springs the job cannot have (another joint count, no catalogue)
+  kNotDispatchable,  // the job's documents make no dispatch
+  kUnknownDriver,    // no driver of that name is connected
+  kModelDiffers,     // the arm announced a robot other than the job's
+  kBusy,             // the driver is running another execution
+};
+
 struct DispatchOutcome {
-  int status = 202;
-  std::string execution;
-  std::string code, message;
-  std::string path;  // the body's field to blame (400)
+  DispatchResult result = DispatchResult::kDispatched;
+  std::string execution;  // kDispatched: the new execution
+  std::string message;    // otherwise: why not (names the job, the driver, the fields)
+  // kInvalidSprings: the springs reader's error (its code, its path under /springs).
+  std::optional<proto::Error> springs_error;
 };
 
 class DriverHub {
@@ -67,9 +78,8 @@ class DriverHub {
   // The connection of `name` ended (only if `link` is still its connection).
   void Unregister(const std::string& name, const DriverLink* link, const std::string& why);
 
-  // The job's reference for `springs` (the optimal ones by default) sent to `driver`: 202; 404
-  // no such driver; 409 busy, not dispatchable, or the arm's announced model is not the job's
-  // robot (code "model", the differing fields named); 400 springs the job cannot have.
+  // The job's reference for `springs` (the optimal ones by default) sent to `driver`, or why
+  // not (DispatchResult; for kModelDiffers the message names the differing fields).
   DispatchOutcome Dispatch(const JobRecord& job, const std::string& driver, int cycles,
                            const proto::driver::SpringChoice& springs = {});
   // Asks the driver running `execution` to stop; false when no driver is running it.

@@ -1,7 +1,8 @@
 // The daemon's pure router (style.md: Beast's examples, userver's thin handlers): an HTTP
 // request in, a response out, no sockets, so that every call of contract.md is unit-tested
 // here and the session only adapts Beast to it. Errors map to HTTP status in exactly one place
-// (ErrorResponse), always as the contract's error document. Authorisation: bearer tokens with
+// (error_status.hpp, through ErrorResponse), always as the contract's error document.
+// Authorisation: bearer tokens with
 // roles from a token file (`TOKEN ROLE[,ROLE...]` a line, `#` comments), compared in constant
 // time; with no token table the daemon runs open (the listener only binds loopback then).
 #pragma once
@@ -17,7 +18,9 @@
 #include <utility>
 #include <vector>
 
+#include "springtune/proto/error.hpp"
 #include "springtune/server/driver_hub.hpp"
+#include "springtune/server/error_status.hpp"
 #include "springtune/server/job_document_cache.hpp"
 #include "springtune/server/job_store.hpp"
 #include "springtune/server/static_assets.hpp"
@@ -133,8 +136,11 @@ class Router {
   std::atomic<bool> draining_{false};
 };
 
-// The contract's error document with its status.
-HttpResponse ErrorResponse(int status, const std::string& code, const std::string& message,
+// The contract's error document, with the status error_status.hpp gives its code.
+HttpResponse ErrorResponse(ErrorCode code, const std::string& message,
                            const std::string& path = "");
+// A reader's error (ParseTask, ReadDispatchRequest, ...): its code through the same table. A
+// code the table lacks is a bug of the daemon's, answered 500 `internal` naming that code.
+HttpResponse ErrorResponse(const proto::Error& error);
 
 }  // namespace springtune::server
