@@ -130,11 +130,11 @@ class Connection {
     const char* keys[] = {"connect_timeout", "application_name", "dbname", nullptr};
     const char* values[] = {"10", "springtuned", conninfo.c_str(), nullptr};
     conn_ = PQconnectdbParams(keys, values, 1);
-    if (conn_ == nullptr) throw std::runtime_error("job store: out of memory");
+    if (conn_ == nullptr) throw StoreFailure("job store: out of memory");
     if (PQstatus(conn_) != CONNECTION_OK) {
       const std::string why = StoreError(PQerrorMessage(conn_));
       PQfinish(conn_);
-      throw std::runtime_error(why);
+      throw StoreFailure(why);
     }
     // The server's notices ("relation exists, skipping") are not for the daemon's stderr.
     PQsetNoticeProcessor(
@@ -151,8 +151,7 @@ class Connection {
     for (const std::string& p : params) values.push_back(p.c_str());
     for (int attempt = 0;; ++attempt) {
       if (PQstatus(conn_) != CONNECTION_OK) PQreset(conn_);
-      if (PQstatus(conn_) != CONNECTION_OK)
-        throw std::runtime_error(StoreError(PQerrorMessage(conn_)));
+      if (PQstatus(conn_) != CONNECTION_OK) throw StoreFailure(StoreError(PQerrorMessage(conn_)));
       PGresult* r = PQexecParams(conn_, sql, static_cast<int>(values.size()), nullptr,
                                  values.data(), nullptr, nullptr, 0);
       const ExecStatusType status = PQresultStatus(r);
@@ -160,7 +159,7 @@ class Connection {
       const std::string why = StoreError(r ? PQresultErrorMessage(r) : PQerrorMessage(conn_));
       PQclear(r);
       if (!(retry && attempt == 0 && PQstatus(conn_) == CONNECTION_BAD)) {
-        throw std::runtime_error(why);
+        throw StoreFailure(why);
       }
     }
   }
@@ -172,7 +171,7 @@ class Connection {
     const std::string why =
         ok ? "" : StoreError(r ? PQresultErrorMessage(r) : PQerrorMessage(conn_));
     PQclear(r);
-    if (!ok) throw std::runtime_error(why);
+    if (!ok) throw StoreFailure(why);
   }
 
  private:
@@ -347,7 +346,7 @@ class PostgresJobStore : public JobStore {
                                    " AND idempotency_key = $2) ORDER BY id = $1 DESC LIMIT 1")
                                    .c_str(),
                                {id, key});
-      if (old.size() != 1) throw std::runtime_error("job store: idempotency key lost: " + key);
+      if (old.size() != 1) throw StoreFailure("job store: idempotency key lost: " + key);
       out.job = ReadRecord(old, 0);
       out.existed = out.job.id != id;
       return out;

@@ -349,6 +349,19 @@ std::optional<HttpResponse> Router::Preauthorize(const HttpRequest& request) con
 }
 
 HttpResponse Router::Route(const HttpRequest& request) {
+  try {
+    return RouteOrHead(request);
+  } catch (const StoreFailure& e) {
+    // The daemon is sound and its store is not: what /healthz says too, and a retry may work.
+    HttpResponse r =
+        ErrorResponse(ErrorCode::kStoreFailing,
+                      std::string("the store cannot serve this now (") + e.what() + ")");
+    r.headers.emplace_back("Retry-After", std::to_string(config_.retry_after_s));
+    return r;
+  }
+}
+
+HttpResponse Router::RouteOrHead(const HttpRequest& request) {
   if (request.method != "HEAD") return RouteAs(request, request.method);
   HttpRequest get = request;
   get.method = "GET";

@@ -65,7 +65,7 @@ class StatementCache {
     if (sqlite3_prepare_v3(db_, sql.c_str(), -1, SQLITE_PREPARE_PERSISTENT, &stmt, nullptr) !=
         SQLITE_OK) {
       sqlite3_finalize(stmt);
-      throw std::runtime_error(std::string("job store: ") + sqlite3_errmsg(db_));
+      throw StoreFailure(std::string("job store: ") + sqlite3_errmsg(db_));
     }
     *cached = in_use_.insert(sql).second;
     return stmt;
@@ -133,7 +133,7 @@ class Statement {
     const int rc = sqlite3_step(stmt_);
     if (rc == SQLITE_ROW) return true;
     if (rc == SQLITE_DONE) return false;
-    throw std::runtime_error(std::string("job store: ") + sqlite3_errmsg(db_));
+    throw StoreFailure(std::string("job store: ") + sqlite3_errmsg(db_));
   }
   std::string Text(int col) const {
     const unsigned char* t = sqlite3_column_text(stmt_, col);
@@ -234,7 +234,7 @@ class SqliteJobStore : public JobStore {
         SQLITE_OK) {
       const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
       sqlite3_close(db_);
-      throw std::runtime_error("job store: cannot open " + path + ": " + why);
+      throw StoreFailure("job store: cannot open " + path + ": " + why);
     }
     sqlite3_busy_timeout(db_, 5000);
     Exec("PRAGMA journal_mode=WAL");
@@ -586,7 +586,7 @@ class SqliteJobStore : public JobStore {
     if (sqlite3_exec(db_, sql, nullptr, nullptr, &message) != SQLITE_OK) {
       const std::string why = message ? message : "unknown error";
       sqlite3_free(message);
-      throw std::runtime_error("job store: " + why + " in: " + sql);
+      throw StoreFailure("job store: " + why + " in: " + sql);
     }
   }
 
@@ -611,8 +611,7 @@ class SqliteJobStore : public JobStore {
     if (sqlite3_open_v2(file, &reader->db, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX, nullptr) !=
         SQLITE_OK) {
       const std::string why = reader->db ? sqlite3_errmsg(reader->db) : "out of memory";
-      throw std::runtime_error(std::string("job store: cannot open a reader of ") + file + ": " +
-                               why);
+      throw StoreFailure(std::string("job store: cannot open a reader of ") + file + ": " + why);
     }
     sqlite3_busy_timeout(reader->db, 5000);
     ReadConnection* raw = reader.get();

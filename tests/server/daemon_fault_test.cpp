@@ -169,8 +169,9 @@ TEST_F(DaemonFaultTest, KillsAtRandomPointsUnderASubmitLoadLoseNoJobAndRunNoneTw
   EXPECT_LT(seconds, 90.0);
 }
 
-// Issue 18 "Fault tests", a full disk at submit: a clear 5xx JSON naming the store, the jobs
-// accepted before kept, and submits accepted again once space comes back.
+// Issue 18 "Fault tests", a full disk at submit: 503 `store_failing` (as /healthz says, not a
+// 500 `internal`) naming the store, the jobs accepted before kept, and submits accepted again
+// once space comes back.
 TEST_F(DaemonFaultTest, AFullDiskAtSubmitIsAClearErrorAndLosesNothingAccepted) {
   auto c = Connect(Start({"--workers", "0"}));
   const std::string task = Example("table2_sea_j2.json");
@@ -180,13 +181,14 @@ TEST_F(DaemonFaultTest, AFullDiskAtSubmitIsAClearErrorAndLosesNothingAccepted) {
   FillDisk();
   const auto refused = c.Submit(task);
   ASSERT_FALSE(refused);
-  EXPECT_GE(refused.error().http_status, 500);
-  EXPECT_LT(refused.error().http_status, 600);
+  EXPECT_EQ(refused.error().http_status, 503) << refused.error().message;
+  EXPECT_EQ(refused.error().code, "store_failing") << refused.error().message;
   EXPECT_NE(refused.error().message.find("job store"), std::string::npos)
       << refused.error().message;
   const auto keyed = c.Submit(task, "full-disk-1");
   ASSERT_FALSE(keyed);
-  EXPECT_GE(keyed.error().http_status, 500);
+  EXPECT_EQ(keyed.error().http_status, 503) << keyed.error().message;
+  EXPECT_EQ(keyed.error().code, "store_failing") << keyed.error().message;
   ASSERT_EQ(c.List()->jobs.size(), 3u);  // reads still served
   FreeDisk();
   const auto keyed_again = c.Submit(task, "full-disk-1");

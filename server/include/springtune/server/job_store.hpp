@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,15 @@
 namespace springtune::server {
 
 enum class JobState { kQueued, kRunning, kSucceeded, kFailed, kCancelled };
+
+// What a store throws when it cannot do a call (a full disk, a database that is gone or refuses
+// the statement), its message naming the job store and the cause. The router answers it 503
+// `store_failing`, as /healthz reports it: the daemon is sound, its store is not. Bad arguments
+// stay std::invalid_argument.
+class StoreFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 const char* ToString(JobState state);
 std::optional<JobState> JobStateFromString(const std::string& text);
@@ -132,7 +142,7 @@ class JobStore {
 
 // The embedded store: one SQLite file in WAL mode with synchronous=FULL, so a commit survives
 // a power cut as well as a kill -9. Safe to call from several threads (one connection behind a
-// mutex). Throws std::runtime_error when the file cannot be opened or created.
+// mutex). Throws StoreFailure when the file cannot be opened or created, or a call fails.
 std::unique_ptr<JobStore> OpenSqliteJobStore(const std::string& path);
 
 // The shared store of several daemons (issue 7): one PostgreSQL database whose queue every
@@ -154,8 +164,9 @@ struct PostgresStoreOptions {
 };
 
 // Opens (and creates, under an advisory lock, when missing) the schema. Throws
-// std::invalid_argument on bad options and std::runtime_error with the server's message when
-// the database cannot be reached. How it differs from the SQLite store, call by call:
+// std::invalid_argument on bad options and StoreFailure with the server's message when the
+// database cannot be reached (or, later, a call fails). How it differs from the SQLite store, call
+// by call:
 // - Timestamps come from the PostgreSQL server's clock: one clock for daemons on several hosts.
 // - ClaimNext also takes a running job whose lease expired (attempts + 1); one that had
 //   max_attempts attempts fails with code "interrupted" instead, as RecoverInterrupted does.

@@ -1,10 +1,11 @@
 // The daemon's pure router (style.md: Beast's examples, userver's thin handlers): an HTTP
 // request in, a response out, no sockets, so that every call of contract.md is unit-tested
 // here and the session only adapts Beast to it. Errors map to HTTP status in exactly one place
-// (error_status.hpp, through ErrorResponse), always as the contract's error document.
-// Authorisation: bearer tokens with
-// roles from a token file (`TOKEN ROLE[,ROLE...]` a line, `#` comments), compared in constant
-// time; with no token table the daemon runs open (the listener only binds loopback then).
+// (error_status.hpp, through ErrorResponse), always as the contract's error document; a store
+// that fails (a full disk, its database gone) is 503 `store_failing` whatever the call.
+// Authorisation: bearer tokens with roles from a token file (`TOKEN ROLE[,ROLE...]` a line, `#`
+// comments), compared in constant time; with no token table the daemon runs open (the listener
+// only binds loopback then).
 #pragma once
 
 #include <atomic>
@@ -114,6 +115,8 @@ class Router {
   void SetDraining(bool draining) { draining_ = draining; }
 
  private:
+  // Route without the answer to a failing store.
+  HttpResponse RouteOrHead(const HttpRequest& request);
   // `verb` names the request's method in a 405 (HEAD routes as GET but is shown as HEAD).
   HttpResponse RouteAs(const HttpRequest& request, const std::string& verb);
   HttpResponse SubmitJob(const HttpRequest& request);
