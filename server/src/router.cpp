@@ -8,6 +8,7 @@
 #include <optional>
 #include <sstream>
 
+#include "route_pattern.hpp"
 #include "springtune/proto/driver_protocol.hpp"
 #include "springtune/proto/error.hpp"
 #include "springtune/proto/openapi.hpp"
@@ -376,120 +377,132 @@ HttpResponse Router::RouteOrHead(const HttpRequest& request) {
   return r;
 }
 
+const std::vector<Router::RouteEntry>& Router::Routes() {
+  // The first row whose pattern matches a path names the route; the rows of that pattern give
+  // its methods (and a 405's Allow, in their order). Open to all: a load balancer's probe, the
+  // API description and the dashboard's files (they hold no data; the page asks for a token).
+  static const std::vector<RouteEntry> routes = {
+      {"GET", "/healthz", Access::kOpen, false, [](Router& r, const Call&) { return r.Health(); }},
+      {"GET", "/v1/openapi.json", Access::kOpen, false,
+       [](Router&, const Call&) {
+         HttpResponse response;
+         response.body = proto::OpenApiDocument();
+         return response;
+       }},
+      {"GET", "/", Access::kOpen, false,
+       [](Router& r, const Call& c) { return r.ServeAsset(c.request, c.path); }},
+      {"GET", "/index.html", Access::kOpen, false,
+       [](Router& r, const Call& c) { return r.ServeAsset(c.request, c.path); }},
+      {"GET", "/assets/*", Access::kOpen, false,
+       [](Router& r, const Call& c) { return r.ServeAsset(c.request, c.path); }},
+      // Any known token may ask whoami (WhoAmI checks it).
+      {"GET", "/v1/whoami", Access::kOpen, false,
+       [](Router& r, const Call& c) { return r.WhoAmI(c.request); }},
+      {"GET", "/v1/events", Access::kRead, false,
+       [](Router&, const Call&) {
+         HttpResponse response;
+         response.stream_all = true;
+         return response;
+       }},
+      {"GET", "/metrics", Access::kRead, false,
+       [](Router& r, const Call&) {
+         HttpResponse response;
+         response.content_type = "text/plain; version=0.0.4";
+         response.body = r.config_.hooks.metrics ? r.config_.hooks.metrics() : "";
+         return response;
+       }},
+      // Arm drivers and their executions (issue 5).
+      {"GET", "/v1/drivers", Access::kRead, true,
+       [](Router& r, const Call&) { return Json(200, r.config_.drivers->List()); }},
+      {"GET", "/v1/drivers/connect", Access::kDriver, true,
+       [](Router&, const Call& c) {
+         const auto upgrade = c.request.headers.find("upgrade");
+         if (upgrade == c.request.headers.end() ||
+             upgrade->second.find("ebsocket") == std::string::npos) {
+           HttpResponse response =
+               ErrorResponse(ErrorCode::kUpgradeRequired,
+                             "arm drivers connect here over WebSocket (proto/DRIVERS.md)");
+           response.headers.emplace_back("Upgrade", "websocket");
+           return response;
+         }
+         HttpResponse response;
+         response.upgrade_driver = true;
+         return response;
+       }},
+      {"GET", "/v1/executions/{id}", Access::kRead, true,
+       [](Router& r, const Call& c) { return r.GetExecution(c.id, false); }},
+      {"GET", "/v1/executions/{id}/telemetry", Access::kRead, true,
+       [](Router& r, const Call& c) { return r.GetExecution(c.id, true); }},
+      // Any other path under /v1/executions/: unknown, once the caller may read executions.
+      {"GET", "/v1/executions/*", Access::kRead, true,
+       [](Router&, const Call& c) {
+         return ErrorResponse(ErrorCode::kNotFound, "no such resource: " + c.path);
+       }},
+      // Jobs.
+      {"GET", "/v1/jobs", Access::kJobs, false,
+       [](Router& r, const Call& c) { return r.ListJobs(c.query); }},
+      {"POST", "/v1/jobs", Access::kJobs, false,
+       [](Router& r, const Call& c) { return r.SubmitJob(c.request); }},
+      {"POST", "/v1/jobs/{id}/dispatch", Access::kJobs, false,
+       [](Router& r, const Call& c) { return r.DispatchJob(c.id, c.request); }},
+      {"GET", "/v1/jobs/{id}/task", Access::kJobs, false,
+       [](Router& r, const Call& c) { return r.GetTask(c.id); }},
+      {"GET", "/v1/jobs/{id}/executions", Access::kJobs, false,
+       [](Router& r, const Call& c) { return r.ListExecutions(c.id); }},
+      {"GET", "/v1/jobs/{id}/events", Access::kJobs, false,
+       [](Router& r, const Call& c) {
+         if (!r.store_.Get(c.id)) return ErrorResponse(ErrorCode::kNotFound, "no job " + c.id);
+         HttpResponse response;
+         response.stream_job = c.id;
+         return response;
+       }},
+      {"GET", "/v1/jobs/{id}", Access::kJobs, false,
+       [](Router& r, const Call& c) { return r.GetJob(c.id, c.request); }},
+      {"DELETE", "/v1/jobs/{id}", Access::kJobs, false,
+       [](Router& r, const Call& c) { return r.CancelJob(c.id); }},
+  };
+  return routes;
+}
+
 HttpResponse Router::RouteAs(const HttpRequest& request, const std::string& verb) {
   const auto split = SplitTarget(request.target);
   const std::string& path = split.first;
-  const std::map<std::string, std::string>& query = split.second;
-  auto not_allowed = [&](const char* allow) {
+  std::string id;
+  const RouteEntry* route = nullptr;
+  for (const RouteEntry& entry : Routes()) {
+    if (MatchesPattern(entry.pattern, path, &id)) {
+      route = &entry;
+      break;
+    }
+  }
+  if (route == nullptr) return ErrorResponse(ErrorCode::kNotFound, "no such resource: " + path);
+  const std::string pattern = route->pattern;
+  // A job's caller is authorised before its method is looked at.
+  if (route->access == Access::kJobs) {
+    if (auto denied = Authorize(request, path, RequiredRole(request.method))) return *denied;
+  }
+  const RouteEntry* answer = nullptr;
+  std::string allow;
+  for (const RouteEntry& entry : Routes()) {
+    if (entry.pattern != pattern) continue;
+    if (entry.method == request.method) answer = &entry;
+    allow += (allow.empty() ? "" : ", ") + std::string(entry.method);
+    if (std::string(entry.method) == "GET") allow += ", HEAD";
+  }
+  if (answer == nullptr) {
     HttpResponse r =
         ErrorResponse(ErrorCode::kMethodNotAllowed, verb + " is not allowed on " + path);
     r.headers.emplace_back("Allow", allow);
     return r;
-  };
-  // Open to all: a load balancer's probe and the API description.
-  if (path == "/healthz") return request.method == "GET" ? Health() : not_allowed("GET, HEAD");
-  if (path == "/v1/openapi.json") {
-    if (request.method != "GET") return not_allowed("GET, HEAD");
-    HttpResponse r;
-    r.body = proto::OpenApiDocument();
-    return r;
   }
-  // The dashboard: its files hold no data, so they need no token (the page asks for one).
-  if (path == "/" || path == "/index.html" || path.rfind("/assets/", 0) == 0) {
-    if (request.method != "GET") return not_allowed("GET, HEAD");
-    return ServeAsset(request, path);
+  if (answer->access == Access::kRead || answer->access == Access::kDriver) {
+    const Role needed = answer->access == Access::kRead ? Role::kRead : Role::kDriver;
+    if (auto denied = Authorize(request, path, needed)) return *denied;
   }
-  if (path == "/v1/whoami")
-    return request.method == "GET" ? WhoAmI(request) : not_allowed("GET, HEAD");
-  if (path == "/v1/events") {
-    if (request.method != "GET") return not_allowed("GET, HEAD");
-    if (auto denied = Authorize(request, path, Role::kRead)) return *denied;
-    HttpResponse r;
-    r.stream_all = true;
-    return r;
+  if (answer->needs_drivers && config_.drivers == nullptr) {
+    return ErrorResponse(ErrorCode::kUnavailable, "this daemon takes no arm drivers");
   }
-  if (path == "/metrics") {
-    if (request.method != "GET") return not_allowed("GET, HEAD");
-    if (auto denied = Authorize(request, path, Role::kRead)) return *denied;
-    HttpResponse r;
-    r.content_type = "text/plain; version=0.0.4";
-    r.body = config_.hooks.metrics ? config_.hooks.metrics() : "";
-    return r;
-  }
-
-  // Arm drivers and their executions (issue 5).
-  if (path == "/v1/drivers" || path == "/v1/drivers/connect" ||
-      path.rfind("/v1/executions/", 0) == 0) {
-    const bool connect = path == "/v1/drivers/connect";
-    if (request.method != "GET") return not_allowed("GET, HEAD");
-    if (auto denied = Authorize(request, path, connect ? Role::kDriver : Role::kRead)) {
-      return *denied;
-    }
-    if (config_.drivers == nullptr) {
-      return ErrorResponse(ErrorCode::kUnavailable, "this daemon takes no arm drivers");
-    }
-    if (connect) {
-      const auto upgrade = request.headers.find("upgrade");
-      if (upgrade == request.headers.end() ||
-          upgrade->second.find("ebsocket") == std::string::npos) {
-        HttpResponse r =
-            ErrorResponse(ErrorCode::kUpgradeRequired,
-                          "arm drivers connect here over WebSocket (proto/DRIVERS.md)");
-        r.headers.emplace_back("Upgrade", "websocket");
-        return r;
-      }
-      HttpResponse r;
-      r.upgrade_driver = true;
-      return r;
-    }
-    if (path == "/v1/drivers") return Json(200, config_.drivers->List());
-    const std::string rest = path.substr(std::string("/v1/executions/").size());
-    const std::size_t cut = rest.find('/');
-    if (cut == std::string::npos && !rest.empty()) return GetExecution(rest, false);
-    if (cut != std::string::npos && rest.substr(cut) == "/telemetry") {
-      return GetExecution(rest.substr(0, cut), true);
-    }
-    return ErrorResponse(ErrorCode::kNotFound, "no such resource: " + path);
-  }
-
-  const std::string prefix = "/v1/jobs/";
-  const bool jobs = path == "/v1/jobs";
-  const bool under_job = path.rfind(prefix, 0) == 0 && path.size() > prefix.size();
-  const std::size_t slash = under_job ? path.find('/', prefix.size()) : std::string::npos;
-  const bool job = under_job && slash == std::string::npos;
-  const bool events = under_job && slash != std::string::npos && path.substr(slash) == "/events";
-  const std::string tail = under_job && slash != std::string::npos ? path.substr(slash) : "";
-  const bool dispatch = tail == "/dispatch";
-  const bool task = tail == "/task";
-  const bool executions = tail == "/executions";
-  if (!jobs && !job && !events && !dispatch && !task && !executions) {
-    return ErrorResponse(ErrorCode::kNotFound, "no such resource: " + path);
-  }
-
-  if (auto denied = Authorize(request, path, RequiredRole(request.method))) return *denied;
-
-  if (jobs && request.method == "POST") return SubmitJob(request);
-  if (jobs && request.method == "GET") return ListJobs(query);
-  if (jobs) return not_allowed("GET, HEAD, POST");
-  const std::string id = path.substr(prefix.size(), slash - prefix.size());
-  if (dispatch) {
-    if (request.method != "POST") return not_allowed("POST");
-    return DispatchJob(id, request);
-  }
-  if (task || executions) {
-    if (request.method != "GET") return not_allowed("GET, HEAD");
-    return task ? GetTask(id) : ListExecutions(id);
-  }
-  if (events) {
-    if (request.method != "GET") return not_allowed("GET, HEAD");
-    if (!store_.Get(id)) return ErrorResponse(ErrorCode::kNotFound, "no job " + id);
-    HttpResponse r;
-    r.stream_job = id;
-    return r;
-  }
-  if (request.method == "GET") return GetJob(id, request);
-  if (request.method == "DELETE") return CancelJob(id);
-  return not_allowed("GET, HEAD, DELETE");
+  return answer->answer(*this, Call{request, path, split.second, id});
 }
 
 HttpResponse Router::DispatchJob(const std::string& id, const HttpRequest& request) {

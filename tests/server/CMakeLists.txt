@@ -6,6 +6,7 @@ target_compile_definitions(server_worker_test PRIVATE
   SPRINGTUNE_WORKER="$<TARGET_FILE:springtune-worker>")
 add_dependencies(server_worker_test springtune-worker)
 springtune_add_test(server_router_test SOURCES router_test.cpp LIBS springtune::server_router)
+target_include_directories(server_router_test PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
 # The one table of error codes and statuses (error_status.hpp), walked code by code, and every
 # way a dispatch is refused, through the router over a real store and hub.
 springtune_add_test(server_error_status_test SOURCES error_status_test.cpp router_dispatch_test.cpp

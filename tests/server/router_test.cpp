@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "route_pattern.hpp"
+
 namespace springtune::server {
 namespace {
 
@@ -403,6 +405,67 @@ TEST_F(RouterTest, WithTokensHealthAndOpenApiStayOpenButMetricsAndEventsNeedRead
   EXPECT_EQ(router.Route(Request("GET", "/metrics", "", {{"authorization", "Bearer r0"}})).status,
             200);
   EXPECT_EQ(router.Route(Request("GET", "/v1/jobs/x/events")).status, 401);
+}
+
+}  // namespace
+}  // namespace springtune::server
+
+namespace springtune::server {
+namespace {
+
+TEST(RoutePatternTest, AnIdIsOneSegmentAndAStarAnyRest) {
+  std::string id;
+  EXPECT_TRUE(MatchesPattern("/v1/jobs/{id}", "/v1/jobs/abc", &id));
+  EXPECT_EQ(id, "abc");
+  EXPECT_FALSE(MatchesPattern("/v1/jobs/{id}", "/v1/jobs/", &id));  // a final segment is not ""
+  EXPECT_FALSE(MatchesPattern("/v1/jobs/{id}", "/v1/jobs/abc/", &id));
+  EXPECT_TRUE(MatchesPattern("/v1/jobs/{id}/task", "/v1/jobs//task", &id));
+  EXPECT_EQ(id, "");
+  EXPECT_FALSE(MatchesPattern("/v1/jobs/{id}/task", "/v1/jobs/abc/task/x", &id));
+  EXPECT_TRUE(MatchesPattern("/assets/*", "/assets/", &id));
+  EXPECT_TRUE(MatchesPattern("/assets/*", "/assets/a/b.js", &id));
+  EXPECT_FALSE(MatchesPattern("/assets/*", "/assets", &id));
+  EXPECT_FALSE(MatchesPattern("/v1/jobs", "/v1/jobs/", &id));
+  EXPECT_FALSE(MatchesPattern("/healthz", "/healthz/", &id));
+}
+
+// The order of the checks the if-chain had, kept by the route table: an unknown path is 404
+// before any token; a job's token before its method; any other route's method before its token.
+TEST_F(RouterTest, TheRouteTableKeepsTheOrderOfChecks) {
+  std::string error;
+  RouterConfig config;
+  config.tokens = TokenTable::Parse("rtok read\nstok submit\n", &error);
+  ASSERT_TRUE(config.tokens) << error;
+  Router router(*store_, config);
+  const std::map<std::string, std::string> read = {{"authorization", "Bearer rtok"}};
+  const std::map<std::string, std::string> submit = {{"authorization", "Bearer stok"}};
+  auto allow = [](const HttpResponse& r) {
+    for (const auto& [name, value] : r.headers) {
+      if (name == "Allow") return value;
+    }
+    return std::string();
+  };
+  EXPECT_EQ(router.Route(Request("GET", "/v1/jobs/a/b")).status, 404);
+  EXPECT_EQ(router.Route(Request("GET", "/v1/executions")).status, 404);
+  EXPECT_EQ(router.Route(Request("PUT", "/v1/jobs")).status, 401);
+  EXPECT_EQ(router.Route(Request("PUT", "/v1/jobs", "", read)).status, 403);
+  const HttpResponse put = router.Route(Request("PUT", "/v1/jobs", "", submit));
+  EXPECT_EQ(put.status, 405);
+  EXPECT_EQ(allow(put), "GET, HEAD, POST");
+  EXPECT_EQ(allow(router.Route(Request("PUT", "/v1/jobs/x", "", submit))), "GET, HEAD, DELETE");
+  EXPECT_EQ(allow(router.Route(Request("GET", "/v1/jobs/x/dispatch", "", submit))), "POST");
+  const HttpResponse head = router.Route(Request("HEAD", "/v1/jobs/x/dispatch", "", read));
+  EXPECT_NE(head.Body().find("HEAD is not allowed"), std::string::npos) << head.Body();
+  const HttpResponse metrics = router.Route(Request("POST", "/metrics"));
+  EXPECT_EQ(metrics.status, 405);
+  EXPECT_EQ(allow(metrics), "GET, HEAD");
+  EXPECT_EQ(router.Route(Request("GET", "/metrics")).status, 401);
+  // Executions: the token, then whether this daemon takes drivers at all, then the path.
+  EXPECT_EQ(router.Route(Request("GET", "/v1/executions/a/b")).status, 401);
+  EXPECT_EQ(router.Route(Request("GET", "/v1/executions/a/b", "", read)).status, 503);
+  EXPECT_EQ(router.Route(Request("GET", "/v1/healthz")).status, 404);
+  EXPECT_EQ(router.Route(Request("GET", "/healthz")).status, 200);
+  EXPECT_EQ(router.Route(Request("GET", "/v1/whoami", "", read)).status, 200);
 }
 
 }  // namespace

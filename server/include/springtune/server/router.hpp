@@ -119,6 +119,29 @@ class Router {
   HttpResponse RouteOrHead(const HttpRequest& request);
   // `verb` names the request's method in a 405 (HEAD routes as GET but is shown as HEAD).
   HttpResponse RouteAs(const HttpRequest& request, const std::string& verb);
+
+  // The route table (router.cpp): each row a method on a path pattern (route_pattern.hpp), who
+  // may call it, and the function that answers.
+  struct Call {
+    const HttpRequest& request;
+    const std::string& path;
+    const std::map<std::string, std::string>& query;
+    const std::string& id;  // what the pattern's {id} matched, if it has one
+  };
+  enum class Access {
+    kOpen,    // no token
+    kRead,    // role read, checked after the method
+    kDriver,  // role driver, checked after the method
+    kJobs,    // role read for GET, submit otherwise, checked before the method
+  };
+  struct RouteEntry {
+    const char* method;  // GET also answers HEAD
+    const char* pattern;
+    Access access;
+    bool needs_drivers;  // 503 on a daemon without a driver hub, once authorised
+    HttpResponse (*answer)(Router& router, const Call& call);
+  };
+  static const std::vector<RouteEntry>& Routes();
   HttpResponse SubmitJob(const HttpRequest& request);
   HttpResponse GetJob(const std::string& id, const HttpRequest& request);
   HttpResponse CancelJob(const std::string& id);
