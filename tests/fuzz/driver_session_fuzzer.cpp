@@ -132,7 +132,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const auto job = world.store->Get(world.job);
       if (!job) std::abort();
       dispatched = hub.Dispatch(*job, session.connection.name(), 1);
-      if (dispatched->status != 202 && dispatched->code.empty()) std::abort();
+      if (dispatched->result != server::DispatchResult::kDispatched &&
+          dispatched->message.empty()) {
+        std::abort();
+      }
     }
   }
   session.Apply(session.connection.OnEnded("the input ended"));

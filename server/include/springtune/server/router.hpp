@@ -1,9 +1,11 @@
 // The daemon's pure router (style.md: Beast's examples, userver's thin handlers): an HTTP
 // request in, a response out, no sockets, so that every call of contract.md is unit-tested
 // here and the session only adapts Beast to it. Errors map to HTTP status in exactly one place
-// (ErrorResponse), always as the contract's error document. Authorisation: bearer tokens with
-// roles from a token file (`TOKEN ROLE[,ROLE...]` a line, `#` comments), compared in constant
-// time; with no token table the daemon runs open (the listener only binds loopback then).
+// (error_status.hpp, through ErrorResponse), always as the contract's error document; a store
+// that fails (a full disk, its database gone) is 503 `store_failing` whatever the call.
+// Authorisation: bearer tokens with roles from a token file (`TOKEN ROLE[,ROLE...]` a line, `#`
+// comments), compared in constant time; with no token table the daemon runs open (the listener
+// only binds loopback then).
 #pragma once
 
 #include <atomic>
@@ -17,7 +19,9 @@
 #include <utility>
 #include <vector>
 
+#include "springtune/proto/error.hpp"
 #include "springtune/server/driver_hub.hpp"
+#include "springtune/server/error_status.hpp"
 #include "springtune/server/job_document_cache.hpp"
 #include "springtune/server/job_store.hpp"
 #include "springtune/server/static_assets.hpp"
@@ -111,8 +115,33 @@ class Router {
   void SetDraining(bool draining) { draining_ = draining; }
 
  private:
+  // Route without the answer to a failing store.
+  HttpResponse RouteOrHead(const HttpRequest& request);
   // `verb` names the request's method in a 405 (HEAD routes as GET but is shown as HEAD).
   HttpResponse RouteAs(const HttpRequest& request, const std::string& verb);
+
+  // The route table (router.cpp): each row a method on a path pattern (route_pattern.hpp), who
+  // may call it, and the function that answers.
+  struct Call {
+    const HttpRequest& request;
+    const std::string& path;
+    const std::map<std::string, std::string>& query;
+    const std::string& id;  // what the pattern's {id} matched, if it has one
+  };
+  enum class Access {
+    kOpen,    // no token
+    kRead,    // role read, checked after the method
+    kDriver,  // role driver, checked after the method
+    kJobs,    // role read for GET, submit otherwise, checked before the method
+  };
+  struct RouteEntry {
+    const char* method;  // GET also answers HEAD
+    const char* pattern;
+    Access access;
+    bool needs_drivers;  // 503 on a daemon without a driver hub, once authorised
+    HttpResponse (*answer)(Router& router, const Call& call);
+  };
+  static const std::vector<RouteEntry>& Routes();
   HttpResponse SubmitJob(const HttpRequest& request);
   HttpResponse GetJob(const std::string& id, const HttpRequest& request);
   HttpResponse CancelJob(const std::string& id);
@@ -133,8 +162,11 @@ class Router {
   std::atomic<bool> draining_{false};
 };
 
-// The contract's error document with its status.
-HttpResponse ErrorResponse(int status, const std::string& code, const std::string& message,
+// The contract's error document, with the status error_status.hpp gives its code.
+HttpResponse ErrorResponse(ErrorCode code, const std::string& message,
                            const std::string& path = "");
+// A reader's error (ParseTask, ReadDispatchRequest, ...): its code through the same table. A
+// code the table lacks is a bug of the daemon's, answered 500 `internal` naming that code.
+HttpResponse ErrorResponse(const proto::Error& error);
 
 }  // namespace springtune::server
