@@ -1,3 +1,17 @@
+# The dashboard's task model (server/dashboard/src/assets/task_model.js, pure) under node's own
+# test runner, on the node the browser tests run (node on PATH, else /usr/bin, /usr/local/bin).
+find_program(SPRINGTUNE_NODE_EXECUTABLE node PATHS /usr/bin /usr/local/bin
+  DOC "the node that runs the dashboard's node tests")
+if(SPRINGTUNE_NODE_EXECUTABLE)
+  add_test(NAME dashboard_task_model
+    COMMAND ${SPRINGTUNE_NODE_EXECUTABLE} --test ${CMAKE_CURRENT_SOURCE_DIR}/task_model.test.mjs)
+else()
+  add_test(NAME dashboard_task_model COMMAND ${CMAKE_COMMAND} -E echo
+    "dashboard_task_model needs node (scripts/setup.sh installs it), and none was found")
+  set_tests_properties(dashboard_task_model PROPERTIES WILL_FAIL TRUE)
+endif()
+set_tests_properties(dashboard_task_model PROPERTIES TIMEOUT 60)
+
 # The dashboard in a real browser (issue 6): dashboard_browser_test.cpp starts the real
 # springtuned (and, for dispatch, springtune-sim-arm) and runs a node scenario of scenarios/
 # per test, which drives headless /usr/bin/chromium through playwright-core (from the

@@ -8,171 +8,18 @@
 // The robot is a planar arm ("links") or a URDF chain ("urdf", inline; loaded from a file through
 // #urdf-file). For a URDF robot the joints are the actuated joints on the path root → tip, found
 // by parsing the XML here (urdf.js); the per-joint rows are sized to them and labelled by name.
+//
+// What each edit does to the task object is task_model.js (pure, tested by node); this file
+// renders the task and turns the form's events into calls of it.
 
 import { h, replaceChildren } from './dom.js';
-import { getAt, setAt, removeAt, hasAt, parsePointer, toPointer, ptr } from './json_pointer.js';
-import { urdfChain } from './urdf.js';
-
-const KINDS = ['fourier', 'samples', 'optimize'];
-const clone = (v) => (v === undefined ? undefined : JSON.parse(JSON.stringify(v)));
-
-/** The trajectory kind of a task ('' when it has none or several). */
-export function trajectoryKind(task) {
-  const t = task && task.trajectory;
-  if (!t || typeof t !== 'object') return '';
-  const kinds = KINDS.filter((k) => Object.prototype.hasOwnProperty.call(t, k));
-  return kinds.length === 1 ? kinds[0] : '';
-}
-
-/** True when the task's robot is a URDF chain ("urdf" or "urdf_file"), not a planar arm. */
-export function isUrdfRobot(task) {
-  const r = task && task.robot;
-  return Boolean(r && typeof r === 'object' && !Array.isArray(r) &&
-    (Object.prototype.hasOwnProperty.call(r, 'urdf') || Object.prototype.hasOwnProperty.call(r, 'urdf_file')));
-}
-
-// The last chain read (the form re-renders on every edit; the XML only changes on a load).
-let chainCache = { key: null, chain: null };
-
-/** The URDF chain of a task's robot (urdf.js urdfChain), or null for a planar arm. */
-export function chainOf(task) {
-  if (!isUrdfRobot(task)) return null;
-  const r = task.robot;
-  const text = typeof r.urdf === 'string' ? r.urdf : '';
-  const root = typeof r.root === 'string' ? r.root : '';
-  const tip = typeof r.tip === 'string' ? r.tip : '';
-  const file = typeof r.urdf_file === 'string' ? r.urdf_file : '';
-  const key = `${root}\u0000${tip}\u0000${file}\u0000${text}`;
-  if (chainCache.key !== key) {
-    let chain;
-    try {
-      chain = urdfChain(text, { root, tip });
-    } catch (err) {
-      chain = { ok: false, links: [], joints: [], error: `cannot read the URDF: ${err.message}` };
-    }
-    if (!text && file) {
-      chain.error = `the URDF is named by "urdf_file" (${file}), which only the CLI reads: load the file here`;
-    }
-    chainCache = { key, chain };
-  }
-  return chainCache.chain;
-}
-
-/** The joint names of the task's robot (URDF: the chain's; planar: none), or null. */
-export function jointNames(task) {
-  const chain = chainOf(task);
-  return chain && chain.ok ? chain.joints.map((j) => j.name) : null;
-}
-
-function jointCount(task) {
-  if (isUrdfRobot(task)) {
-    const chain = chainOf(task);
-    if (chain && chain.ok) return chain.joints.length;
-    const joints = getAt(task, '/actuator/joints');
-    return Array.isArray(joints) ? joints.length : 0;
-  }
-  const links = getAt(task, '/robot/links');
-  return Array.isArray(links) ? links.length : 0;
-}
-
-/** One line on the task: its robot, actuator, trajectory kind and index. */
-export function taskSummary(task) {
-  if (!task || typeof task !== 'object') return '';
-  let robot = null;
-  if (isUrdfRobot(task)) {
-    const chain = chainOf(task);
-    robot = chain && chain.ok
-      ? `URDF${chain.robotName ? ` "${chain.robotName}"` : ''}, ${chain.joints.length} joint${chain.joints.length === 1 ? '' : 's'}`
-      : typeof task.robot.urdf === 'string' && task.robot.urdf !== ''
-        ? `URDF${chain && chain.robotName ? ` "${chain.robotName}"` : ''} (${chain && chain.needsTip ? 'a tip is required' : 'no chain found'})`
-        : 'URDF (not loaded)';
-  } else {
-    const links = task.robot && Array.isArray(task.robot.links) ? task.robot.links.length : 0;
-    robot = links ? `${links} link${links === 1 ? '' : 's'}` : null;
-  }
-  const kind = task.trajectory && typeof task.trajectory === 'object' ? Object.keys(task.trajectory).join('+') : '';
-  return [
-    robot,
-    task.actuator && typeof task.actuator.type === 'string' ? task.actuator.type.toUpperCase() : null,
-    kind || null,
-    task.index ? `for ${task.index}` : null,
-  ].filter(Boolean).join(' · ');
-}
-
-/** Sizes every per-joint array of the task (actuators, trajectory, limits) to n joints. */
-export function fitJoints(task, n) {
-  if (!(n > 0)) return;
-  const fit = (a, make) => {
-    if (!Array.isArray(a)) return;
-    while (a.length > n) a.pop();
-    while (a.length < n) a.push(make(a));
-  };
-  if (!Array.isArray(getAt(task, '/actuator/joints'))) setAt(task, '/actuator/joints', []);
-  fit(task.actuator.joints, (a) => clone(a[a.length - 1]) || { motor_inertia: 0.01, stiffness: { min: 0.01 } });
-  const kind = trajectoryKind(task);
-  const traj = kind ? task.trajectory[kind] : null;
-  if (!traj || typeof traj !== 'object') return;
-  if (kind === 'fourier') fit(traj.joints, () => ({ offset: 0, cos: [0], sin: [0] }));
-  if (kind === 'samples') fit(traj.q, (a) => clone(a[a.length - 1]) || [0, 0, 0]);
-  if (kind === 'optimize') {
-    for (const w of traj.waypoints || []) if (w && Array.isArray(w.q)) fit(w.q, () => 0);
-    fit(traj.joint_limits, (a) => clone(a[a.length - 1]) || {});
-    fit(traj.torque_limit, () => null);
-    fit(traj.speed_limit, () => null);
-  }
-}
-
-/** Cartesian waypoints in the robot's kind: [x, y, z] for a URDF chain, [x, y] (+ elbow) planar. */
-function adaptPoints(task) {
-  const kind = trajectoryKind(task);
-  if (kind !== 'optimize') return;
-  const urdf = isUrdfRobot(task);
-  for (const w of task.trajectory.optimize.waypoints || []) {
-    if (!w || !Array.isArray(w.point)) continue;
-    if (urdf) {
-      while (w.point.length < 3) w.point.push(0);
-      delete w.elbow;
-    } else if (w.point.length > 2) {
-      w.point.length = 2;
-    }
-  }
-}
-
-/** The robot with `urdf` text in place of `urdf_file` (same member order). */
-export function withUrdfText(robot, text) {
-  const out = {};
-  let placed = false;
-  for (const [k, v] of Object.entries(robot || {})) {
-    if (k === 'urdf_file' || k === 'urdf') {
-      if (!placed) out.urdf = text;
-      placed = true;
-    } else {
-      out[k] = v;
-    }
-  }
-  if (!placed) out.urdf = text;
-  return out;
-}
-
-/** A fresh trajectory of `kind` for n joints and period T. */
-function defaultTrajectory(kind, n, period) {
-  const T = typeof period === 'number' && period > 0 ? period : 2 * Math.PI;
-  if (kind === 'fourier') {
-    return { period: T, joints: Array.from({ length: n }, () => ({ offset: 0, cos: [0.5], sin: [0] })) };
-  }
-  if (kind === 'samples') {
-    const N = 32;
-    const row = Array.from({ length: N }, (_, k) => Number((0.5 * Math.cos((2 * Math.PI * k) / N)).toFixed(6)));
-    return { period: T, q: Array.from({ length: n }, () => row.slice()) };
-  }
-  return {
-    period: T,
-    waypoints: [
-      { time: 0, q: Array.from({ length: n }, () => 0), rest: true },
-      { time: T / 2, q: Array.from({ length: n }, () => 0.5), rest: true },
-    ],
-  };
-}
+import { getAt, ptr } from './json_pointer.js';
+import {
+  KINDS, clone, trajectoryKind, isUrdfRobot, chainOf, jointNames, jointCount, inputValue,
+  parseTaskText, setValueAt, removeValueAt, adaptActuator, fitToUrdf, loadUrdfText, defaultRobot,
+  useRobot, nextTrajectory, addLink, removeLink, addWaypoint, removeWaypoint, waypointToPoint,
+  waypointToQ, addMotor, removeMotor,
+} from './task_model.js';
 
 let uid = 0;
 const inputId = (path) => `f${++uid}-${path.replace(/[^a-zA-Z0-9]+/g, '-')}`;
@@ -239,22 +86,15 @@ export class TaskForm {
 
   readEditor() {
     this.debounce = 0;
-    let parsed;
-    try {
-      parsed = JSON.parse(this.editor.value);
-    } catch (err) {
-      this.parseError = err.message;
-      this.showParseError(`The JSON does not parse: ${err.message}`);
-      return;
-    }
-    if (parsed === null || typeof parsed !== 'object' || Array.isArray(parsed)) {
-      this.parseError = 'not an object';
-      this.showParseError('A task is a JSON object ({...}).');
+    const parsed = parseTaskText(this.editor.value);
+    if (!parsed.task) {
+      this.parseError = parsed.error;
+      this.showParseError(parsed.message);
       return;
     }
     this.parseError = null;
     this.showParseError(null);
-    this.task = parsed;
+    this.task = parsed.task;
     this.renderForm();
     this.onChange(this.task);
   }
@@ -294,81 +134,19 @@ export class TaskForm {
     if (field) for (const el of field.querySelectorAll('.field-error')) el.remove();
     input.removeAttribute('aria-invalid');
 
-    let value;
-    let remove = false;
-    if (kind === 'bool') {
-      value = input.checked;
-    } else if (kind === 'number') {
-      if (input.validity && input.validity.badInput) return; // mid-typing ("-", "1e"): wait
-      if (input.value.trim() === '') remove = true;
-      else value = Number(input.value);
-      if (!remove && !Number.isFinite(value)) return; // mid-typing ("1e"): wait
-    } else if (kind === 'list') {
-      const parts = input.value.split(/[\s,;]+/).filter((s) => s !== '');
-      if (!parts.length) remove = true;
-      else value = parts.map((s) => (Number.isFinite(Number(s)) ? Number(s) : s));
-    } else {
-      if (input.value === '') remove = true;
-      else value = input.value;
-    }
+    if (kind === 'number' && input.validity && input.validity.badInput) return; // mid-typing ("-", "1e"): wait
+    const edit = inputValue(kind, { text: input.value, checked: input.checked });
+    if (!edit) return; // mid-typing ("1e"): wait
     const opts = this.options.get(path) || {};
-    if (remove) this.removeValue(path, opts);
-    else this.setValue(path, value, opts);
+    if (edit.remove) removeValueAt(this.task, path, opts);
+    else setValueAt(this.task, path, edit.value, opts);
 
-    if (path === '/actuator/type') this.adaptActuator();
+    if (path === '/actuator/type') adaptActuator(this.task);
     const chainEdit = path === '/robot/root' || path === '/robot/tip';
-    if (chainEdit) this.fitToUrdf();
+    if (chainEdit) fitToUrdf(this.task);
     if (opts.rerender || chainEdit || path === '/actuator/type') this.renderForm();
     this.writeEditor();
     this.onChange(this.task);
-  }
-
-  setValue(path, value, opts) {
-    if (opts.init && !Array.isArray(getAt(this.task, opts.init.at))) {
-      setAt(this.task, opts.init.at, Array.from({ length: opts.init.count }, opts.init.make));
-    }
-    setAt(this.task, path, value);
-  }
-
-  removeValue(path, opts) {
-    const tokens = parsePointer(path);
-    const parent = getAt(this.task, toPointer(tokens.slice(0, -1)));
-    if (Array.isArray(parent)) {
-      // an element of an array keeps its place: null
-      if (hasAt(this.task, path)) setAt(this.task, path, null);
-    } else {
-      removeAt(this.task, path);
-      // empty objects on the way up go too (an optional block left with nothing in it)
-      for (let depth = tokens.length - 1; depth > 0; --depth) {
-        const at = toPointer(tokens.slice(0, depth));
-        const node = getAt(this.task, at);
-        const up = getAt(this.task, toPointer(tokens.slice(0, depth - 1)));
-        if (Array.isArray(up) || !node || typeof node !== 'object' || Array.isArray(node) || Object.keys(node).length) break;
-        removeAt(this.task, at);
-      }
-    }
-    if (opts.prune) {
-      const list = getAt(this.task, opts.prune);
-      const empty = (v) => v === null || (typeof v === 'object' && !Array.isArray(v) && !Object.keys(v).length);
-      if (Array.isArray(list) && list.every(empty)) removeAt(this.task, opts.prune);
-    }
-  }
-
-  adaptActuator() {
-    const type = getAt(this.task, '/actuator/type');
-    const joints = getAt(this.task, '/actuator/joints');
-    if (!Array.isArray(joints)) return;
-    for (const j of joints) {
-      if (!j || typeof j !== 'object') continue;
-      if (type === 'pea' && !j.preload) j.preload = { min: -3.2, max: 3.2 };
-      if (type === 'sea') delete j.preload;
-    }
-  }
-
-  /** Sizes the per-joint rows to the URDF's chain, when it reads. */
-  fitToUrdf() {
-    const chain = chainOf(this.task);
-    if (chain && chain.ok) fitJoints(this.task, chain.joints.length);
   }
 
   /** Reads a .urdf file (the #urdf-file input) into robot.urdf. */
@@ -379,16 +157,8 @@ export class TaskForm {
       if (field) field.append(h('div', { class: 'field-error', 'data-error-for': '/robot/urdf' }, `cannot read ${file.name}: ${reader.error && reader.error.message}`));
     };
     reader.onload = () => {
-      const text = String(reader.result);
-      const robot = withUrdfText(isUrdfRobot(this.task) ? this.task.robot : {}, text);
-      this.task.robot = robot;
-      // a root or tip of the previous URDF that this one does not have would only be refused
-      const chain = chainOf(this.task);
-      const links = new Set((chain && chain.links) || []);
-      for (const key of ['root', 'tip']) if (typeof robot[key] === 'string' && !links.has(robot[key])) delete robot[key];
+      loadUrdfText(this.task, String(reader.result));
       this.urdfSource = file.name;
-      this.fitToUrdf();
-      adaptPoints(this.task);
       this.renderForm();
       this.writeEditor();
       this.onChange(this.task);
@@ -401,19 +171,7 @@ export class TaskForm {
     const urdf = isUrdfRobot(this.task);
     if ((kind === 'urdf') === urdf || (kind !== 'urdf' && kind !== 'planar')) return;
     if (this.task.robot !== undefined) this.robotStash[urdf ? 'urdf' : 'planar'] = this.task.robot;
-    let next = this.robotStash[kind];
-    if (!next) {
-      if (kind === 'urdf') {
-        next = { urdf: '' };
-      } else {
-        const count = Math.max(1, jointCount(this.task));
-        next = { plane: 'horizontal', links: Array.from({ length: count }, () => ({ length: 0.1, mass: 0.1, com: 0.05, inertia: 0.0001, damping: 0.01 })) };
-      }
-    }
-    this.task.robot = clone(next);
-    if (kind === 'urdf') this.fitToUrdf();
-    else fitJoints(this.task, this.task.robot.links.length);
-    adaptPoints(this.task);
+    useRobot(this.task, this.robotStash[kind] || defaultRobot(kind, jointCount(this.task)));
     this.renderForm();
     this.writeEditor();
     this.onChange(this.task);
@@ -425,9 +183,7 @@ export class TaskForm {
     const current = old ? this.task.trajectory[old] : null;
     if (old) this.stash[old] = current;
     const period = current && current.period;
-    const next = this.stash[kind] ? clone(this.stash[kind]) : defaultTrajectory(kind, jointCount(this.task), period);
-    if (typeof period === 'number') next.period = period;
-    this.task.trajectory = { [kind]: next };
+    this.task.trajectory = { [kind]: nextTrajectory(kind, { stashed: this.stash[kind], joints: jointCount(this.task), period }) };
     this.renderForm();
     this.writeEditor();
     this.onChange(this.task);
@@ -441,77 +197,20 @@ export class TaskForm {
     event.preventDefault();
     const i = Number(button.dataset.index);
     const t = this.task;
-    const kind = trajectoryKind(t);
-    const traj = kind ? t.trajectory[kind] : null;
     switch (button.dataset.action) {
-      case 'add-link': this.addLink(); break;
-      case 'remove-link': this.removeLink(i); break;
-      case 'add-waypoint': {
-        const wps = traj.waypoints || (traj.waypoints = []);
-        const last = wps[wps.length - 1];
-        const w = last ? clone(last) : { time: 0, q: Array.from({ length: jointCount(t) }, () => 0) };
-        const T = typeof traj.period === 'number' ? traj.period : 1;
-        if (last && typeof last.time === 'number') w.time = Number(((last.time + T) / 2).toPrecision(6));
-        wps.push(w);
-        break;
-      }
-      case 'remove-waypoint': traj.waypoints.splice(i, 1); break;
-      case 'waypoint-point': {
-        const w = traj.waypoints[i];
-        delete w.q;
-        if (isUrdfRobot(t)) {
-          w.point = [0, 0, 0];
-        } else {
-          w.point = [0, 0];
-          if (jointCount(t) === 2) w.elbow = 'up';
-        }
-        break;
-      }
-      case 'waypoint-q': {
-        const w = traj.waypoints[i];
-        delete w.point;
-        delete w.elbow;
-        w.q = Array.from({ length: jointCount(t) }, () => 0);
-        break;
-      }
-      case 'add-motor':
-        t.actuator.joints[i].motor = { resistance: 1, torque_constant: 0.02, gear_ratio: 100, recovery: 0 };
-        break;
-      case 'remove-motor': delete t.actuator.joints[i].motor; break;
+      case 'add-link': addLink(t); break;
+      case 'remove-link': removeLink(t, i); break;
+      case 'add-waypoint': addWaypoint(t); break;
+      case 'remove-waypoint': removeWaypoint(t, i); break;
+      case 'waypoint-point': waypointToPoint(t, i); break;
+      case 'waypoint-q': waypointToQ(t, i); break;
+      case 'add-motor': addMotor(t, i); break;
+      case 'remove-motor': removeMotor(t, i); break;
       default: return;
     }
     this.renderForm();
     this.writeEditor();
     this.onChange(this.task);
-  }
-
-  addLink() {
-    const t = this.task;
-    const links = getAt(t, '/robot/links');
-    if (!Array.isArray(links)) setAt(t, '/robot/links', []);
-    const L = t.robot.links;
-    L.push(clone(L[L.length - 1]) || { length: 0.1, mass: 0.1, com: 0.05, inertia: 0.0001, damping: 0.01 });
-    fitJoints(t, L.length);
-  }
-
-  removeLink(i) {
-    const t = this.task;
-    const drop = (a) => {
-      if (Array.isArray(a) && a.length > i) a.splice(i, 1);
-    };
-    drop(getAt(t, '/robot/links'));
-    drop(getAt(t, '/actuator/joints'));
-    const kind = trajectoryKind(t);
-    const traj = kind ? t.trajectory[kind] : null;
-    if (!traj) return;
-    if (kind === 'fourier') drop(traj.joints);
-    if (kind === 'samples') drop(traj.q);
-    if (kind === 'optimize') {
-      for (const w of traj.waypoints || []) drop(w.q);
-      drop(traj.joint_limits);
-      drop(traj.torque_limit);
-      drop(traj.speed_limit);
-    }
   }
 
   // ---- API errors ----

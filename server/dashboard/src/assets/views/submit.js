@@ -6,7 +6,8 @@
 
 import { post, getAsset, ApiError } from '../api.js';
 import { h, card, replaceChildren } from '../dom.js';
-import { TaskForm, taskSummary, withUrdfText } from '../task_form.js';
+import { TaskForm } from '../task_form.js';
+import { taskSummary, withUrdfText } from '../task_model.js';
 import { canSubmit } from '../session.js';
 
 // kept while the page is open: coming back to #/submit shows the task as it was left
