@@ -47,6 +47,7 @@ add_library(springtune_proto
   src/plausibility.cpp
   src/spring_choice.cpp
   src/result.cpp
+  src/result_reader.cpp
   src/list_fields.cpp
   src/solve.cpp
   src/urdf_robot.cpp

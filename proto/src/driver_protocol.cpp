@@ -25,6 +25,7 @@
 #include "springtune/core/kinematics.hpp"
 #include "springtune/core/model.hpp"
 #include "springtune/proto/model_check.hpp"
+#include "springtune/proto/result_reader.hpp"
 #include "springtune/proto/task.hpp"
 #include "urdf_robot.hpp"
 
@@ -829,24 +830,19 @@ const char* Name(const Abort& /*m*/) { return "abort"; }
 
 // ---- the dispatch of a job -----------------------------------------------------------------
 
-// Member of a stored document. The task and result were checked when they were made, so only
-// what the dispatch needs is read, without the unknown-field check.
-const json& Member(const json& object, const std::string& path, std::string_view key) {
-  if (!object.is_object()) {
-    Fail("type_error", path, path + ": expected an object, got " + Describe(object));
-  }
-  const auto it = object.find(std::string(key));
-  if (it == object.end()) {
-    const std::string where = Child(path, key);
-    Fail("missing_field", where,
-         where + ": required field \"" + std::string(key) + "\" is missing");
-  }
-  return *it;
-}
+// The task's robot block as the task has it. Forwarded verbatim rather than rebuilt from the
+// parsed RobotModel: a URDF robot is its URDF text (and its base and tip links), which the
+// driver reads with the same parser, and the model check compares it member by member with the
+// arm's own (model_check.hpp). The task parser has read and checked the block already; this is
+// the dispatch's one look into the task document.
+const json& RobotBlock(const json& task) { return task.at("robot"); }
 
-const json* OptionalMember(const json& object, std::string_view key) {
-  const auto it = object.find(std::string(key));
-  return it == object.end() ? nullptr : &*it;
+// A motor of the parsed task, as the task's `motor` block.
+json MotorJson(const MotorModel& m) {
+  return {{"resistance", m.resistance},
+          {"torque_constant", m.torque_constant},
+          {"gear_ratio", m.gear_ratio},
+          {"recovery", m.recovery}};
 }
 
 // The task's waypoints as points of the tip: a `point` as it is, a `q` through the forward
@@ -900,65 +896,61 @@ Dispatch BuildDispatch(const json& task, const json& result, const std::string& 
     FailTooLarge(links_path, kMaxJoints, "joints (the most a driver may have)",
                  static_cast<std::size_t>(joints));
   }
-  d.robot = task.at("robot");
+  d.robot = RobotBlock(task);
   const bool pea = t.actuation.type == ActuatorType::kPea;
   d.actuator = pea ? "pea" : "sea";
   d.motors = json::array();
-  const json& actuators = task.at("actuator").at("joints");
-  for (int j = 0; j < joints; ++j) {
-    d.motor_inertia.push_back(t.actuation.joints[j].motor_inertia);
-    const json* motor = OptionalMember(actuators[j], "motor");
-    d.motors.push_back(motor != nullptr ? *motor : json(nullptr));
+  for (const JointActuator& a : t.actuation.joints) {
+    d.motor_inertia.push_back(a.motor_inertia);
+    d.motors.push_back(a.motor ? MotorJson(*a.motor) : json(nullptr));
   }
   d.waypoints = TaskWaypoints(t);
 
-  // The result: the reference, the springs, the predictions.
-  if (const json* type = OptionalMember(result, "actuator")) {
-    if (!type->is_string() || *type != d.actuator) {
-      Fail("mismatch", "/result/actuator",
-           "/result/actuator: expected \"" + d.actuator + "\" (as /task/actuator/type), got " +
-               Describe(*type));
-    }
+  // The result, read by the result reader: the reference, the springs, the predictions.
+  const ParsedResult read = ReadResult(result);
+  if (!read.ok()) {
+    FailWithin("/result", *read.error);
+  }
+  const ResultView& r = *read.result;
+  if (r.actuator != t.actuation.type) {
+    Fail("mismatch", "/result/actuator",
+         "/result/actuator: expected \"" + d.actuator + "\" (as /task/actuator/type), got \"" +
+             springtune::ToString(r.actuator) + "\"");
+  }
+  if (r.joints() != joints) {
+    Fail("mismatch", "/result/joint_names",
+         "/result/joint_names: expected " + Plural(joints, "joint", "joints") + " (as " +
+             links_path + "), got " + std::to_string(r.joints()));
   }
   const std::string tp = "/result/trajectory";
-  if (!result.is_object() || OptionalMember(result, "trajectory") == nullptr) {
-    Fail("missing_field", tp,
-         tp + ": the result has no trajectory samples (only a succeeded job's result does)");
+  const std::size_t samples = r.trajectory.samples();
+  if (samples < static_cast<std::size_t>(kMinReferenceSamples)) {
+    Fail("invalid_value", tp + "/theta/0",
+         tp + "/theta/0: expected at least " + std::to_string(kMinReferenceSamples) +
+             " samples of one period to dispatch (the task's output.samples), got " +
+             Plural(samples, "sample", "samples"));
   }
-  const json& trajectory = Member(result, "/result", "trajectory");
-  d.period = ReadNumber(Member(trajectory, tp, "period"), Child(tp, "period"), "s");
-  Expect(d.period > 0.0, Child(tp, "period"), "a period > 0 s", FormatNumber(d.period));
-  Shape shape;
-  shape.joints = joints;
-  shape.joints_from = links_path;
-  shape.min_samples = kMinReferenceSamples;
-  shape.max_samples = kMaxReferenceSamples;
-  shape.min_hint = " of one period to dispatch (the task's output.samples)";
-  d.theta = ReadSampleRows(Member(trajectory, tp, "theta"), Child(tp, "theta"), "rad", &shape);
-  d.q = ReadSampleRows(Member(trajectory, tp, "q"), Child(tp, "q"), "rad", &shape);
-  d.tau = ReadSampleRows(Member(trajectory, tp, "tau"), Child(tp, "tau"), "N·m", &shape);
-  d.rate_hz = static_cast<double>(shape.samples) / d.period;
-
-  const std::string sp = "/result/stiffness";
-  const json& stiffness = ReadArray(Member(result, "/result", "stiffness"), sp);
-  CheckJoints(stiffness, sp, joints, links_path);
-  const json* preload =
-      pea ? &ReadArray(Member(result, "/result", "preload"), "/result/preload") : nullptr;
-  if (preload != nullptr) CheckJoints(*preload, "/result/preload", joints, links_path);
-  for (std::size_t j = 0; j < stiffness.size(); ++j) {
+  d.period = r.trajectory.period;
+  d.theta = r.trajectory.theta;
+  d.q = r.trajectory.q;
+  d.tau = r.trajectory.tau;
+  d.rate_hz = static_cast<double>(samples) / d.period;
+  if (pea && r.preload.empty()) {
+    Fail("missing_field", "/result/preload",
+         "/result/preload: expected one preload per joint of a PEA, got null");
+  }
+  for (int j = 0; j < joints; ++j) {
     InstalledSpring s;
-    const json& k = stiffness[j];
-    if (k.is_null()) {
+    const std::optional<double>& k = r.stiffness[j];
+    if (!k) {
       s.rigid = true;  // a SEA's optimum at K -> infinity
     } else {
-      s.stiffness = ReadNumber(k, Child(sp, j), "N·m/rad");
-      if (preload != nullptr && !(*preload)[j].is_null()) {
-        s.preload = ReadNumber((*preload)[j], Child("/result/preload", j), "rad");
-      }
+      s.stiffness = *k;
+      if (pea) s.preload = r.preload[j];
     }
     d.springs.push_back(s);
   }
-  d.predicted = ReadIndices(Member(result, "/result", "indices"), "/result/indices");
+  d.predicted = IndicesJson(r.indices);
   detail::ReplanForSprings(t, result, choice, &d);
 
   // The last line: the dispatch must pass the check the driver makes of it. The execution may

@@ -1,6 +1,7 @@
 // The job list's members of the task and result documents (list_fields.hpp).
 #include "springtune/proto/list_fields.hpp"
 
+#include <optional>
 #include <stdexcept>
 
 namespace springtune::proto {
@@ -16,14 +17,23 @@ TaskListFields ListFieldsOf(const Task& task) {
   return f;
 }
 
-ResultListFields ListFieldsOf(const json& result) {
+ResultListFields ListFieldsOf(const ResultView& result) {
   ResultListFields f;
-  if (!result.is_object()) return f;
-  const auto savings = result.find("savings_vs_rigid");
-  if (savings != result.end() && savings->is_number()) f.savings_vs_rigid = savings->get<double>();
-  const auto stiffness = result.find("stiffness");
-  if (stiffness != result.end()) f.stiffness = stiffness->dump();
+  f.savings_vs_rigid = result.savings_vs_rigid;
+  json stiffness = json::array();
+  for (const std::optional<double>& k : result.stiffness) {
+    stiffness.push_back(k ? json(*k) : json(nullptr));
+  }
+  f.stiffness = stiffness.dump();
   return f;
+}
+
+ResultListFields ListFieldsOf(const json& result) {
+  const ParsedResult read = ReadResult(result);
+  if (!read.ok()) {
+    throw std::invalid_argument("result list fields: " + read.error->message);
+  }
+  return ListFieldsOf(*read.result);
 }
 
 json ToJson(const ResultListFields& fields) {

@@ -11,11 +11,13 @@
 
 #include "json_reader.hpp"
 #include "plausibility.hpp"
+#include "result_fields.hpp"
 
 namespace springtune::proto {
 namespace {
 
 using nlohmann::json;
+namespace field = detail::result_field;
 
 json Row(const Eigen::MatrixXd& m, Eigen::Index row) {
   json out = json::array();
@@ -206,9 +208,9 @@ std::optional<std::size_t> NamedWaypoint(const std::string& message) {
 json NumberOrNull(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
 
 json IndicesDocument(const IndexSet& indices) {
-  return {{"J1", NumberOrNull(indices.J1)},
-          {"J2", NumberOrNull(indices.J2)},
-          {"JT", NumberOrNull(indices.JT)}};
+  return {{field::kJ1, NumberOrNull(indices.J1)},
+          {field::kJ2, NumberOrNull(indices.J2)},
+          {field::kJT, NumberOrNull(indices.JT)}};
 }
 
 json ResultDocument(const Task& task, const StiffnessSolution& solution,
@@ -223,8 +225,8 @@ json ResultDocument(const Task& task, const StiffnessSolution& solution,
   json doc;
   if (!task.name.empty()) doc["name"] = detail::SanitizeUtf8(task.name);
   doc["index"] = ToString(task.index);
-  doc["actuator"] = ToString(task.actuation.type);
-  doc["joint_names"] = task.robot.joint_names();
+  doc[field::kActuator] = ToString(task.actuation.type);
+  doc[field::kJointNames] = task.robot.joint_names();
   json warnings = task.warnings;
   for (const std::string& w : detail::SolutionWarnings(task, solution, samples)) {
     warnings.push_back(w);
@@ -235,11 +237,11 @@ json ResultDocument(const Task& task, const StiffnessSolution& solution,
                        " samples: the figures may not have converged (integration.converged)");
   }
   doc["warnings"] = std::move(warnings);
-  doc["stiffness"] = Stiffnesses(solution.springs);
-  doc["preload"] = pea ? Preloads(solution.springs) : json(nullptr);
-  doc["indices"] = IndicesDocument(solution.indices);
+  doc[field::kStiffness] = Stiffnesses(solution.springs);
+  doc[field::kPreload] = pea ? Preloads(solution.springs) : json(nullptr);
+  doc[field::kIndices] = IndicesDocument(solution.indices);
   doc["per_joint"] = PerJoint(solution.per_joint);
-  doc["savings_vs_rigid"] = NumberOrNull(solution.savings_vs_rigid);
+  doc[field::kSavingsVsRigid] = NumberOrNull(solution.savings_vs_rigid);
 
   json comparison = json::array();
   for (const ComparisonEntry& entry : solution.comparison) {
@@ -256,14 +258,14 @@ json ResultDocument(const Task& task, const StiffnessSolution& solution,
                         {"converged", solution.converged},
                         {"timed_out", solution.timed_out}};
 
-  doc["trajectory"] = {{"period", NumberOrNull(samples.period)},
-                       {"t", Vector(samples.t)},
-                       {"q", JointMajor(samples.q)},
-                       {"qd", JointMajor(samples.dq)},
-                       {"qdd", JointMajor(samples.ddq)},
-                       {"theta", JointMajor(samples.theta)},
-                       {"tau", JointMajor(samples.tau)},
-                       {"omega", JointMajor(samples.omega)}};
+  doc[field::kTrajectory] = {{field::kPeriod, NumberOrNull(samples.period)},
+                             {"t", Vector(samples.t)},
+                             {field::kQ, JointMajor(samples.q)},
+                             {"qd", JointMajor(samples.dq)},
+                             {"qdd", JointMajor(samples.ddq)},
+                             {field::kTheta, JointMajor(samples.theta)},
+                             {field::kTau, JointMajor(samples.tau)},
+                             {"omega", JointMajor(samples.omega)}};
 
   if (optimize.result != nullptr) {
     AddOptimizeOutcome(task, solution, optimize, solve_time_ms, &doc);

@@ -170,6 +170,16 @@ TEST(SimSetupFromResult, RefusesAMalformedDocumentNamingTheField) {
   doc = ex.result;
   doc["trajectory"]["tau"][0][7] = nullptr;
   EXPECT_EQ(SimSetupFromResult(ex.task, doc).error.rfind("/trajectory/tau/0/7", 0), 0u);
+  // A renamed member is named (issue 19: the result reader proto shares with the dispatch).
+  doc = ex.result;
+  doc["actuator_type"] = doc["actuator"];
+  doc.erase("actuator");
+  EXPECT_EQ(SimSetupFromResult(ex.task, doc).error.rfind("/actuator", 0), 0u)
+      << SimSetupFromResult(ex.task, doc).error;
+  doc = ex.result;
+  doc["actuator"] = "pea";
+  EXPECT_EQ(SimSetupFromResult(ex.task, doc).error.rfind("/actuator", 0), 0u)
+      << SimSetupFromResult(ex.task, doc).error;
   doc = ex.result;
   doc["stiffness"][0] = nullptr;  // rigid SEA joint: accepted, driven directly
   const SimSetupOutcome rigid = SimSetupFromResult(ex.task, doc);

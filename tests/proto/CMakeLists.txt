@@ -6,6 +6,7 @@ springtune_add_test(proto_task_test
 
 springtune_add_test(proto_result_test
   SOURCES result_document_test.cpp solve_time_limit_test.cpp list_fields_test.cpp
+    result_reader_test.cpp
   LIBS springtune::proto)
 
 springtune_add_test(proto_openapi_test

@@ -908,6 +908,46 @@ INSTANTIATE_TEST_SUITE_P(
         {"ActuatorDisagrees", [](Job& j, int&) { j.result["actuator"] = "pea"; }, "mismatch",
          "/result/actuator"},
         {"NoRobot", [](Job& j, int&) { j.task.erase("robot"); }, "missing_field", "/task/robot"},
+        // Renamed members (issue 19): each is named, none is skipped or taken for a default.
+        {"TaskMotorRenamed",
+         [](Job& j, int&) {
+           json& joint = j.task["actuator"]["joints"][0];
+           joint["motor_model"] = joint["motor"];
+           joint.erase("motor");
+         },
+         "unknown_field", "/task/actuator/joints/0/motor_model"},
+        {"ResultActuatorRenamed",
+         [](Job& j, int&) {
+           j.result["actuator_type"] = j.result["actuator"];
+           j.result.erase("actuator");
+         },
+         "missing_field", "/result/actuator"},
+        {"ResultJointNamesRenamed",
+         [](Job& j, int&) {
+           j.result["joints"] = j.result["joint_names"];
+           j.result.erase("joint_names");
+         },
+         "missing_field", "/result/joint_names"},
+        {"ResultSavingsRenamed",
+         [](Job& j, int&) {
+           j.result["savings"] = j.result["savings_vs_rigid"];
+           j.result.erase("savings_vs_rigid");
+         },
+         "missing_field", "/result/savings_vs_rigid"},
+        {"ResultThetaRenamed",
+         [](Job& j, int&) {
+           json& trajectory = j.result["trajectory"];
+           trajectory["motor_angle"] = trajectory["theta"];
+           trajectory.erase("theta");
+         },
+         "missing_field", "/result/trajectory/theta"},
+        {"ResultJointsDisagreeWithTask",
+         [](Job& j, int&) {
+           for (const char* key : {"theta", "q", "tau"}) j.result["trajectory"][key].erase(1);
+           j.result["stiffness"].erase(1);
+           j.result["joint_names"].erase(1);
+         },
+         "mismatch", "/result/joint_names"},
         {"CyclesZero", [](Job&, int& cycles) { cycles = 0; }, "invalid_value", "/cycles"},
         // Caught by the final check, in the dispatch's own terms.
         {"SeaStiffnessZero", [](Job& j, int&) { j.result["stiffness"][0] = 0.0; }, "invalid_value",

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "springtune/proto/solve.hpp"
@@ -56,10 +57,37 @@ TEST(ListFieldsTest, TheResultsFieldsAreItsMembers) {
   ASSERT_TRUE(f.savings_vs_rigid);
   EXPECT_EQ(*f.savings_vs_rigid, (*solved.result)["savings_vs_rigid"].get<double>());
   EXPECT_EQ(json::parse(f.stiffness), (*solved.result)["stiffness"]);
-  // Members it lacks (an unbounded saving is null) are left empty.
-  const ResultListFields none = ListFieldsOf(json::parse(R"({"savings_vs_rigid": null})"));
-  EXPECT_FALSE(none.savings_vs_rigid);
-  EXPECT_TRUE(none.stiffness.empty());
+  // Null (an unbounded saving) is no saving.
+  json unbounded = *solved.result;
+  unbounded["savings_vs_rigid"] = nullptr;
+  EXPECT_FALSE(ListFieldsOf(unbounded).savings_vs_rigid);
+}
+
+// A renamed member of either document is an error naming it, not a list of empty columns.
+TEST(ListFieldsTest, ARenamedMemberIsAnErrorNamingIt) {
+  const std::string path = std::string(SPRINGTUNE_SOURCE_DIR) + "/examples/table2_sea_j2.json";
+  json task = json::parse(Read(path));
+  task["cost_index"] = task["index"];
+  task.erase("index");
+  const ParsedTask renamed_task = ParseTaskJson(task);
+  ASSERT_FALSE(renamed_task.ok());
+  EXPECT_EQ(renamed_task.error->path, "/cost_index") << renamed_task.error->message;
+
+  const ParsedTask parsed = ParseTask(Read(path));
+  ASSERT_TRUE(parsed.ok());
+  const auto solved = SolveTask(*parsed.task, nullptr);
+  ASSERT_TRUE(solved.result);
+  for (const char* key : {"savings_vs_rigid", "stiffness"}) {
+    json result = *solved.result;
+    result[std::string(key) + "_renamed"] = result[key];
+    result.erase(key);
+    try {
+      ListFieldsOf(result);
+      ADD_FAILURE() << "listed a result without " << key;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("/") + key), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(ListFieldsTest, TheWorkersFormRoundTripsAndRefusesOthers) {

@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "springtune/proto/result_reader.hpp"
 #include "springtune/proto/task.hpp"
 
 namespace springtune::proto {
@@ -29,7 +30,11 @@ struct ResultListFields {
 
 TaskListFields ListFieldsOf(const Task& task);
 
-// Of a result document (ResultDocument); members it lacks are left empty.
+ResultListFields ListFieldsOf(const ResultView& result);
+
+// Of a result document (ResultDocument), read with ReadResult. Throws std::invalid_argument with
+// the reader's message ("/savings_vs_rigid: required field ...") when the document does not read
+// as a result: a list of silently empty columns is what a renamed member made before.
 ResultListFields ListFieldsOf(const nlohmann::json& result);
 
 // As a small JSON object {"savings_vs_rigid", "stiffness"} and back: how the worker hands them
