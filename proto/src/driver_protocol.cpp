@@ -951,7 +951,7 @@ Dispatch BuildDispatch(const json& task, const json& result, const std::string& 
     d.springs.push_back(s);
   }
   d.predicted = IndicesJson(r.indices);
-  detail::ReplanForSprings(t, result, choice, &d);
+  detail::ReplanForSprings(t, r, choice, &d);
 
   // The last line: the dispatch must pass the check the driver makes of it. The execution may
   // be left for the caller to fill in (it is created once the job is known to be dispatchable);

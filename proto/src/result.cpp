@@ -77,9 +77,9 @@ json Sweep(const StiffnessSweep& sweep, bool pea) {
 
 json Entry(const ComparisonEntry& entry, const std::string& label, bool pea) {
   json e;
-  e["label"] = label;
-  e["stiffness"] = Stiffnesses(entry.springs);
-  if (pea) e["preload"] = Preloads(entry.springs);
+  e[field::kLabel] = label;
+  e[field::kStiffness] = Stiffnesses(entry.springs);
+  if (pea) e[field::kPreload] = Preloads(entry.springs);
   e["indices"] = IndicesDocument(entry.total);
   e["per_joint"] = PerJoint(entry.per_joint);
   return e;
@@ -136,7 +136,7 @@ void AddOptimizeOutcome(const Task& task, const StiffnessSolution& solution,
   const bool sinusoid = result.has_sinusoid && optimize.sinusoid != nullptr;
   if (sinusoid) {
     const ComparisonEntry entry = OptimalEntry(*optimize.sinusoid);
-    (*doc)["comparison"].push_back(Entry(entry, "sinusoid", pea));
+    (*doc)[field::kComparison].push_back(Entry(entry, "sinusoid", pea));
     const double j_optimal = solution.indices.Get(task.index);
     const double j_sinusoid = entry.total.Get(task.index);
     (*doc)["savings_vs_sinusoid"] =
@@ -180,7 +180,7 @@ void AddOptimizeOutcome(const Task& task, const StiffnessSolution& solution,
       {"history", std::move(history)},
       {"message", detail::SanitizeUtf8(summary.message)},
       {"notes", std::move(notes)}};
-  (*doc)["fourier"] = FourierDocument(result.trajectory);
+  (*doc)[field::kFourier] = FourierDocument(result.trajectory);
 }
 
 // The waypoint a core message is about: the number after the first "waypoint " in it, which
@@ -247,16 +247,16 @@ json ResultDocument(const Task& task, const StiffnessSolution& solution,
   for (const ComparisonEntry& entry : solution.comparison) {
     comparison.push_back(Entry(entry, entry.label, pea));
   }
-  doc["comparison"] = std::move(comparison);
+  doc[field::kComparison] = std::move(comparison);
 
   json sweeps = json::array();
   for (const StiffnessSweep& sweep : solution.sweeps) sweeps.push_back(Sweep(sweep, pea));
   doc["stiffness_sweep"] = std::move(sweeps);
 
-  doc["integration"] = {{"samples", solution.integration_samples},
-                        {"relative_change", NumberOrNull(solution.relative_change)},
-                        {"converged", solution.converged},
-                        {"timed_out", solution.timed_out}};
+  doc[field::kIntegration] = {{field::kSamples, solution.integration_samples},
+                              {"relative_change", NumberOrNull(solution.relative_change)},
+                              {"converged", solution.converged},
+                              {"timed_out", solution.timed_out}};
 
   doc[field::kTrajectory] = {{field::kPeriod, NumberOrNull(samples.period)},
                              {"t", Vector(samples.t)},
@@ -299,11 +299,11 @@ json FourierDocument(const FourierTrajectory& trajectory) {
       cosines.push_back(NumberOrNull(trajectory.cos_coeff(j, k)));
       sines.push_back(NumberOrNull(trajectory.sin_coeff(j, k)));
     }
-    joints.push_back({{"offset", NumberOrNull(trajectory.offset(j))},
-                      {"cos", std::move(cosines)},
-                      {"sin", std::move(sines)}});
+    joints.push_back({{field::kOffset, NumberOrNull(trajectory.offset(j))},
+                      {field::kCos, std::move(cosines)},
+                      {field::kSin, std::move(sines)}});
   }
-  return {{"period", NumberOrNull(trajectory.period)}, {"joints", std::move(joints)}};
+  return {{field::kPeriod, NumberOrNull(trajectory.period)}, {field::kJoints, std::move(joints)}};
 }
 
 }  // namespace springtune::proto

@@ -13,6 +13,21 @@ inline constexpr const char* kPreload = "preload";
 inline constexpr const char* kIndices = "indices";
 inline constexpr const char* kSavingsVsRigid = "savings_vs_rigid";
 inline constexpr const char* kTrajectory = "trajectory";
+inline constexpr const char* kComparison = "comparison";
+inline constexpr const char* kIntegration = "integration";
+inline constexpr const char* kFourier = "fourier";  // an optimize task's result only
+
+// Of a `comparison` entry (with kStiffness, kPreload).
+inline constexpr const char* kLabel = "label";
+
+// Of `integration`.
+inline constexpr const char* kSamples = "samples";
+
+// Of `fourier` (with kPeriod): {period, joints: [{offset, cos, sin}]}.
+inline constexpr const char* kJoints = "joints";
+inline constexpr const char* kOffset = "offset";
+inline constexpr const char* kCos = "cos";
+inline constexpr const char* kSin = "sin";
 
 // Of `trajectory`.
 inline constexpr const char* kPeriod = "period";

@@ -4,6 +4,7 @@
 #include "springtune/proto/result_reader.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <exception>
 #include <new>
 #include <string>
@@ -160,6 +161,83 @@ ResultIndices ReadIndices(const json& value, const std::string& path) {
   return out;
 }
 
+std::vector<ResultSprings> ReadComparison(const json& value, int joints) {
+  const std::string path = Child("", field::kComparison);
+  ReadArray(value, path);
+  std::vector<ResultSprings> out;
+  out.reserve(value.size());
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    const std::string ep = Child(path, i);
+    const json& entry = value[i];
+    ResultSprings e;
+    e.label = detail::ReadString(Member(entry, ep, field::kLabel), Child(ep, field::kLabel));
+    e.stiffness = ReadPerJoint(Member(entry, ep, field::kStiffness), Child(ep, field::kStiffness),
+                               joints, "N·m/rad");
+    if (const auto it = entry.find(field::kPreload); it != entry.end() && !it->is_null()) {
+      e.preload = ReadPerJoint(*it, Child(ep, field::kPreload), joints, "rad");
+    }
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+int ReadIntegrationSamples(const json& value) {
+  const std::string path = Child("", field::kIntegration);
+  const std::string sp = Child(path, field::kSamples);
+  const std::int64_t samples = detail::ReadInteger(Member(value, path, field::kSamples), sp);
+  Expect(samples >= 1 && samples <= kMaxIntegrationSamples, sp,
+         "a number of samples in [1, " + std::to_string(kMaxIntegrationSamples) + "]",
+         std::to_string(samples));
+  return static_cast<int>(samples);
+}
+
+// {period, joints: [{offset, cos, sin}]}, as many harmonics on every joint.
+FourierTrajectory ReadFourier(const json& value, int joints) {
+  const std::string path = Child("", field::kFourier);
+  FourierTrajectory f;
+  const std::string pp = Child(path, field::kPeriod);
+  f.period = ReadNumber(Member(value, path, field::kPeriod), pp, "s");
+  Expect(f.period > 0.0, pp, "a period > 0 s", FormatNumber(f.period));
+  const std::string jp = Child(path, field::kJoints);
+  const json& series = ReadArray(Member(value, path, field::kJoints), jp);
+  CheckJoints(series, jp, joints);
+  std::size_t harmonics = 0;
+  std::string harmonics_from;
+  for (int j = 0; j < joints; ++j) {
+    const json& joint = series[static_cast<std::size_t>(j)];
+    const std::string p = Child(jp, static_cast<std::size_t>(j));
+    for (const char* key : {field::kCos, field::kSin}) {
+      const json& c = ReadArray(Member(joint, p, key), Child(p, key));
+      if (harmonics_from.empty()) {
+        harmonics = c.size();
+        harmonics_from = Child(p, key);
+      } else if (c.size() != harmonics) {
+        Fail("mismatch", Child(p, key),
+             Child(p, key) + ": expected " + std::to_string(harmonics) + " coefficients (as " +
+                 harmonics_from + "), got " + std::to_string(c.size()));
+      }
+    }
+  }
+  const auto n = static_cast<Eigen::Index>(joints);
+  const auto h = static_cast<Eigen::Index>(harmonics);
+  f.offset = Eigen::VectorXd::Zero(n);
+  f.cos_coeff = Eigen::MatrixXd::Zero(n, h);
+  f.sin_coeff = Eigen::MatrixXd::Zero(n, h);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const json& joint = series[static_cast<std::size_t>(j)];
+    const std::string p = Child(jp, static_cast<std::size_t>(j));
+    f.offset(j) = ReadNumber(Member(joint, p, field::kOffset), Child(p, field::kOffset), "rad");
+    for (Eigen::Index k = 0; k < h; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      f.cos_coeff(j, k) =
+          ReadNumber(joint[field::kCos][kk], Child(Child(p, field::kCos), kk), "rad");
+      f.sin_coeff(j, k) =
+          ReadNumber(joint[field::kSin][kk], Child(Child(p, field::kSin), kk), "rad");
+    }
+  }
+  return f;
+}
+
 ResultView ReadDocument(const json& document) {
   const std::string tp = Child("", field::kTrajectory);
   if (!document.is_object() || !document.contains(field::kTrajectory)) {
@@ -184,6 +262,11 @@ ResultView ReadDocument(const json& document) {
   r.indices = ReadIndices(Member(document, "", field::kIndices), Child("", field::kIndices));
   const std::string sp = Child("", field::kSavingsVsRigid);
   r.savings_vs_rigid = NumberOrNull(Member(document, "", field::kSavingsVsRigid), sp, "");
+  r.comparison = ReadComparison(Member(document, "", field::kComparison), joints);
+  r.integration_samples = ReadIntegrationSamples(Member(document, "", field::kIntegration));
+  if (const auto it = document.find(field::kFourier); it != document.end() && !it->is_null()) {
+    r.fourier = ReadFourier(*it, joints);
+  }
   return r;
 }
 

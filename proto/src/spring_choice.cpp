@@ -12,6 +12,7 @@
 #include "springtune/core/indices.hpp"
 #include "springtune/core/stiffness_solver.hpp"
 #include "springtune/proto/result.hpp"
+#include "springtune/proto/result_reader.hpp"
 
 namespace springtune::proto::driver {
 namespace {
@@ -57,37 +58,27 @@ SpringSetting ToSetting(const InstalledSpring& s, bool pea) {
 }
 
 // The springs of the result's comparison entry `label`.
-std::vector<InstalledSpring> NamedSprings(const json& result, const std::string& label, int joints,
+std::vector<InstalledSpring> NamedSprings(const ResultView& result, const std::string& label,
                                           bool pea) {
-  const json* entry = nullptr;
-  if (result.contains("comparison") && result["comparison"].is_array()) {
-    for (const json& e : result["comparison"]) {
-      if (e.is_object() && e.value("label", "") == label) entry = &e;
-    }
+  const ResultSprings* entry = nullptr;
+  for (const ResultSprings& e : result.comparison) {
+    if (e.label == label) entry = &e;
   }
   if (entry == nullptr) {
     Fail("invalid_value", kPath,
          std::string(kPath) + ": the job's result has no \"" + label + "\" springs" +
              (label == "catalogue" ? " (its task gives no stiffness catalogue)" : ""));
   }
-  const json stiffness = entry->value("stiffness", json());
-  const json preload = entry->value("preload", json());
-  if (!stiffness.is_array() || stiffness.size() != static_cast<std::size_t>(joints)) {
-    Fail("mismatch", "/result/comparison",
-         "/result/comparison: the \"" + label + "\" entry has no stiffness per joint");
-  }
   std::vector<InstalledSpring> springs;
-  for (std::size_t j = 0; j < stiffness.size(); ++j) {
+  for (std::size_t j = 0; j < entry->stiffness.size(); ++j) {
     InstalledSpring s;
-    if (stiffness[j].is_number()) {
-      s.stiffness = stiffness[j].get<double>();
+    if (entry->stiffness[j]) {
+      s.stiffness = *entry->stiffness[j];
     } else {
       s.rigid = true;  // a SEA at K -> infinity
     }
     if (pea && !s.rigid) {
-      s.preload = preload.is_array() && j < preload.size() && preload[j].is_number()
-                      ? preload[j].get<double>()
-                      : 0.0;
+      s.preload = j < entry->preload.size() && entry->preload[j] ? *entry->preload[j] : 0.0;
     }
     // A rigid PEA joint is one without a parallel spring: K = 0, no preload.
     if (pea && !s.rigid && s.stiffness == 0.0 && label == "rigid") {
@@ -100,41 +91,13 @@ std::vector<InstalledSpring> NamedSprings(const json& result, const std::string&
 }
 
 // The link trajectory of the job: the task's own, or an optimize task's result `fourier`.
-FourierTrajectory LinkTrajectory(const Task& task, const json& result) {
+FourierTrajectory LinkTrajectory(const Task& task, const ResultView& result) {
   if (task.kind != Task::Kind::kOptimize) return task.trajectory;
-  const std::string path = "/result/fourier";
-  const auto it = result.find("fourier");
-  if (it == result.end() || !it->is_object()) {
-    Fail("missing_field", path, path + ": the result has no trajectory series to re-plan");
+  if (!result.fourier) {
+    Fail("missing_field", "/result/fourier",
+         "/result/fourier: the result has no trajectory series to re-plan");
   }
-  const json& doc = *it;
-  FourierTrajectory f;
-  f.period = ReadNumber(doc.at("period"), Child(path, "period"), "s");
-  const json& joints = doc.at("joints");
-  const auto n = static_cast<Eigen::Index>(joints.size());
-  Eigen::Index harmonics = 0;
-  for (const json& j : joints) {
-    harmonics = std::max(harmonics, static_cast<Eigen::Index>(j.at("cos").size()));
-  }
-  f.offset = Eigen::VectorXd::Zero(n);
-  f.cos_coeff = Eigen::MatrixXd::Zero(n, harmonics);
-  f.sin_coeff = Eigen::MatrixXd::Zero(n, harmonics);
-  for (Eigen::Index j = 0; j < n; ++j) {
-    const json& joint = joints[static_cast<std::size_t>(j)];
-    const std::string jp = Child(Child(path, "joints"), static_cast<std::size_t>(j));
-    f.offset(j) = ReadNumber(joint.at("offset"), Child(jp, "offset"), "rad");
-    const json& cosines = joint.at("cos");
-    const json& sines = joint.at("sin");
-    for (std::size_t k = 0; k < cosines.size(); ++k) {
-      f.cos_coeff(j, static_cast<Eigen::Index>(k)) =
-          ReadNumber(cosines[k], Child(Child(jp, "cos"), k), "rad");
-    }
-    for (std::size_t k = 0; k < sines.size() && k < cosines.size(); ++k) {
-      f.sin_coeff(j, static_cast<Eigen::Index>(k)) =
-          ReadNumber(sines[k], Child(Child(jp, "sin"), k), "rad");
-    }
-  }
-  return f;
+  return *result.fourier;
 }
 
 std::vector<std::vector<double>> Rows(const Eigen::MatrixXd& m) {
@@ -195,10 +158,9 @@ Parsed<SpringChoice> ReadSpringChoice(const json& value) {
 namespace springtune::proto::detail {
 
 using driver::InstalledSpring;
-using nlohmann::json;
 
-void ReplanForSprings(const Task& task, const json& result, const driver::SpringChoice& choice,
-                      driver::Dispatch* d) {
+void ReplanForSprings(const Task& task, const ResultView& result,
+                      const driver::SpringChoice& choice, driver::Dispatch* d) {
   if (choice.set == "optimal") return;
   const int joints = task.robot.dof();
   const bool pea = task.actuation.type == ActuatorType::kPea;
@@ -228,7 +190,7 @@ void ReplanForSprings(const Task& task, const json& result, const driver::Spring
     }
     springs = choice.custom;
   } else {
-    springs = driver::NamedSprings(result, choice.set, joints, pea);
+    springs = driver::NamedSprings(result, choice.set, pea);
   }
 
   std::vector<SpringSetting> settings;
@@ -243,13 +205,8 @@ void ReplanForSprings(const Task& task, const json& result, const driver::Spring
   d->tau = driver::Rows(planned.tau);
 
   // The predictions as the solver makes them: at the result's own integration samples.
-  int integration = 4096;
-  if (const auto it = result.find("integration");
-      it != result.end() && it->is_object() && it->value("samples", 0) > 0) {
-    integration = it->value("samples", 0);
-  }
   const std::vector<JointSignals> signals =
-      ComputeJointSignals(task.robot, task.actuation, trajectory, integration);
+      ComputeJointSignals(task.robot, task.actuation, trajectory, result.integration_samples);
   IndexSet total{0.0, 0.0, 0.0};
   for (std::size_t j = 0; j < signals.size(); ++j) {
     total += JointIndices(signals[j], task.actuation.type, task.actuation.joints[j], settings[j]);

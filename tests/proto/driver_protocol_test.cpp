@@ -945,6 +945,7 @@ INSTANTIATE_TEST_SUITE_P(
          [](Job& j, int&) {
            for (const char* key : {"theta", "q", "tau"}) j.result["trajectory"][key].erase(1);
            j.result["stiffness"].erase(1);
+           for (json& entry : j.result["comparison"]) entry["stiffness"].erase(1);
            j.result["joint_names"].erase(1);
          },
          "mismatch", "/result/joint_names"},

@@ -13,6 +13,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "springtune/proto/solve.hpp"
@@ -64,6 +65,33 @@ void ExpectReadsBack(const json& doc, const std::string& name) {
   }
   EXPECT_EQ(IndicesJson(r.indices), doc["indices"]) << name;
   EXPECT_EQ(NumberOrNull(r.savings_vs_rigid), doc["savings_vs_rigid"]) << name;
+  ASSERT_EQ(r.comparison.size(), doc["comparison"].size()) << name;
+  for (std::size_t i = 0; i < r.comparison.size(); ++i) {
+    const json& entry = doc["comparison"][i];
+    EXPECT_EQ(r.comparison[i].label, entry["label"].get<std::string>()) << name;
+    EXPECT_EQ(PerJoint(r.comparison[i].stiffness), entry["stiffness"]) << name;
+    if (entry.contains("preload")) {
+      EXPECT_EQ(PerJoint(r.comparison[i].preload), entry["preload"]) << name;
+    } else {
+      EXPECT_TRUE(r.comparison[i].preload.empty()) << name;
+    }
+  }
+  EXPECT_EQ(r.integration_samples, doc["integration"]["samples"].get<int>()) << name;
+  ASSERT_EQ(r.fourier.has_value(), doc.contains("fourier")) << name;
+  if (r.fourier) {
+    const json& f = doc["fourier"];
+    EXPECT_EQ(r.fourier->period, f["period"].get<double>()) << name;
+    ASSERT_EQ(r.fourier->dof(), static_cast<int>(f["joints"].size())) << name;
+    for (int j = 0; j < r.fourier->dof(); ++j) {
+      const json& joint = f["joints"][static_cast<std::size_t>(j)];
+      EXPECT_EQ(r.fourier->offset(j), joint["offset"].get<double>()) << name;
+      ASSERT_EQ(r.fourier->harmonics(), static_cast<int>(joint["cos"].size())) << name;
+      for (int k = 0; k < r.fourier->harmonics(); ++k) {
+        EXPECT_EQ(r.fourier->cos_coeff(j, k), joint["cos"][static_cast<std::size_t>(k)]) << name;
+        EXPECT_EQ(r.fourier->sin_coeff(j, k), joint["sin"][static_cast<std::size_t>(k)]) << name;
+      }
+    }
+  }
 }
 
 TEST(ResultReaderTest, ReadsBackWhatTheWriterMakesOfTheExamples) {
@@ -75,6 +103,29 @@ TEST(ResultReaderTest, ReadsBackWhatTheWriterMakesOfTheExamples) {
     ++kinds;
   }
   EXPECT_EQ(kinds, 4);
+}
+
+// An optimize task's `fourier`, each member of it missing or mistyped.
+TEST(ResultReaderTest, AnOptimizeResultsFourierNamesItsMembers) {
+  const json doc = SolvedExample("table3_sea_j2_optimize.json");
+  ASSERT_TRUE(doc.contains("fourier"));
+  const std::vector<std::pair<std::function<void(json&)>, const char*>> cases = {
+      {[](json& f) { f["period"] = -1.0; }, "/fourier/period"},
+      {[](json& f) { f.erase("joints"); }, "/fourier/joints"},
+      {[](json& f) { f["joints"].erase(0); }, "/fourier/joints"},
+      {[](json& f) { f["joints"][1].erase("offset"); }, "/fourier/joints/1/offset"},
+      {[](json& f) { f["joints"][1].erase("sin"); }, "/fourier/joints/1/sin"},
+      {[](json& f) { f["joints"][1]["cos"].erase(0); }, "/fourier/joints/1/cos"},
+      {[](json& f) { f["joints"][0]["sin"][0] = "x"; }, "/fourier/joints/0/sin/0"},
+  };
+  for (const auto& [edit, path] : cases) {
+    json d = doc;
+    edit(d["fourier"]);
+    const ParsedResult read = ReadResult(d);
+    ASSERT_FALSE(read.ok()) << path;
+    EXPECT_EQ(read.error->path, path) << read.error->message;
+    EXPECT_EQ(read.error->message.rfind(path, 0), 0u) << read.error->message;
+  }
 }
 
 TEST(ResultReaderTest, APeaHasItsPreloadsAndASeaNone) {
@@ -175,6 +226,28 @@ std::vector<ResultErrorCase> Cases() {
       {"JTText", set_in("indices", "JT", "many"), "type_error", "/indices/JT"},
       {"NoSavings", erase("savings_vs_rigid"), "missing_field", "/savings_vs_rigid"},
       {"SavingsText", set("savings_vs_rigid", "62 %"), "type_error", "/savings_vs_rigid"},
+      {"NoComparison", erase("comparison"), "missing_field", "/comparison"},
+      {"ComparisonNotArray", set("comparison", json::object()), "type_error", "/comparison"},
+      {"ComparisonNoLabel", [](json& d) { d["comparison"][1].erase("label"); }, "missing_field",
+       "/comparison/1/label"},
+      {"ComparisonLabelNumber", [](json& d) { d["comparison"][1]["label"] = 1; }, "type_error",
+       "/comparison/1/label"},
+      {"ComparisonNoStiffness", [](json& d) { d["comparison"][0].erase("stiffness"); },
+       "missing_field", "/comparison/0/stiffness"},
+      {"ComparisonStiffnessText", [](json& d) { d["comparison"][0]["stiffness"][1] = "x"; },
+       "type_error", "/comparison/0/stiffness/1"},
+      {"ComparisonPreloadCount", [](json& d) { d["comparison"][0]["preload"] = {0.1}; }, "mismatch",
+       "/comparison/0/preload"},
+      {"NoIntegration", erase("integration"), "missing_field", "/integration"},
+      {"NoIntegrationSamples", erase_in("integration", "samples"), "missing_field",
+       "/integration/samples"},
+      {"IntegrationSamplesHalf", set_in("integration", "samples", 2.5), "type_error",
+       "/integration/samples"},
+      {"IntegrationSamplesZero", set_in("integration", "samples", 0), "invalid_value",
+       "/integration/samples"},
+      {"FourierNotObject", set("fourier", 3), "type_error", "/fourier"},
+      {"FourierNoPeriod", set("fourier", json::object({{"joints", json::array()}})),
+       "missing_field", "/fourier/period"},
       // A renamed member is a missing one, wherever the reader looks.
       {"StiffnessRenamed",
        [](json& d) {

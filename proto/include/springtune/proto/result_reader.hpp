@@ -3,8 +3,9 @@
 // writes it. The members it holds are typed, checked for type and shape (per-joint arrays have
 // one entry per joint of joint_names, sample rows agree in length), and an Error names the
 // member to blame by its JSON pointer within the result ("/trajectory/theta/1"), as the task
-// parser does within the task. Members it does not hold (comparison, sweeps, per_joint, ...)
-// are not checked: they are only shown, never computed with. Never throws.
+// parser does within the task. Members it does not hold
+// (per_joint, stiffness_sweep, solver, ...) are not checked: they are only shown, never
+// computed with. Never throws.
 #pragma once
 
 #include <cstddef>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "springtune/core/model.hpp"
+#include "springtune/core/trajectory.hpp"
 #include "springtune/proto/error.hpp"
 
 namespace springtune::proto {
@@ -33,6 +35,13 @@ struct ResultTrajectory {
   std::size_t samples() const { return q.empty() ? 0 : q.front().size(); }
 };
 
+// A `comparison` entry's springs ("optimal", "rigid", "stiffness_min", ..., "sinusoid").
+struct ResultSprings {
+  std::string label;
+  std::vector<std::optional<double>> stiffness;  // per joint, N·m/rad; nullopt where null
+  std::vector<std::optional<double>> preload;    // per joint, rad; empty where absent (a SEA)
+};
+
 struct ResultView {
   springtune::ActuatorType actuator = springtune::ActuatorType::kSea;  // kSea or kPea
   std::vector<std::string> joint_names;  // one per joint: the count of every per-joint array
@@ -44,6 +53,10 @@ struct ResultView {
   std::vector<std::optional<double>> preload;
   ResultIndices indices;
   std::optional<double> savings_vs_rigid;  // null: not applicable
+  std::vector<ResultSprings> comparison;
+  int integration_samples = 0;  // the grid the indices were integrated on, >= 1
+  // An optimize task's trajectory (`fourier`); nullopt for other tasks, whose result has none.
+  std::optional<springtune::FourierTrajectory> fourier;
 
   int joints() const { return static_cast<int>(joint_names.size()); }
 };
