@@ -42,7 +42,9 @@ add_library(springtune_proto
   src/json_reader.cpp
   src/json_text.cpp
   src/task.cpp
-  src/driver_protocol.cpp
+  src/driver_message_readers.cpp
+  src/driver_message_writers.cpp
+  src/job_dispatch.cpp
   src/model_check.cpp
   src/plausibility.cpp
   src/spring_choice.cpp

@@ -84,12 +84,14 @@ springtune_add_fuzzer(fuzz_task_parser
   CORPUS ${PROJECT_SOURCE_DIR}/examples)
 springtune_add_fuzzer(fuzz_driver_protocol
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/driver_protocol_fuzzer.cpp ${_proto}/error.cpp
-          ${_proto}/json_reader.cpp ${_proto}/json_text.cpp ${_proto}/driver_protocol.cpp
+          ${_proto}/json_reader.cpp ${_proto}/json_text.cpp ${_proto}/driver_message_readers.cpp
+          ${_proto}/driver_message_writers.cpp ${_proto}/job_dispatch.cpp
   CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/driver)
 springtune_add_fuzzer(fuzz_result_reader
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/result_reader_fuzzer.cpp ${_proto}/error.cpp
-          ${_proto}/json_reader.cpp ${_proto}/json_text.cpp ${_proto}/driver_protocol.cpp
-          ${_proto}/spring_choice.cpp
+          ${_proto}/json_reader.cpp ${_proto}/json_text.cpp ${_proto}/driver_message_readers.cpp
+          ${_proto}/driver_message_writers.cpp ${_proto}/job_dispatch.cpp
+          ${_proto}/result_reader.cpp ${_proto}/spring_choice.cpp
   CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/result)
 set(_server ${PROJECT_SOURCE_DIR}/server/src)
 springtune_add_fuzzer(fuzz_http_request
@@ -102,6 +104,7 @@ springtune_add_fuzzer(fuzz_driver_session
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/driver_session_fuzzer.cpp ${_server}/driver_hub.cpp
           ${_server}/driver_connection_state.cpp
           ${_proto}/error.cpp ${_proto}/json_reader.cpp ${_proto}/json_text.cpp
-          ${_proto}/driver_protocol.cpp
+          ${_proto}/driver_message_readers.cpp ${_proto}/driver_message_writers.cpp
+          ${_proto}/job_dispatch.cpp
   LIBS springtune_server_store
   CORPUS ${CMAKE_CURRENT_SOURCE_DIR}/corpus/session)

@@ -1,8 +1,8 @@
-// The arm-driver protocol (driver_protocol.hpp): one reader per message, each checking its
-// members in the order of proto/DRIVERS.md and failing at the first problem with the member's
-// JSON pointer; the writers that invert them; and the dispatch of a job built from its task and
-// result documents. The readers are what stands between a socket and the daemon (or an arm), so
-// nothing escapes them: the entry points catch everything.
+// The arm-driver protocol's readers (driver_protocol.hpp): one reader per message, each checking
+// its members in the order of proto/DRIVERS.md and failing at the first problem with the
+// member's JSON pointer. The readers are what stands between a socket and the daemon (or an
+// arm), so nothing escapes them: the entry points catch everything. The writers that invert
+// them are driver_message_writers.cpp; the dispatch of a job, job_dispatch.cpp.
 #include "springtune/proto/driver_protocol.hpp"
 
 #include <algorithm>
@@ -10,8 +10,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <exception>
-#include <new>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -19,14 +17,10 @@
 #include <variant>
 #include <vector>
 
+#include "driver_message_errors.hpp"
 #include "json_reader.hpp"
 #include "json_text.hpp"
-#include "spring_choice.hpp"
-#include "springtune/core/kinematics.hpp"
 #include "springtune/core/model.hpp"
-#include "springtune/proto/model_check.hpp"
-#include "springtune/proto/result_reader.hpp"
-#include "springtune/proto/task.hpp"
 #include "urdf_robot.hpp"
 
 namespace springtune::proto::driver {
@@ -46,17 +40,6 @@ using detail::ReadChoice;
 using detail::ReadNumber;
 using detail::ReadString;
 using nlohmann::json;
-
-std::string Plural(std::size_t n, const char* one, const char* many) {
-  return std::to_string(n) + " " + (n == 1 ? one : many);
-}
-
-[[noreturn]] void FailTooLarge(const std::string& path, std::size_t limit, const char* what,
-                               std::size_t got) {
-  Fail("too_large", path,
-       path + ": expected at most " + std::to_string(limit) + " " + what + ", got " +
-           std::to_string(got));
-}
 
 // ---- values --------------------------------------------------------------------------------
 
@@ -668,310 +651,6 @@ int ReadType(const json& document, std::initializer_list<const char*> types) {
   return ReadChoice(*it, "/type", types);
 }
 
-template <typename Message, typename Read>
-Parsed<Message> Guard(Read&& read) {
-  Parsed<Message> parsed;
-  try {
-    parsed.message = read();
-  } catch (const Failure& failure) {
-    parsed.error = failure.error;
-  } catch (const std::bad_alloc&) {
-    parsed.error = Error{"too_large", "the message does not fit in memory", ""};
-  } catch (const std::exception& e) {
-    parsed.error =
-        Error{"invalid_value", std::string("the message could not be read: ") + e.what(), ""};
-  } catch (...) {
-    parsed.error = Error{"invalid_value", "the message could not be read", ""};
-  }
-  return parsed;
-}
-
-// ---- writers -------------------------------------------------------------------------------
-
-json SpringJson(const InstalledSpring& s) {
-  json out = json::object();
-  if (s.rigid) out["rigid"] = true;
-  if (!s.rigid || s.stiffness != 0.0) out["stiffness"] = s.stiffness;
-  if (s.preload) out["preload"] = *s.preload;
-  return out;
-}
-
-json SpringsJson(const std::vector<InstalledSpring>& springs) {
-  json out = json::array();
-  for (const InstalledSpring& s : springs) out.push_back(SpringJson(s));
-  return out;
-}
-
-json LimitsJson(const JointLimits& l) {
-  json out = json::object();
-  if (l.torque) out["torque"] = *l.torque;
-  if (l.speed) out["speed"] = *l.speed;
-  if (l.position_min) out["position_min"] = *l.position_min;
-  if (l.position_max) out["position_max"] = *l.position_max;
-  return out;
-}
-
-json ToJson(const Hello& m) {
-  json out = {{"type", "hello"},
-              {"protocol", m.protocol},
-              {"name", m.name},
-              {"joints", m.joints},
-              {"actuator", m.actuator},
-              {"springs", SpringsJson(m.springs)},
-              {"spring_tolerance", m.spring_tolerance}};
-  if (!m.limits.empty()) {
-    json limits = json::array();
-    for (const JointLimits& l : m.limits) limits.push_back(LimitsJson(l));
-    out["limits"] = std::move(limits);
-  }
-  if (m.adjustable_springs) out["adjustable_springs"] = true;
-  if (!m.software.empty()) out["software"] = m.software;
-  if (!m.model.is_null()) {
-    out["model"] = m.model;
-    out["model_tolerance"] = m.model_tolerance;
-  }
-  return out;
-}
-
-json ToJson(const Heartbeat& m) {
-  json out = {{"type", "heartbeat"}, {"state", m.state}};
-  if (!m.execution.empty()) out["execution"] = m.execution;
-  return out;
-}
-
-json ToJson(const Accepted& m) {
-  return {{"type", "accepted"},
-          {"execution", m.execution},
-          {"stiffness_mismatch", m.stiffness_mismatch}};
-}
-
-json ToJson(const Refused& m) {
-  return {{"type", "refused"}, {"execution", m.execution}, {"code", m.code}, {"reason", m.reason}};
-}
-
-json ToJson(const Telemetry& m) {
-  json out = {{"type", "telemetry"}, {"execution", m.execution}, {"t", m.t}, {"q", m.q},
-              {"theta", m.theta},    {"current", m.current}};
-  if (!m.q_d.empty()) out["q_d"] = m.q_d;
-  if (!m.theta_d.empty()) out["theta_d"] = m.theta_d;
-  if (!m.tau_d.empty()) out["tau_d"] = m.tau_d;
-  if (!m.tau.empty()) out["tau"] = m.tau;
-  return out;
-}
-
-json ToJson(const Report& m) {
-  json out = {{"type", "report"},   {"execution", m.execution},
-              {"cycles", m.cycles}, {"measured", m.measured},
-              {"i_rms", m.i_rms},   {"tracking_error", m.tracking_error}};
-  if (!m.waypoint_distance.empty()) out["waypoint_distance"] = m.waypoint_distance;
-  return out;
-}
-
-json ToJson(const Failed& m) {
-  return {{"type", "failed"}, {"execution", m.execution}, {"reason", m.reason}};
-}
-
-json ToJson(const Welcome& m) {
-  return {{"type", "welcome"}, {"protocol", m.protocol}, {"heartbeat_s", m.heartbeat_s}};
-}
-
-json ToJson(const Rejected& m) {
-  return {{"type", "rejected"}, {"code", m.code}, {"reason", m.reason}};
-}
-
-json ToJson(const Dispatch& m) {
-  json out = {{"type", "dispatch"},
-              {"execution", m.execution},
-              {"job", m.job},
-              {"cycles", m.cycles},
-              {"period", m.period},
-              {"rate_hz", m.rate_hz},
-              {"actuator", m.actuator},
-              {"theta", m.theta},
-              {"q", m.q},
-              {"tau", m.tau},
-              {"springs", SpringsJson(m.springs)},
-              {"predicted", m.predicted},
-              {"robot", m.robot},
-              {"motors", m.motors},
-              {"motor_inertia", m.motor_inertia},
-              {"spring_set", m.spring_set}};
-  if (!m.waypoints.empty()) {
-    json waypoints = json::array();
-    for (const Waypoint& w : m.waypoints) {
-      json point = w.spatial ? json{w.x, w.y, w.z} : json{w.x, w.y};
-      waypoints.push_back({{"time", w.time}, {"point", std::move(point)}});
-    }
-    out["waypoints"] = std::move(waypoints);
-  }
-  return out;
-}
-
-json ToJson(const Abort& m) {
-  return {{"type", "abort"}, {"execution", m.execution}, {"reason", m.reason}};
-}
-
-// Ill-formed UTF-8 in a hand-built string is replaced rather than thrown about.
-std::string Dump(const json& document) {
-  return document.dump(-1, ' ', false, json::error_handler_t::replace);
-}
-
-const char* Name(const Hello& /*m*/) { return "hello"; }
-const char* Name(const Heartbeat& /*m*/) { return "heartbeat"; }
-const char* Name(const Accepted& /*m*/) { return "accepted"; }
-const char* Name(const Refused& /*m*/) { return "refused"; }
-const char* Name(const Telemetry& /*m*/) { return "telemetry"; }
-const char* Name(const Report& /*m*/) { return "report"; }
-const char* Name(const Failed& /*m*/) { return "failed"; }
-const char* Name(const Welcome& /*m*/) { return "welcome"; }
-const char* Name(const Rejected& /*m*/) { return "rejected"; }
-const char* Name(const Dispatch& /*m*/) { return "dispatch"; }
-const char* Name(const Abort& /*m*/) { return "abort"; }
-
-// ---- the dispatch of a job -----------------------------------------------------------------
-
-// The task's robot block as the task has it. Forwarded verbatim rather than rebuilt from the
-// parsed RobotModel: a URDF robot is its URDF text (and its base and tip links), which the
-// driver reads with the same parser, and the model check compares it member by member with the
-// arm's own (model_check.hpp). The task parser has read and checked the block already; this is
-// the dispatch's one look into the task document.
-const json& RobotBlock(const json& task) { return task.at("robot"); }
-
-// A motor of the parsed task, as the task's `motor` block.
-json MotorJson(const MotorModel& m) {
-  return {{"resistance", m.resistance},
-          {"torque_constant", m.torque_constant},
-          {"gear_ratio", m.gear_ratio},
-          {"recovery", m.recovery}};
-}
-
-// The task's waypoints as points of the tip: a `point` as it is, a `q` through the forward
-// kinematics of the task's robot.
-std::vector<Waypoint> TaskWaypoints(const Task& task) {
-  std::vector<Waypoint> waypoints;
-  if (task.kind != Task::Kind::kOptimize) return waypoints;
-  for (const springtune::Waypoint& tw : task.optimize_task.waypoints) {
-    const Eigen::Vector3d p = tw.point ? *tw.point : TipPosition(task.robot, *tw.q);
-    Waypoint w;
-    w.time = tw.time;
-    w.x = p.x();
-    w.y = p.y();
-    w.z = p.z();
-    w.spatial = !task.robot.is_planar();
-    waypoints.push_back(w);
-  }
-  return waypoints;
-}
-
-// An error of a document read inside another one, its path and message moved under `prefix`
-// ("/task/robot/links: ..." for the task parser's "/robot/links: ...").
-[[noreturn]] void FailWithin(const std::string& prefix, Error e) {
-  const std::string message = !e.path.empty() && e.message.compare(0, e.path.size(), e.path) == 0
-                                  ? e.message.substr(e.path.size())
-                                  : ": " + e.message;
-  e.path = prefix + e.path;
-  e.message = e.path + message;
-  throw Failure{std::move(e)};
-}
-
-Dispatch BuildDispatch(const json& task, const json& result, const std::string& execution,
-                       const std::string& job, int cycles, const SpringChoice& choice) {
-  Expect(cycles >= 1 && cycles <= kMaxCycles, "/cycles",
-         "a number of cycles in [1, " + std::to_string(kMaxCycles) + "]", std::to_string(cycles));
-  Dispatch d;
-  d.execution = execution;
-  d.job = job;
-  d.cycles = cycles;
-
-  // The task, read by the task parser (the one reading of the document): the robot, the
-  // actuators, the waypoints.
-  const ParsedTask parsed = ParseTaskJson(task);
-  if (!parsed.ok()) {
-    FailWithin("/task", *parsed.error);
-  }
-  const Task& t = *parsed.task;
-  const int joints = t.robot.dof();
-  const std::string links_path = t.robot.is_planar() ? "/task/robot/links" : "/task/robot/urdf";
-  if (joints > kMaxJoints) {
-    FailTooLarge(links_path, kMaxJoints, "joints (the most a driver may have)",
-                 static_cast<std::size_t>(joints));
-  }
-  d.robot = RobotBlock(task);
-  const bool pea = t.actuation.type == ActuatorType::kPea;
-  d.actuator = pea ? "pea" : "sea";
-  d.motors = json::array();
-  for (const JointActuator& a : t.actuation.joints) {
-    d.motor_inertia.push_back(a.motor_inertia);
-    d.motors.push_back(a.motor ? MotorJson(*a.motor) : json(nullptr));
-  }
-  d.waypoints = TaskWaypoints(t);
-
-  // The result, read by the result reader: the reference, the springs, the predictions.
-  const ParsedResult read = ReadResult(result);
-  if (!read.ok()) {
-    FailWithin("/result", *read.error);
-  }
-  const ResultView& r = *read.result;
-  if (r.actuator != t.actuation.type) {
-    Fail("mismatch", "/result/actuator",
-         "/result/actuator: expected \"" + d.actuator + "\" (as /task/actuator/type), got \"" +
-             springtune::ToString(r.actuator) + "\"");
-  }
-  if (r.joints() != joints) {
-    Fail("mismatch", "/result/joint_names",
-         "/result/joint_names: expected " + Plural(joints, "joint", "joints") + " (as " +
-             links_path + "), got " + std::to_string(r.joints()));
-  }
-  const std::string tp = "/result/trajectory";
-  const std::size_t samples = r.trajectory.samples();
-  if (samples < static_cast<std::size_t>(kMinReferenceSamples)) {
-    Fail("invalid_value", tp + "/theta/0",
-         tp + "/theta/0: expected at least " + std::to_string(kMinReferenceSamples) +
-             " samples of one period to dispatch (the task's output.samples), got " +
-             Plural(samples, "sample", "samples"));
-  }
-  d.period = r.trajectory.period;
-  d.theta = r.trajectory.theta;
-  d.q = r.trajectory.q;
-  d.tau = r.trajectory.tau;
-  d.rate_hz = static_cast<double>(samples) / d.period;
-  if (pea && r.preload.empty()) {
-    Fail("missing_field", "/result/preload",
-         "/result/preload: expected one preload per joint of a PEA, got null");
-  }
-  for (int j = 0; j < joints; ++j) {
-    InstalledSpring s;
-    const std::optional<double>& k = r.stiffness[j];
-    if (!k) {
-      s.rigid = true;  // a SEA's optimum at K -> infinity
-    } else {
-      s.stiffness = *k;
-      if (pea) s.preload = r.preload[j];
-    }
-    d.springs.push_back(s);
-  }
-  d.predicted = IndicesJson(r.indices);
-  detail::ReplanForSprings(t, r, choice, &d);
-
-  // The last line: the dispatch must pass the check the driver makes of it. The execution may
-  // be left for the caller to fill in (it is created once the job is known to be dispatchable);
-  // a placeholder of the longest id stands in for it meanwhile.
-  Dispatch checked = d;
-  if (checked.execution.empty()) checked.execution = std::string(kMaxIdLength, '0');
-  const std::string text = Serialize(DaemonMessage{std::move(checked)});
-  if (text.size() > kMaxFrameBytes) {
-    Fail("too_large", tp,
-         tp + ": the dispatch would take " + std::to_string(text.size()) +
-             " bytes, more than a frame's " + std::to_string(kMaxFrameBytes) +
-             " (fewer output.samples)");
-  }
-  const Parsed<DaemonMessage> check = ParseDaemonMessage(text);
-  if (!check.ok()) {
-    FailWithin("/dispatch", *check.error);
-  }
-  return d;
-}
-
 }  // namespace
 
 Parsed<DriverMessage> ParseDriverMessage(const std::string& text) {
@@ -1011,34 +690,6 @@ Parsed<DaemonMessage> ParseDaemonMessage(const std::string& text) {
         return ReadAbort(document);
     }
   });
-}
-
-std::string Serialize(const DriverMessage& message) {
-  return Dump(std::visit([](const auto& m) { return ToJson(m); }, message));
-}
-
-std::string Serialize(const DaemonMessage& message) {
-  return Dump(std::visit([](const auto& m) { return ToJson(m); }, message));
-}
-
-const char* TypeOf(const DriverMessage& message) {
-  return std::visit([](const auto& m) { return Name(m); }, message);
-}
-
-const char* TypeOf(const DaemonMessage& message) {
-  return std::visit([](const auto& m) { return Name(m); }, message);
-}
-
-Parsed<Dispatch> DispatchFromJob(const nlohmann::json& task, const nlohmann::json& result,
-                                 const std::string& execution, const std::string& job, int cycles) {
-  return DispatchFromJob(task, result, execution, job, cycles, SpringChoice{});
-}
-
-Parsed<Dispatch> DispatchFromJob(const nlohmann::json& task, const nlohmann::json& result,
-                                 const std::string& execution, const std::string& job, int cycles,
-                                 const SpringChoice& springs) {
-  return Guard<Dispatch>(
-      [&] { return BuildDispatch(task, result, execution, job, cycles, springs); });
 }
 
 }  // namespace springtune::proto::driver
