@@ -11,11 +11,13 @@
 
 #include "json_reader.hpp"
 #include "plausibility.hpp"
+#include "result_fields.hpp"
 
 namespace springtune::proto {
 namespace {
 
 using nlohmann::json;
+namespace field = detail::result_field;
 
 json Row(const Eigen::MatrixXd& m, Eigen::Index row) {
   json out = json::array();
@@ -75,9 +77,9 @@ json Sweep(const StiffnessSweep& sweep, bool pea) {
 
 json Entry(const ComparisonEntry& entry, const std::string& label, bool pea) {
   json e;
-  e["label"] = label;
-  e["stiffness"] = Stiffnesses(entry.springs);
-  if (pea) e["preload"] = Preloads(entry.springs);
+  e[field::kLabel] = label;
+  e[field::kStiffness] = Stiffnesses(entry.springs);
+  if (pea) e[field::kPreload] = Preloads(entry.springs);
   e["indices"] = IndicesDocument(entry.total);
   e["per_joint"] = PerJoint(entry.per_joint);
   return e;
@@ -134,7 +136,7 @@ void AddOptimizeOutcome(const Task& task, const StiffnessSolution& solution,
   const bool sinusoid = result.has_sinusoid && optimize.sinusoid != nullptr;
   if (sinusoid) {
     const ComparisonEntry entry = OptimalEntry(*optimize.sinusoid);
-    (*doc)["comparison"].push_back(Entry(entry, "sinusoid", pea));
+    (*doc)[field::kComparison].push_back(Entry(entry, "sinusoid", pea));
     const double j_optimal = solution.indices.Get(task.index);
     const double j_sinusoid = entry.total.Get(task.index);
     (*doc)["savings_vs_sinusoid"] =
@@ -178,7 +180,7 @@ void AddOptimizeOutcome(const Task& task, const StiffnessSolution& solution,
       {"history", std::move(history)},
       {"message", detail::SanitizeUtf8(summary.message)},
       {"notes", std::move(notes)}};
-  (*doc)["fourier"] = FourierDocument(result.trajectory);
+  (*doc)[field::kFourier] = FourierDocument(result.trajectory);
 }
 
 // The waypoint a core message is about: the number after the first "waypoint " in it, which
@@ -206,9 +208,9 @@ std::optional<std::size_t> NamedWaypoint(const std::string& message) {
 json NumberOrNull(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
 
 json IndicesDocument(const IndexSet& indices) {
-  return {{"J1", NumberOrNull(indices.J1)},
-          {"J2", NumberOrNull(indices.J2)},
-          {"JT", NumberOrNull(indices.JT)}};
+  return {{field::kJ1, NumberOrNull(indices.J1)},
+          {field::kJ2, NumberOrNull(indices.J2)},
+          {field::kJT, NumberOrNull(indices.JT)}};
 }
 
 json ResultDocument(const Task& task, const StiffnessSolution& solution,
@@ -223,8 +225,8 @@ json ResultDocument(const Task& task, const StiffnessSolution& solution,
   json doc;
   if (!task.name.empty()) doc["name"] = detail::SanitizeUtf8(task.name);
   doc["index"] = ToString(task.index);
-  doc["actuator"] = ToString(task.actuation.type);
-  doc["joint_names"] = task.robot.joint_names();
+  doc[field::kActuator] = ToString(task.actuation.type);
+  doc[field::kJointNames] = task.robot.joint_names();
   json warnings = task.warnings;
   for (const std::string& w : detail::SolutionWarnings(task, solution, samples)) {
     warnings.push_back(w);
@@ -235,35 +237,35 @@ json ResultDocument(const Task& task, const StiffnessSolution& solution,
                        " samples: the figures may not have converged (integration.converged)");
   }
   doc["warnings"] = std::move(warnings);
-  doc["stiffness"] = Stiffnesses(solution.springs);
-  doc["preload"] = pea ? Preloads(solution.springs) : json(nullptr);
-  doc["indices"] = IndicesDocument(solution.indices);
+  doc[field::kStiffness] = Stiffnesses(solution.springs);
+  doc[field::kPreload] = pea ? Preloads(solution.springs) : json(nullptr);
+  doc[field::kIndices] = IndicesDocument(solution.indices);
   doc["per_joint"] = PerJoint(solution.per_joint);
-  doc["savings_vs_rigid"] = NumberOrNull(solution.savings_vs_rigid);
+  doc[field::kSavingsVsRigid] = NumberOrNull(solution.savings_vs_rigid);
 
   json comparison = json::array();
   for (const ComparisonEntry& entry : solution.comparison) {
     comparison.push_back(Entry(entry, entry.label, pea));
   }
-  doc["comparison"] = std::move(comparison);
+  doc[field::kComparison] = std::move(comparison);
 
   json sweeps = json::array();
   for (const StiffnessSweep& sweep : solution.sweeps) sweeps.push_back(Sweep(sweep, pea));
   doc["stiffness_sweep"] = std::move(sweeps);
 
-  doc["integration"] = {{"samples", solution.integration_samples},
-                        {"relative_change", NumberOrNull(solution.relative_change)},
-                        {"converged", solution.converged},
-                        {"timed_out", solution.timed_out}};
+  doc[field::kIntegration] = {{field::kSamples, solution.integration_samples},
+                              {"relative_change", NumberOrNull(solution.relative_change)},
+                              {"converged", solution.converged},
+                              {"timed_out", solution.timed_out}};
 
-  doc["trajectory"] = {{"period", NumberOrNull(samples.period)},
-                       {"t", Vector(samples.t)},
-                       {"q", JointMajor(samples.q)},
-                       {"qd", JointMajor(samples.dq)},
-                       {"qdd", JointMajor(samples.ddq)},
-                       {"theta", JointMajor(samples.theta)},
-                       {"tau", JointMajor(samples.tau)},
-                       {"omega", JointMajor(samples.omega)}};
+  doc[field::kTrajectory] = {{field::kPeriod, NumberOrNull(samples.period)},
+                             {"t", Vector(samples.t)},
+                             {field::kQ, JointMajor(samples.q)},
+                             {"qd", JointMajor(samples.dq)},
+                             {"qdd", JointMajor(samples.ddq)},
+                             {field::kTheta, JointMajor(samples.theta)},
+                             {field::kTau, JointMajor(samples.tau)},
+                             {"omega", JointMajor(samples.omega)}};
 
   if (optimize.result != nullptr) {
     AddOptimizeOutcome(task, solution, optimize, solve_time_ms, &doc);
@@ -297,11 +299,11 @@ json FourierDocument(const FourierTrajectory& trajectory) {
       cosines.push_back(NumberOrNull(trajectory.cos_coeff(j, k)));
       sines.push_back(NumberOrNull(trajectory.sin_coeff(j, k)));
     }
-    joints.push_back({{"offset", NumberOrNull(trajectory.offset(j))},
-                      {"cos", std::move(cosines)},
-                      {"sin", std::move(sines)}});
+    joints.push_back({{field::kOffset, NumberOrNull(trajectory.offset(j))},
+                      {field::kCos, std::move(cosines)},
+                      {field::kSin, std::move(sines)}});
   }
-  return {{"period", NumberOrNull(trajectory.period)}, {"joints", std::move(joints)}};
+  return {{field::kPeriod, NumberOrNull(trajectory.period)}, {field::kJoints, std::move(joints)}};
 }
 
 }  // namespace springtune::proto
