@@ -19,6 +19,7 @@ add_compile_options(-Wall -Wextra)
 if(SPRINGTUNE_WERROR)
   add_compile_options(-Werror)
 endif()
+include(cmake/sanitize.cmake)
 
 include(GNUInstallDirs)
 

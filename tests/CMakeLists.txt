@@ -2,15 +2,26 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# springtune_add_test(NAME SOURCES... LIBS ...)
+# The unit tests (label `unit`): in-process suites of core, proto, server and drivers that start
+# no daemon, browser, container or program of ours (server_store_test's PostgreSQL cases start a
+# cluster: the sanitizer run leaves them out by name). `springtune_unit_tests` builds just them,
+# for the sanitizer run (CMakePresets.json, preset `asan`).
+add_custom_target(springtune_unit_tests)
+
+# springtune_add_test(NAME [UNIT] SOURCES... LIBS ...)
 function(springtune_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "UNIT" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     SPRINGTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SPRINGTUNE_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  set(properties TIMEOUT 600)
+  if(ARG_UNIT)
+    list(APPEND properties LABELS unit)
+    add_dependencies(springtune_unit_tests ${name})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()
 
 add_subdirectory(core)

@@ -1,14 +1,14 @@
 # drivers: the simulated arm against the predictions of the solver (the examples solved
 # in-process), the step halving, the paper's Table IV ordering, the imperfections, the
 # options' checks, and the plant against the core's inverse dynamics.
-springtune_add_test(drivers_sim_arm_test
+springtune_add_test(drivers_sim_arm_test UNIT
   SOURCES arm_plant_test.cpp sim_arm_prediction_test.cpp sim_arm_table4_test.cpp
           sim_arm_imperfections_test.cpp sim_arm_options_test.cpp
   LIBS springtune::sim_arm)
 
 # drivers/sdk: the driver SDK against a fake daemon over loopback (sdk_fake_daemon.hpp, a Beast
 # WebSocket server on 127.0.0.1:0), and its checks, options, back-off and batching without one.
-springtune_add_test(drivers_sdk_test
+springtune_add_test(drivers_sdk_test UNIT
   SOURCES sdk_client_test.cpp sdk_fake_daemon.cpp sdk_dispatch_check_test.cpp
           sdk_options_test.cpp
   LIBS springtune::driver_sdk Boost::headers Threads::Threads)

@@ -1,13 +1,13 @@
-springtune_add_test(server_store_test SOURCES job_store_test.cpp LIBS springtune::server_store)
+springtune_add_test(server_store_test UNIT SOURCES job_store_test.cpp LIBS springtune::server_store)
 springtune_add_test(server_worker_test SOURCES worker_test.cpp
   LIBS springtune::proto springtune_worker_protocol)
 target_include_directories(server_worker_test PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
 target_compile_definitions(server_worker_test PRIVATE
   SPRINGTUNE_WORKER="$<TARGET_FILE:springtune-worker>")
 add_dependencies(server_worker_test springtune-worker)
-springtune_add_test(server_router_test SOURCES router_test.cpp LIBS springtune::server_router)
+springtune_add_test(server_router_test UNIT SOURCES router_test.cpp LIBS springtune::server_router)
 # The encoded job documents (issue 17): cache, ETag, gzip (decoded with zlib), HEAD.
-springtune_add_test(server_router_cache_test SOURCES router_cache_test.cpp
+springtune_add_test(server_router_cache_test UNIT SOURCES router_cache_test.cpp
   LIBS springtune::server_router ZLIB::ZLIB)
 
 # The real daemon over loopback, through the client library (daemon_process.hpp starts it).
@@ -29,9 +29,9 @@ springtune_add_test(server_daemon_cli_test SOURCES daemon_cli_test.cpp LIBS nloh
 target_compile_definitions(server_daemon_cli_test PRIVATE
   SPRINGTUNED="$<TARGET_FILE:springtuned>" SPRINGTUNE_CLI="$<TARGET_FILE:springtune>")
 add_dependencies(server_daemon_cli_test springtuned springtune-worker springtune)
-springtune_add_test(server_driver_hub_test SOURCES driver_hub_test.cpp LIBS springtune::server)
+springtune_add_test(server_driver_hub_test UNIT SOURCES driver_hub_test.cpp LIBS springtune::server)
 # What the dashboard asks of the router and the event fan-out (issue 6), without sockets.
-springtune_add_test(server_router_dashboard_test SOURCES router_dashboard_test.cpp
+springtune_add_test(server_router_dashboard_test UNIT SOURCES router_dashboard_test.cpp
   LIBS springtune::server)
 
 # The shared PostgreSQL store (issue 7) on a throwaway server (postgres_cluster.hpp, libpq):
