@@ -49,15 +49,16 @@ TEST(TaskRobustnessTest, EveryPrefixOfTheExample) {
 TEST(TaskRobustnessTest, RandomByteEdits) {
   const std::string base = SamplesTask(8).dump();
   std::mt19937 rng(12345);
-  std::uniform_int_distribution<std::size_t> position(0, base.size() - 1);
   std::uniform_int_distribution<int> byte(0, 255);
   const std::string tokens[] = {"1e999", "-", "[", "{", "]", "}", "\"", ",", "null", "0", "-1"};
   std::uniform_int_distribution<std::size_t> token(0, std::size(tokens) - 1);
   for (int i = 0; i < 3000; ++i) {
     std::string text = base;
     const int edits = 1 + i % 3;
-    for (int e = 0; e < edits; ++e) {
-      const std::size_t at = position(rng);
+    for (int e = 0; e < edits && !text.empty(); ++e) {
+      // A position in the text as it is now (an edit before this one may have made it shorter
+      // or longer), never one drawn for another text: that wrote past the string's end.
+      const std::size_t at = std::uniform_int_distribution<std::size_t>(0, text.size() - 1)(rng);
       switch (rng() % 3) {
         case 0:
           text[at] = static_cast<char>(byte(rng));
@@ -69,8 +70,6 @@ TEST(TaskRobustnessTest, RandomByteEdits) {
           text.insert(at, tokens[token(rng)]);
           break;
       }
-      if (text.empty()) break;
-      position = std::uniform_int_distribution<std::size_t>(0, text.size() - 1);
     }
     ExpectAnswer(text);
   }
