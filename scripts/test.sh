@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Set up (scripts/setup.sh test), build warning-free, run every test through ctest (the browser
-# tests of the dashboard included, on the machine's node and on Debian 12's Node.js 18), then
-# check the C++ format, that every dashboard module parses, and run clang-tidy over the sources.
+# tests of the dashboard included, on the machine's node and on Debian 12's Node.js 18), run the
+# unit tests again under ASan and UBSan (preset asan), then check the C++ format, that every
+# dashboard module parses, and run clang-tidy over the sources.
 # Each step prints how long it took.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -10,6 +11,18 @@ start=$SECONDS
 echo "test: ctest ..."
 (cd build && ctest --output-on-failure -j "$(nproc)")
 echo "test: ctest: $((SECONDS - start)) s"
+# The unit tests again, built with AddressSanitizer and UndefinedBehaviorSanitizer in build-asan/
+# (CMakePresets.json, preset asan): only those tests and what they link are built.
+start=$SECONDS
+echo "asan: the unit tests under ASan and UBSan ..."
+cmake --preset asan > build/asan-configure.log 2>&1 || { cat build/asan-configure.log; exit 1; }
+cmake --build --preset asan -j "$(nproc)" > build/asan-build.log 2>&1 || {
+  grep -E -A5 "error|Error" build/asan-build.log | head -60
+  echo "asan: the build failed (build/asan-build.log)"
+  exit 1
+}
+ctest --preset asan -j "$(nproc)"
+echo "asan: $((SECONDS - start)) s"
 start=$SECONDS
 echo "clang-format: every C++ source follows .clang-format"
 git ls-files '*.cpp' '*.hpp' | xargs clang-format --dry-run --Werror
