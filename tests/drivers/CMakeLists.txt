@@ -1,7 +1,7 @@
 # drivers: the simulated arm against the predictions of the solver (the examples solved
 # in-process), the step halving, the paper's Table IV ordering, the imperfections, the
 # options' checks, and the plant against the core's inverse dynamics.
-springtune_add_test(drivers_sim_arm_test
+springtune_add_test(drivers_sim_arm_test UNIT
   SOURCES arm_plant_test.cpp sim_arm_prediction_test.cpp sim_arm_table4_test.cpp
           sim_arm_imperfections_test.cpp sim_arm_options_test.cpp
   LIBS springtune::sim_arm)

@@ -25,7 +25,8 @@ pkg_check_modules(FUZZ_URDFDOM REQUIRED urdfdom)
 pkg_check_modules(FUZZ_TINYXML REQUIRED tinyxml)
 find_package(SQLite3 REQUIRED)
 
-set(_fuzz_flags -std=c++17 -O1 -g -fno-omit-frame-pointer
+# Line tables only: a finding's stack trace keeps its files and lines, at less compile time.
+set(_fuzz_flags -std=c++17 -O1 -gline-tables-only -fno-omit-frame-pointer
     -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
 set(_fuzz_includes -I${PROJECT_SOURCE_DIR}/proto/include -I${PROJECT_SOURCE_DIR}/proto/src
     -I${PROJECT_SOURCE_DIR}/core/include)

@@ -1,18 +1,19 @@
-springtune_add_test(server_store_test SOURCES job_store_test.cpp LIBS springtune::server_store)
+springtune_add_test(server_store_test UNIT SOURCES job_store_test.cpp LIBS springtune::server_store)
 springtune_add_test(server_worker_test SOURCES worker_test.cpp
   LIBS springtune::proto springtune_worker_protocol)
 target_include_directories(server_worker_test PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
 target_compile_definitions(server_worker_test PRIVATE
   SPRINGTUNE_WORKER="$<TARGET_FILE:springtune-worker>")
 add_dependencies(server_worker_test springtune-worker)
-springtune_add_test(server_router_test SOURCES router_test.cpp LIBS springtune::server_router)
+springtune_add_test(server_router_test UNIT SOURCES router_test.cpp LIBS springtune::server_router)
 target_include_directories(server_router_test PRIVATE ${PROJECT_SOURCE_DIR}/server/src)
 # The one table of error codes and statuses (error_status.hpp), walked code by code, and every
 # way a dispatch is refused, through the router over a real store and hub.
-springtune_add_test(server_error_status_test SOURCES error_status_test.cpp router_dispatch_test.cpp
+springtune_add_test(server_error_status_test UNIT
+  SOURCES error_status_test.cpp router_dispatch_test.cpp
   LIBS springtune::server_router)
 # The encoded job documents (issue 17): cache, ETag, gzip (decoded with zlib), HEAD.
-springtune_add_test(server_router_cache_test SOURCES router_cache_test.cpp
+springtune_add_test(server_router_cache_test UNIT SOURCES router_cache_test.cpp
   LIBS springtune::server_router ZLIB::ZLIB)
 
 # The real daemon over loopback, through the client library (daemon_process.hpp starts it).
