@@ -15,11 +15,13 @@
 
 #include "springtune/proto/solve.hpp"
 #include "springtune/proto/task.hpp"
+#include "test_driver.hpp"
 
 namespace springtune::server {
 namespace {
 
 using nlohmann::json;
+using test_support::TwoJointHello;
 namespace driver = proto::driver;
 
 class FakeLink : public DriverLink {
@@ -29,16 +31,6 @@ class FakeLink : public DriverLink {
   std::vector<std::string> sent;
   std::string closed;
 };
-
-driver::Hello TwoJointHello(const std::string& name) {
-  driver::Hello h;
-  h.name = name;
-  h.joints = 2;
-  h.actuator = "sea";
-  h.springs = {{0.2, std::nullopt, false}, {0.09, std::nullopt, false}};
-  h.software = "test";
-  return h;
-}
 
 class DriverHubTest : public ::testing::Test {
  protected:

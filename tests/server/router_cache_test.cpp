@@ -19,11 +19,14 @@
 #include "springtune/server/encoded_document.hpp"
 #include "springtune/server/job_document_cache.hpp"
 #include "springtune/server/router.hpp"
+#include "test_driver.hpp"
 
 namespace springtune::server {
 namespace {
 
 using nlohmann::json;
+using test_support::SilentLink;
+using test_support::TwoJointHello;
 namespace driver = proto::driver;
 
 std::string Example(const std::string& name) {
@@ -57,22 +60,6 @@ std::string Header(const HttpResponse& r, const std::string& name) {
     if (key == name) return value;
   }
   return "";
-}
-
-class FakeLink : public DriverLink {
- public:
-  void Send(std::string) override {}
-  void Close(const std::string&) override {}
-};
-
-driver::Hello TwoJointHello() {
-  driver::Hello h;
-  h.name = "arm-1";
-  h.joints = 2;
-  h.actuator = "sea";
-  h.springs = {{0.2, std::nullopt, false}, {0.09, std::nullopt, false}};
-  h.software = "test";
-  return h;
 }
 
 class RouterCacheTest : public ::testing::Test {
@@ -249,7 +236,7 @@ TEST_F(RouterCacheTest, ANewExecutionAndItsChangesAreSeenByTheNextRead) {
   };
   EXPECT_TRUE(executions().empty());
   EXPECT_EQ(cache.entries(), 1u);
-  auto link = std::make_shared<FakeLink>();
+  auto link = std::make_shared<SilentLink>();
   ASSERT_FALSE(hub.Register(TwoJointHello(), link));
   HttpRequest dispatch = Get("/v1/jobs/" + done_ + "/dispatch", {}, "POST");
   dispatch.body = R"({"driver": "arm-1", "cycles": 1})";

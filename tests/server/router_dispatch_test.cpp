@@ -18,11 +18,14 @@
 #include "springtune/proto/task.hpp"
 #include "springtune/server/driver_hub.hpp"
 #include "springtune/server/router.hpp"
+#include "test_driver.hpp"
 
 namespace springtune::server {
 namespace {
 
 using nlohmann::json;
+using test_support::SilentLink;
+using test_support::TwoJointHello;
 namespace driver = proto::driver;
 
 std::string Example(const std::string& name) {
@@ -30,22 +33,6 @@ std::string Example(const std::string& name) {
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
-}
-
-class FakeLink : public DriverLink {
- public:
-  void Send(std::string) override {}
-  void Close(const std::string&) override {}
-};
-
-driver::Hello TwoJointHello(const std::string& name) {
-  driver::Hello h;
-  h.name = name;
-  h.joints = 2;
-  h.actuator = "sea";
-  h.springs = {{0.2, std::nullopt, false}, {0.09, std::nullopt, false}};
-  h.software = "test";
-  return h;
 }
 
 class RouterDispatchTest : public ::testing::Test {
@@ -153,7 +140,7 @@ TEST_F(RouterDispatchTest, TheJobAndTheHubsOutcomesHaveTheirStatuses) {
   ExpectRefused(Dispatch(queued, body), {"queued job", 409, "conflict", ""});
   ExpectRefused(Dispatch(done_, body), {"no driver", 404, "not_found", ""});
 
-  auto link = std::make_shared<FakeLink>();
+  auto link = std::make_shared<SilentLink>();
   ASSERT_FALSE(hub_->Register(TwoJointHello("arm-1"), link));
   // One spring for a two-joint job: the springs reader's error, at /springs.
   const HttpResponse one_spring = Dispatch(done_, R"({"driver": "arm-1", "springs": [0.1]})");
@@ -172,7 +159,7 @@ TEST_F(RouterDispatchTest, TheJobAndTheHubsOutcomesHaveTheirStatuses) {
   robot["links"][0]["length"] = robot["links"][0]["length"].get<double>() * 2.0;
   driver::Hello other = TwoJointHello("arm-2");
   other.model = {{"robot", robot}};
-  ASSERT_FALSE(hub_->Register(other, std::make_shared<FakeLink>()));
+  ASSERT_FALSE(hub_->Register(other, std::make_shared<SilentLink>()));
   const HttpResponse model = Dispatch(done_, R"({"driver": "arm-2"})");
   ExpectRefused(model, {"another robot", 409, "model", ""});
   EXPECT_NE(json::parse(model.Body())["error"]["message"].get<std::string>().find("length"),
